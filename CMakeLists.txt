@@ -1,0 +1,98 @@
+cmake_minimum_required(VERSION 3.25)
+project(slung VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(SLUNG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SLUNG_BUILD_TESTS "Build the tests" ON)
+option(SLUNG_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense
+             sunnonlinsolfixedpoint)
+find_package(NLopt REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_package(Threads REQUIRED)
+
+# Warnings and sanitizers apply to project code only.
+add_library(slung_options INTERFACE)
+target_compile_options(slung_options INTERFACE -Wall -Wextra -Wpedantic -Werror)
+if(SLUNG_SANITIZE)
+  target_compile_options(slung_options INTERFACE -fsanitize=address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(slung_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+# The library: every .cc under systems/, analysis/ and design/.
+file(GLOB_RECURSE SLUNG_SOURCES CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/systems/*.cc
+     ${PROJECT_SOURCE_DIR}/analysis/*.cc
+     ${PROJECT_SOURCE_DIR}/design/*.cc)
+add_library(slung ${SLUNG_SOURCES})
+add_library(slung::slung ALIAS slung)
+target_include_directories(slung PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include/slung>)
+target_link_libraries(slung
+  PUBLIC Eigen3::Eigen SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
+         SUNDIALS::sunlinsoldense SUNDIALS::sunnonlinsolfixedpoint yaml-cpp NLopt::nlopt
+         PkgConfig::IPOPT nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE $<BUILD_INTERFACE:slung_options>)
+target_compile_features(slung PUBLIC cxx_std_20)
+set_target_properties(slung PROPERTIES EXPORT_NAME slung POSITION_INDEPENDENT_CODE ON)
+
+# The command-line tool.
+file(GLOB SLUNG_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/slung/*.cc)
+if(SLUNG_APP_SOURCES)
+  add_executable(slung_cli ${SLUNG_APP_SOURCES})
+  set_target_properties(slung_cli PROPERTIES OUTPUT_NAME slung)
+  target_link_libraries(slung_cli PRIVATE slung CLI11::CLI11 slung_options)
+endif()
+
+# C++ examples.
+file(GLOB SLUNG_EXAMPLE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/cpp/*.cc)
+foreach(src ${SLUNG_EXAMPLE_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(example_${name} ${src})
+  target_link_libraries(example_${name} PRIVATE slung slung_options)
+endforeach()
+
+if(SLUNG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SLUNG_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+# Installation: headers, library and a CMake package (find_package(slung) -> slung::slung).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+foreach(dir systems analysis design)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION include/slung/${dir}
+          FILES_MATCHING PATTERN "*.h")
+endforeach()
+install(TARGETS slung EXPORT slungTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+if(TARGET slung_cli)
+  install(TARGETS slung_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(EXPORT slungTargets NAMESPACE slung:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/slung)
+configure_package_config_file(cmake/slungConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/slungConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/slung)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/slungConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/slungConfig.cmake ${CMAKE_BINARY_DIR}/slungConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/slung)

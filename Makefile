@@ -1,0 +1,40 @@
+# Thin wrapper over CMake. `make demo` and `make test` install missing Debian packages first.
+SANITIZE ?= 0
+JOBS ?= 2
+ifeq ($(SANITIZE),1)
+BUILD ?= build-sanitize
+CMAKE_FLAGS += -DSLUNG_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSLUNG_BUILD_BENCHMARKS=OFF
+else
+BUILD ?= build
+CMAKE_FLAGS += -DCMAKE_BUILD_TYPE=Release
+endif
+DEMO_OUT ?= out/demo
+
+.PHONY: all deps configure build test demo bench clean format
+
+all: build
+
+deps:
+	@scripts/install-deps
+
+configure: deps
+	@cmake -S . -B $(BUILD) $(CMAKE_FLAGS) > $(BUILD).configure.log 2>&1 || \
+	  (cat $(BUILD).configure.log; exit 1)
+
+build: configure
+	cmake --build $(BUILD) -j$(JOBS)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+
+demo: build
+	@scripts/demo $(BUILD) $(DEMO_OUT)
+
+bench: build
+	@scripts/bench $(BUILD)
+
+format:
+	clang-format -i $$(git ls-files '*.h' '*.cc')
+
+clean:
+	rm -rf build build-sanitize build.configure.log build-sanitize.configure.log

@@ -1,0 +1,108 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "systems/framework/time_series.h"
+
+namespace slung {
+
+class System;
+
+/// All run-time values of a System: time, continuous state, discrete state, numeric
+/// parameters and fixed input values. A Diagram's context holds one subcontext per subsystem,
+/// and the whole diagram's continuous state is one contiguous vector owned by the root.
+///
+/// Output values are cached here; any mutation through this class invalidates every cache in
+/// the tree (a counter in the root, so invalidation is O(1) and allocation-free).
+class Context {
+ public:
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+  ~Context();
+
+  /// The system this context was created by.
+  const System& system() const { return *system_; }
+
+  double get_time() const { return root_->time_; }
+  void SetTime(double t);
+
+  int num_continuous_states() const { return num_xc_; }
+  Eigen::Map<const Eigen::VectorXd> get_continuous_state() const {
+    return Eigen::Map<const Eigen::VectorXd>(xc_, num_xc_);
+  }
+  Eigen::Map<Eigen::VectorXd> get_mutable_continuous_state() {
+    Invalidate();
+    return Eigen::Map<Eigen::VectorXd>(xc_, num_xc_);
+  }
+  void SetContinuousState(const Eigen::Ref<const Eigen::VectorXd>& x);
+  /// Sets time and the whole continuous state at once (the integrator's path; no allocation).
+  void SetTimeAndContinuousState(double t, const double* x);
+
+  /// Discrete state of a leaf system (empty for diagrams).
+  const Eigen::VectorXd& get_discrete_state() const { return xd_; }
+  Eigen::VectorXd& get_mutable_discrete_state() {
+    Invalidate();
+    return xd_;
+  }
+
+  /// Numeric parameters of a leaf system (empty for diagrams).
+  const Eigen::VectorXd& get_numeric_parameters() const { return params_; }
+  Eigen::VectorXd& get_mutable_numeric_parameters() {
+    Invalidate();
+    return params_;
+  }
+
+  int num_subcontexts() const { return static_cast<int>(children_.size()); }
+  const Context& subcontext(int i) const { return *children_[i]; }
+  Context& mutable_subcontext(int i) { return *children_[i]; }
+  bool is_root() const { return parent_ == nullptr; }
+
+  /// Storage for a leaf's recordings (e.g. VectorLogSink). Recording does not change the
+  /// system's evolution, so it is writable through a const context, like a cache.
+  TimeSeries& get_mutable_recording(int i) const { return recordings_[i]; }
+  const TimeSeries& get_recording(int i) const { return recordings_[i]; }
+
+  /// Copies time, state, parameters and fixed inputs of `other` (same system) into this.
+  void SetFrom(const Context& other);
+
+  /// Marks all cached outputs in the tree stale.
+  void Invalidate() { ++root_->epoch_; }
+
+ private:
+  friend class System;
+  friend class LeafSystem;
+  friend class Diagram;
+  friend class InputPort;
+  friend class OutputPort;
+
+  Context(const System* system, Context* root, Context* parent, int index_in_parent,
+          double* xc_storage, int num_xc);
+
+  const System* system_;
+  Context* root_;
+  Context* parent_;
+  int index_in_parent_;
+
+  // Root only.
+  double time_ = 0.0;
+  int64_t epoch_ = 0;
+  std::unique_ptr<double[]> owned_xc_;
+
+  double* xc_;
+  int num_xc_;
+  Eigen::VectorXd xd_;
+  Eigen::VectorXd params_;
+  std::vector<Eigen::VectorXd> fixed_inputs_;
+  std::vector<char> has_fixed_input_;
+  mutable std::vector<Eigen::VectorXd> output_cache_;
+  mutable std::vector<int64_t> output_epoch_;
+  mutable std::vector<TimeSeries> recordings_;
+  std::vector<std::unique_ptr<Context>> children_;
+};
+
+}  // namespace slung

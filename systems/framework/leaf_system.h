@@ -1,0 +1,106 @@
+#pragma once
+
+#include <functional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "systems/framework/system.h"
+
+namespace slung {
+
+/// A System with its own equations. Subclasses declare, in their constructor, the continuous
+/// state (with its initial value), discrete state, numeric parameters, input ports, output
+/// ports (member-function callbacks, with an explicit direct-feedthrough flag) and periodic
+/// events, and override DoCalcTimeDerivatives when they have continuous state.
+class LeafSystem : public System {
+ public:
+  ~LeafSystem() override;
+
+  int num_discrete_states() const { return static_cast<int>(default_discrete_state_.size()); }
+  int num_numeric_parameters() const { return static_cast<int>(default_parameters_.size()); }
+  const Eigen::VectorXd& default_continuous_state() const { return default_continuous_state_; }
+
+  /// Fires discrete update `index` at `context`: next state computed from the current one.
+  void CalcDiscreteUpdate(const Context& context, int index, Eigen::VectorXd* next) const;
+  /// Fires publish event `index` at `context`.
+  void Publish(const Context& context, int index) const;
+
+ protected:
+  explicit LeafSystem(std::string name) : System(std::move(name)) {}
+
+  void DeclareContinuousState(const Eigen::VectorXd& initial_value);
+  void DeclareDiscreteState(const Eigen::VectorXd& initial_value);
+  void DeclareNumericParameters(const Eigen::VectorXd& default_value);
+  /// Declares a per-context recording (a TimeSeries of `width` columns); returns its index.
+  int DeclareRecording(int width, std::vector<std::string> labels = {});
+
+  const InputPort& DeclareVectorInputPort(std::string name, int size) {
+    return AddInputPort(std::move(name), size);
+  }
+
+  /// Declares an output computed by `calc(context, &value)`; `value` arrives sized.
+  template <class S>
+  const OutputPort& DeclareVectorOutputPort(std::string name, int size,
+                                            void (S::*calc)(const Context&, Eigen::VectorXd*)
+                                                const,
+                                            bool direct_feedthrough) {
+    static_assert(std::is_base_of_v<LeafSystem, S>);
+    const S* self = static_cast<const S*>(this);
+    output_calcs_.emplace_back(
+        [self, calc](const Context& c, Eigen::VectorXd* v) { (self->*calc)(c, v); });
+    return AddOutputPort(std::move(name), size, direct_feedthrough);
+  }
+
+  /// Declares a discrete update at t = offset + k * period; `update(context, &next)` receives
+  /// `next` initialised to the current discrete state.
+  template <class S>
+  void DeclarePeriodicDiscreteUpdateEvent(double period, double offset,
+                                          void (S::*update)(const Context&, Eigen::VectorXd*)
+                                              const) {
+    const S* self = static_cast<const S*>(this);
+    AddPeriodicEvent(PeriodicEvent::Kind::kDiscreteUpdate, period, offset);
+    discrete_updates_.emplace_back(
+        [self, update](const Context& c, Eigen::VectorXd* v) { (self->*update)(c, v); });
+  }
+
+  /// Declares a publish (read-only) event at t = offset + k * period.
+  template <class S>
+  void DeclarePeriodicPublishEvent(double period, double offset,
+                                   void (S::*publish)(const Context&) const) {
+    const S* self = static_cast<const S*>(this);
+    AddPeriodicEvent(PeriodicEvent::Kind::kPublish, period, offset);
+    publishes_.emplace_back([self, publish](const Context& c) { (self->*publish)(c); });
+  }
+
+  /// Override when the system has continuous state.
+  void DoCalcTimeDerivatives(const Context& context,
+                             Eigen::Ref<Eigen::VectorXd> derivatives) const override;
+  /// Override to report a physically invalid state ("" when valid).
+  std::string DoCheckInvariants(const Context& context) const override;
+
+ private:
+  struct EventSpec {
+    PeriodicEvent::Kind kind;
+    double period;
+    double offset;
+    int index;
+  };
+  void AddPeriodicEvent(PeriodicEvent::Kind kind, double period, double offset);
+
+  std::unique_ptr<Context> DoCreateContext(Context* root, Context* parent, int index,
+                                           double* xc_storage) const final;
+  void DoCollectPeriodicEvents(Context* context, std::vector<PeriodicEvent>* events) const final;
+  const Eigen::VectorXd& DoEvalOutput(const Context& context, int index) const final;
+
+  Eigen::VectorXd default_continuous_state_;
+  Eigen::VectorXd default_discrete_state_;
+  Eigen::VectorXd default_parameters_;
+  std::vector<std::pair<int, std::vector<std::string>>> recordings_;
+  std::vector<std::function<void(const Context&, Eigen::VectorXd*)>> output_calcs_;
+  std::vector<std::function<void(const Context&, Eigen::VectorXd*)>> discrete_updates_;
+  std::vector<std::function<void(const Context&)>> publishes_;
+  std::vector<EventSpec> events_;
+};
+
+}  // namespace slung

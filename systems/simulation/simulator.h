@@ -1,0 +1,72 @@
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "systems/simulation/cvode_integrator.h"
+#include "systems/simulation/integrator.h"
+#include "systems/simulation/simulation_error.h"
+
+namespace slung {
+
+/// How the Simulator integrates: which integrator and its settings.
+struct SimulatorConfig {
+  enum class Integrator { kCvodeAdams, kCvodeBdf, kRungeKutta4 };
+  Integrator integrator = Integrator::kCvodeAdams;
+  double relative_tolerance = 1e-6;
+  double absolute_tolerance = 1e-8;
+  long max_steps = 100000;
+  double max_step_size = 0.0;
+  double rk4_step_size = 1e-3;
+};
+
+/// Advances a System through time: owns the root Context and an Integrator, fires periodic
+/// discrete updates and publishes at exactly t = offset + k * period (re-initialising the
+/// integrator after each discrete update), checks the system's invariants after every step and
+/// calls an optional monitor.
+class Simulator {
+ public:
+  explicit Simulator(const System& system, std::unique_ptr<Context> context = nullptr,
+                     const SimulatorConfig& config = {});
+  ~Simulator();
+
+  const System& system() const { return system_; }
+  const Context& get_context() const { return *context_; }
+  /// Mutable access before Initialize() (initial conditions, parameters, fixed inputs).
+  Context& get_mutable_context() { return *context_; }
+
+  /// Replaces the integrator (default: from the config).
+  void set_integrator(std::unique_ptr<Integrator> integrator);
+  Integrator& integrator() { return *integrator_; }
+
+  /// Called with the context after every integrator step and after every event.
+  void set_monitor(std::function<void(const Context&)> monitor) { monitor_ = std::move(monitor); }
+
+  /// Fires the events due at the initial time and starts the integrator.
+  void Initialize();
+  /// Advances to `t_final`. Throws SimulationError (with the simulated time) on failure.
+  void AdvanceTo(double t_final);
+
+  const IntegratorStatistics& statistics() const { return integrator_->statistics(); }
+
+ private:
+  void FireEventsAt(double t, bool discrete);
+  double NextEventTime(double after, bool discrete_only) const;
+  void Check();
+
+  const System& system_;
+  std::unique_ptr<Context> context_;
+  std::unique_ptr<Integrator> integrator_;
+  std::function<void(const Context&)> monitor_;
+  std::vector<PeriodicEvent> events_;
+  std::vector<Eigen::VectorXd> next_discrete_;
+  bool initialized_ = false;
+};
+
+/// Creates the integrator described by `config` for `system` and `context`.
+std::unique_ptr<Integrator> MakeIntegrator(const System& system, Context* context,
+                                           const SimulatorConfig& config);
+
+}  // namespace slung

@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+
+# One executable per *_test.cc, named after its path (tests/framework/diagram_test.cc ->
+# framework_diagram_test), run with the source tree's root as working directory.
+file(GLOB_RECURSE SLUNG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+foreach(src ${SLUNG_TEST_SOURCES})
+  file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
+  string(REPLACE "/" "_" name ${rel})
+  string(REPLACE ".cc" "" name ${name})
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE slung GTest::gtest_main GTest::gmock slung_options)
+  target_compile_definitions(${name} PRIVATE SLUNG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             SLUNG_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()
+
+# Extra test registrations (CLI and installation tests) live beside their sources.
+file(GLOB_RECURSE SLUNG_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/tests.cmake)
+foreach(f ${SLUNG_TEST_CMAKE})
+  include(${f})
+endforeach()
