@@ -80,6 +80,8 @@ class Context {
   friend class InputPort;
   friend class OutputPort;
 
+  void CopyValuesExceptContinuous(const Context& other);
+
   Context(const System* system, Context* root, Context* parent, int index_in_parent,
           double* xc_storage, int num_xc);
 

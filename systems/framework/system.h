@@ -74,6 +74,9 @@ class System {
   const InputPort& AddInputPort(std::string name, int size);
   const OutputPort& AddOutputPort(std::string name, int size, bool direct_feedthrough);
   void set_num_continuous_states(int n) { num_continuous_states_ = n; }
+  // Context initialisation shared by leaves and diagrams.
+  std::unique_ptr<Context> MakeContext(Context* root, Context* parent, int index,
+                                       double* xc_storage) const;
 
  private:
   friend class Context;
@@ -95,10 +98,6 @@ class System {
   // Value of input `port` of child `child` of this (diagram) system.
   virtual const Eigen::VectorXd& DoEvalChildInput(const Context& context, int child,
                                                   int port) const;
-
-  // Context initialisation shared by leaves and diagrams.
-  std::unique_ptr<Context> MakeContext(Context* root, Context* parent, int index,
-                                       double* xc_storage) const;
 
   std::string name_;
   std::vector<std::unique_ptr<InputPort>> inputs_;

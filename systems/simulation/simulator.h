@@ -52,15 +52,17 @@ class Simulator {
   const IntegratorStatistics& statistics() const { return integrator_->statistics(); }
 
  private:
-  void FireEventsAt(double t, bool discrete);
-  double NextEventTime(double after, bool discrete_only) const;
-  void Check();
+  // Fires the events whose next time is t; returns true if a discrete update fired.
+  bool FireEventsDueAt(double t);
+  double NextEventTime(bool discrete_only) const;
+  void CheckAndMonitor();
 
   const System& system_;
   std::unique_ptr<Context> context_;
   std::unique_ptr<Integrator> integrator_;
   std::function<void(const Context&)> monitor_;
   std::vector<PeriodicEvent> events_;
+  std::vector<long> next_k_;  // next firing of event i is at offset + next_k_[i] * period
   std::vector<Eigen::VectorXd> next_discrete_;
   bool initialized_ = false;
 };

@@ -1,0 +1,191 @@
+#include "systems/simulation/cvode_integrator.h"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "systems/simulation/simulation_error.h"
+
+namespace slung {
+
+// RAII owner of the SUNDIALS objects, destroyed in reverse order of creation.
+struct CvodeIntegrator::Impl {
+  SUNContext sunctx = nullptr;
+  N_Vector y = nullptr;
+  N_Vector y_out = nullptr;
+  SUNMatrix matrix = nullptr;
+  SUNLinearSolver linear_solver = nullptr;
+  SUNNonlinearSolver nonlinear_solver = nullptr;
+  void* mem = nullptr;
+  double t_internal = 0.0;   // CVODE's own time (may be ahead of the context after a step)
+  double stop_time = NAN;    // stop time currently set in CVODE
+  double last_target = NAN;  // target of the previous step, to count steps towards it
+  long steps_towards_target = 0;
+  // Counters of earlier segments (CVodeReInit resets CVODE's own).
+  long base_steps = 0;
+  long base_error_test_failures = 0;
+  std::string last_error;
+
+  ~Impl() {
+    if (mem != nullptr) CVodeFree(&mem);
+    if (nonlinear_solver != nullptr) SUNNonlinSolFree(nonlinear_solver);
+    if (linear_solver != nullptr) SUNLinSolFree(linear_solver);
+    if (matrix != nullptr) SUNMatDestroy(matrix);
+    if (y_out != nullptr) N_VDestroy(y_out);
+    if (y != nullptr) N_VDestroy(y);
+    if (sunctx != nullptr) SUNContext_Free(&sunctx);
+  }
+};
+
+namespace {
+
+void Check(int flag, const char* call) {
+  if (flag < 0) {
+    char* name = CVodeGetReturnFlagName(flag);
+    std::string text = std::string("CVODE setup failed in ") + call + ": " + name;
+    std::free(name);
+    throw std::runtime_error(text);
+  }
+}
+
+void ErrorHandler(int, const char* module, const char* function, char* msg, void* data) {
+  auto* last = static_cast<std::string*>(data);
+  *last = std::string(module) + "::" + function + ": " + msg;
+}
+
+}  // namespace
+
+int CvodeIntegrator::Rhs(double t, void* y, void* ydot, void* user_data) {
+  auto* self = static_cast<CvodeIntegrator*>(user_data);
+  const bool ok = self->EvalDerivatives(t, N_VGetArrayPointer(static_cast<N_Vector>(y)),
+                                        N_VGetArrayPointer(static_cast<N_Vector>(ydot)));
+  return ok ? 0 : -1;  // negative: unrecoverable, CVODE returns CV_RHSFUNC_FAIL
+}
+
+CvodeIntegrator::CvodeIntegrator(const System& system, Context* context, CvodeOptions options)
+    : Integrator(system, context), options_(options), impl_(std::make_unique<Impl>()) {
+  if (!(options.relative_tolerance > 0) || !(options.absolute_tolerance > 0)) {
+    throw std::invalid_argument("CvodeIntegrator: tolerances must be > 0");
+  }
+  if (options.max_steps <= 0) throw std::invalid_argument("CvodeIntegrator: max_steps must be > 0");
+  const int n = system.num_continuous_states();
+  if (n == 0) return;  // nothing to integrate; Step() only advances time
+  Impl& s = *impl_;
+  if (SUNContext_Create(nullptr, &s.sunctx) != 0) throw std::runtime_error("SUNContext_Create");
+  s.y = N_VNew_Serial(n, s.sunctx);
+  s.y_out = N_VNew_Serial(n, s.sunctx);
+  const auto x = context->get_continuous_state();
+  std::copy(x.data(), x.data() + n, N_VGetArrayPointer(s.y));
+  const bool adams = options.method == CvodeOptions::Method::kAdams;
+  s.mem = CVodeCreate(adams ? CV_ADAMS : CV_BDF, s.sunctx);
+  if (s.mem == nullptr) throw std::runtime_error("CVodeCreate failed");
+  Check(CVodeSetErrHandlerFn(s.mem, ErrorHandler, &s.last_error), "CVodeSetErrHandlerFn");
+  auto rhs = [](sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
+    return Rhs(t, y, ydot, data);
+  };
+  Check(CVodeInit(s.mem, rhs, context->get_time(), s.y), "CVodeInit");
+  Check(CVodeSetUserData(s.mem, this), "CVodeSetUserData");
+  Check(CVodeSStolerances(s.mem, options.relative_tolerance, options.absolute_tolerance),
+        "CVodeSStolerances");
+  Check(CVodeSetMaxNumSteps(s.mem, options.max_steps), "CVodeSetMaxNumSteps");
+  if (options.max_step_size > 0) Check(CVodeSetMaxStep(s.mem, options.max_step_size), "MaxStep");
+  if (adams) {
+    s.nonlinear_solver = SUNNonlinSol_FixedPoint(s.y, 0, s.sunctx);
+    Check(CVodeSetNonlinearSolver(s.mem, s.nonlinear_solver), "CVodeSetNonlinearSolver");
+  } else {
+    s.matrix = SUNDenseMatrix(n, n, s.sunctx);
+    s.linear_solver = SUNLinSol_Dense(s.y, s.matrix, s.sunctx);
+    Check(CVodeSetLinearSolver(s.mem, s.linear_solver, s.matrix), "CVodeSetLinearSolver");
+  }
+  s.t_internal = context->get_time();
+}
+
+CvodeIntegrator::~CvodeIntegrator() = default;
+
+std::string CvodeIntegrator::description() const {
+  char buffer[128];
+  std::snprintf(buffer, sizeof(buffer), "CVODE %s, rtol %g, atol %g",
+                options_.method == CvodeOptions::Method::kAdams ? "Adams" : "BDF",
+                options_.relative_tolerance, options_.absolute_tolerance);
+  return buffer;
+}
+
+void CvodeIntegrator::DoReset() {
+  Impl& s = *impl_;
+  if (s.mem == nullptr) return;
+  long steps = 0, etf = 0;
+  CVodeGetNumSteps(s.mem, &steps);
+  CVodeGetNumErrTestFails(s.mem, &etf);
+  s.base_steps += steps;
+  s.base_error_test_failures += etf;
+  const auto x = context().get_continuous_state();
+  std::copy(x.data(), x.data() + x.size(), N_VGetArrayPointer(s.y));
+  Check(CVodeReInit(s.mem, context().get_time(), s.y), "CVodeReInit");
+  s.t_internal = context().get_time();
+  s.stop_time = NAN;
+}
+
+double CvodeIntegrator::DoStep(double t_target, double t_stop) {
+  Impl& s = *impl_;
+  Context& c = context();
+  if (t_target != s.last_target) {
+    s.last_target = t_target;
+    s.steps_towards_target = 0;
+  }
+  if (s.t_internal < t_target) {
+    if (s.stop_time != t_stop) {
+      Check(CVodeSetStopTime(s.mem, t_stop), "CVodeSetStopTime");
+      s.stop_time = t_stop;
+    }
+    double t_ret = s.t_internal;
+    const int flag = CVode(s.mem, t_target, s.y, &t_ret, CV_ONE_STEP);
+    if (flag < 0) {
+      RethrowPendingFailure(t_ret);
+      char* name = CVodeGetReturnFlagName(flag);
+      std::string cause = std::string("CVODE error ") + name;
+      std::free(name);
+      if (!s.last_error.empty()) cause += " (" + s.last_error + ")";
+      throw SimulationError(t_ret, cause);
+    }
+    if (flag == CV_TSTOP_RETURN) s.stop_time = NAN;  // CVODE disables a reached stop time
+    s.t_internal = t_ret;
+    if (++s.steps_towards_target > options_.max_steps) {
+      throw SimulationError(t_ret, "CVODE took more than " + std::to_string(options_.max_steps) +
+                                       " steps without reaching t = " +
+                                       std::to_string(t_target) + " (too much work)");
+    }
+    double h_last = 0.0;
+    CVodeGetLastStep(s.mem, &h_last);
+    if (h_last < 1e-13 * std::max(1.0, std::abs(t_ret))) {
+      throw SimulationError(t_ret, "CVODE step size collapsed to " + std::to_string(h_last) + " s");
+    }
+    long steps = 0, etf = 0;
+    CVodeGetNumSteps(s.mem, &steps);
+    CVodeGetNumErrTestFails(s.mem, &etf);
+    mutable_statistics().steps = s.base_steps + steps;
+    mutable_statistics().error_test_failures = s.base_error_test_failures + etf;
+    if (t_ret < t_target) {
+      c.SetTimeAndContinuousState(t_ret, N_VGetArrayPointer(s.y));
+      return t_ret;
+    }
+    if (t_ret == t_target) {
+      c.SetTimeAndContinuousState(t_target, N_VGetArrayPointer(s.y));
+      return t_target;
+    }
+  }
+  // CVODE's last step went past the target: interpolate back (no new RHS evaluations).
+  Check(CVodeGetDky(s.mem, t_target, 0, s.y_out), "CVodeGetDky");
+  c.SetTimeAndContinuousState(t_target, N_VGetArrayPointer(s.y_out));
+  return t_target;
+}
+
+}  // namespace slung
