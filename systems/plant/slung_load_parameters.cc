@@ -1,0 +1,31 @@
+#include "systems/plant/slung_load_parameters.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace slung {
+namespace {
+
+void RequirePositiveFinite(const char* field, double value) {
+  if (std::isfinite(value) && value > 0.0) return;
+  std::ostringstream message;
+  message << "SlungLoadParameters." << field << " = " << value
+          << " is invalid: expected a positive, finite value (0 < " << field << " < inf)";
+  throw std::invalid_argument(message.str());
+}
+
+}  // namespace
+
+void SlungLoadParameters::Validate() const {
+  RequirePositiveFinite("quadrotor_mass", quadrotor_mass);
+  RequirePositiveFinite("payload_mass", payload_mass);
+  RequirePositiveFinite("cable_length", cable_length);
+  RequirePositiveFinite("gravity", gravity);
+  RequirePositiveFinite("inertia_diagonal[0]", inertia_diagonal[0]);
+  RequirePositiveFinite("inertia_diagonal[1]", inertia_diagonal[1]);
+  RequirePositiveFinite("inertia_diagonal[2]", inertia_diagonal[2]);
+}
+
+}  // namespace slung
