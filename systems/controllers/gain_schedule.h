@@ -1,10 +1,9 @@
 #pragma once
 
+#include <Eigen/Dense>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 namespace slung {
 
@@ -17,6 +16,28 @@ struct PositionGains {
   Eigen::Vector2d kdl = Eigen::Vector2d::Zero();
   double km = 0.0;
 };
+
+/// Number of scalar gains in PositionGains (3 + 3 + 2 + 2 + 1).
+inline constexpr int kNumPositionGains = 11;
+using PositionGainVector = Eigen::Matrix<double, kNumPositionGains, 1>;
+
+/// Packs the gains as [kpq, kdq, kpl, kdl, km] (interpolation and optimisation work on this).
+inline PositionGainVector ToVector(const PositionGains& g) {
+  PositionGainVector v;
+  v << g.kpq, g.kdq, g.kpl, g.kdl, g.km;
+  return v;
+}
+
+/// Inverse of ToVector.
+inline PositionGains GainsFromVector(const PositionGainVector& v) {
+  PositionGains g;
+  g.kpq = v.segment<3>(0);
+  g.kdq = v.segment<3>(3);
+  g.kpl = v.segment<2>(6);
+  g.kdl = v.segment<2>(8);
+  g.km = v(10);
+  return g;
+}
 
 /// Gains as a function of the (estimated) payload mass. Evaluate() is called from the
 /// right-hand side: implementations must not allocate.
