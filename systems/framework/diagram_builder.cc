@@ -164,9 +164,7 @@ std::unique_ptr<Diagram> DiagramBuilder::Build(std::string name) {
         if (state[v] == 1) {
           // Report the cycle from v around to v.
           size_t start = 0;
-          for (size_t k = 0; k < stack.size(); ++k) {
-            if (stack[k].first == v) start = k;
-          }
+          while (stack[start].first != v) ++start;
           cycle = Describe(*node_port[v]);
           for (size_t k = start + 1; k < stack.size(); ++k) {
             cycle += " -> " + Describe(*stack[k].second) + " -> " +

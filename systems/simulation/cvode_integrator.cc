@@ -156,17 +156,15 @@ double CvodeIntegrator::DoStep(double t_target, double t_stop) {
       if (!s.last_error.empty()) cause += " (" + s.last_error + ")";
       throw SimulationError(t_ret, cause);
     }
+    // CVODE may recover from a failed evaluation by shrinking the step; a system that threw
+    // (or produced NaN) has reported a real failure, so stop here either way.
+    RethrowPendingFailure(t_ret);
     if (flag == CV_TSTOP_RETURN) s.stop_time = NAN;  // CVODE disables a reached stop time
     s.t_internal = t_ret;
     if (++s.steps_towards_target > options_.max_steps) {
       throw SimulationError(t_ret, "CVODE took more than " + std::to_string(options_.max_steps) +
                                        " steps without reaching t = " +
                                        std::to_string(t_target) + " (too much work)");
-    }
-    double h_last = 0.0;
-    CVodeGetLastStep(s.mem, &h_last);
-    if (h_last < 1e-13 * std::max(1.0, std::abs(t_ret))) {
-      throw SimulationError(t_ret, "CVODE step size collapsed to " + std::to_string(h_last) + " s");
     }
     long steps = 0, etf = 0;
     CVodeGetNumSteps(s.mem, &steps);

@@ -1,0 +1,175 @@
+#include "systems/simulation/simulator.h"
+
+#include <cmath>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "systems/framework/diagram_builder.h"
+#include "systems/primitives/gain.h"
+#include "systems/primitives/vector_log_sink.h"
+#include "systems/primitives/zero_order_hold.h"
+#include "tests/common/test_systems.h"
+
+#include "tests/common/allocation_counter.h"
+
+namespace slung {
+namespace {
+
+// Records the times and discrete-state values at which its update fires.
+class Sampler final : public LeafSystem {
+ public:
+  explicit Sampler(double period, double offset = 0.0) : LeafSystem("sampler") {
+    DeclareDiscreteState(Eigen::VectorXd::Zero(1));
+    DeclareRecording(1);
+    DeclarePeriodicDiscreteUpdateEvent(period, offset, &Sampler::Update);
+  }
+
+ private:
+  void Update(const Context& c, Eigen::VectorXd* next) const {
+    c.get_mutable_recording(0).Append(c.get_time(), Eigen::VectorXd::Constant(1, c.get_time()));
+    (*next)[0] += 1.0;
+  }
+};
+
+TEST(SimulatorTest, PeriodicUpdatesFireAtExactMultiplesOfThePeriod) {
+  const double period = 0.1;
+  Sampler sampler(period);
+  Simulator sim(sampler);
+  sim.AdvanceTo(1.0);
+  const TimeSeries& fired = sim.get_context().get_recording(0);
+  ASSERT_EQ(fired.size(), 11);  // t = 0, 0.1, ..., 1.0
+  for (int k = 0; k < fired.size(); ++k) EXPECT_EQ(fired.time(k), k * period) << k;
+  EXPECT_EQ(sim.get_context().get_discrete_state()[0], 11.0);
+}
+
+TEST(SimulatorTest, PeriodicUpdatesWithOffsetAndContinuousState) {
+  // A discrete sampler beside a continuous oscillator: CVODE must stop at each update.
+  DiagramBuilder builder;
+  builder.AddSystem<test::ClosedLoopSpringMass>(1.0, 0.1, 4.0, 0.0, 0.0, 1.0, 0.0);
+  auto* sampler = builder.AddSystem<Sampler>(0.25, 0.05);
+  auto diagram = builder.Build();
+  Simulator sim(*diagram);
+  sim.AdvanceTo(2.0);
+  const TimeSeries& fired =
+      diagram->GetSubsystemContext(*sampler, sim.get_context()).get_recording(0);
+  ASSERT_EQ(fired.size(), 8);
+  for (int k = 0; k < fired.size(); ++k) EXPECT_EQ(fired.time(k), 0.05 + k * 0.25);
+}
+
+TEST(SimulatorTest, ZeroOrderHoldSamplesAndHolds) {
+  // ZOH of the oscillator position: the held value equals x at the last sample time.
+  DiagramBuilder builder;
+  auto* mass = builder.AddSystem<test::SpringMass>(1.0, 0.0, 1.0, 1.0, 0.0);
+  Eigen::MatrixXd k(1, 2);
+  k << -0.0, 0.0;
+  auto* zero = builder.AddSystem<Gain>(k, "zero");
+  Eigen::MatrixXd pick(1, 2);
+  pick << 1.0, 0.0;
+  auto* position = builder.AddSystem<Gain>(pick, "position");
+  auto* zoh = builder.AddSystem<ZeroOrderHold>(0.5, 1);
+  builder.Connect(mass->get_output_port(), zero->get_input_port());
+  builder.Connect(zero->get_output_port(), mass->get_input_port());
+  builder.Connect(mass->get_output_port(), position->get_input_port());
+  builder.Connect(position->get_output_port(), zoh->get_input_port());
+  auto diagram = builder.Build();
+  SimulatorConfig config;
+  config.relative_tolerance = 1e-10;
+  config.absolute_tolerance = 1e-12;
+  Simulator sim(*diagram, nullptr, config);
+  sim.AdvanceTo(1.2);
+  const double held = zoh->get_output_port().Eval(
+      diagram->GetSubsystemContext(*zoh, sim.get_context()))[0];
+  EXPECT_NEAR(held, std::cos(1.0), 1e-8);
+}
+
+TEST(SimulatorTest, LogSinkRecordsAtItsPeriodIncludingTheStart) {
+  DiagramBuilder builder;
+  auto* mass = builder.AddSystem<test::SpringMass>(1.0, 0.0, 1.0, 1.0, 0.0);
+  Eigen::MatrixXd k(1, 2);
+  k << 0.0, 0.0;
+  auto* zero = builder.AddSystem<Gain>(k, "zero");
+  auto* log = builder.AddSystem<VectorLogSink>(2, 0.01, std::vector<std::string>{"x", "v"});
+  builder.Connect(mass->get_output_port(), zero->get_input_port());
+  builder.Connect(zero->get_output_port(), mass->get_input_port());
+  builder.Connect(mass->get_output_port(), log->get_input_port());
+  auto diagram = builder.Build();
+  SimulatorConfig config;
+  config.relative_tolerance = 1e-10;
+  config.absolute_tolerance = 1e-12;
+  Simulator sim(*diagram, nullptr, config);
+  sim.AdvanceTo(3.0);
+  const TimeSeries& series = log->FindLog(sim.get_context());
+  ASSERT_EQ(series.size(), 301);
+  for (int i = 0; i < series.size(); i += 37) {
+    EXPECT_NEAR(series.value(i, 0), std::cos(series.time(i)), 1e-8);
+    EXPECT_NEAR(series.value(i, series.ColumnIndex("v")), -std::sin(series.time(i)), 1e-8);
+  }
+}
+
+TEST(SimulatorTest, MonitorSeesEveryStepAndInvariantViolationStops) {
+  class Bounded final : public LeafSystem {
+   public:
+    Bounded() : LeafSystem("bounded") { DeclareContinuousState(Eigen::VectorXd::Zero(1)); }
+
+   private:
+    void DoCalcTimeDerivatives(const Context&, Eigen::Ref<Eigen::VectorXd> d) const override {
+      d[0] = 1.0;
+    }
+    std::string DoCheckInvariants(const Context& c) const override {
+      return c.get_continuous_state()[0] > 0.505 ? "x exceeded 0.505" : "";
+    }
+  };
+  Bounded system;
+  SimulatorConfig config;
+  config.integrator = SimulatorConfig::Integrator::kRungeKutta4;
+  config.rk4_step_size = 0.01;
+  Simulator sim(system, nullptr, config);
+  int calls = 0;
+  sim.set_monitor([&](const Context&) { ++calls; });
+  try {
+    sim.AdvanceTo(1.0);
+    FAIL();
+  } catch (const SimulationError& e) {
+    EXPECT_NEAR(e.time(), 0.51, 1e-9);
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("x exceeded 0.505"));
+  }
+  EXPECT_EQ(calls, 51);  // t = 0 and the 50 steps up to 0.50; the 51st step fails
+}
+
+TEST(SimulatorTest, RightHandSidePathMakesNoHeapAllocation) {
+  DiagramBuilder builder;
+  auto* velocity = builder.AddSystem<test::IntegratorBlock>(1, 0.0, "velocity");
+  auto* position = builder.AddSystem<test::IntegratorBlock>(1, 1.0, "position");
+  auto* spring = builder.AddSystem<Gain>(-4.0, 1, "spring");
+  builder.Connect(velocity->get_output_port(), position->get_input_port());
+  builder.Connect(position->get_output_port(), spring->get_input_port());
+  builder.Connect(spring->get_output_port(), velocity->get_input_port());
+  auto diagram = builder.Build();
+  auto context = diagram->CreateDefaultContext();
+  Eigen::VectorXd xdot(2);
+  diagram->CalcTimeDerivatives(*context, xdot);  // warm-up
+  const long before = test::AllocationCount();
+  for (int i = 0; i < 1000; ++i) {
+    context->SetTimeAndContinuousState(i * 1e-3, Eigen::Vector2d(i, -i).data());
+    diagram->CalcTimeDerivatives(*context, xdot);
+  }
+  EXPECT_EQ(test::AllocationCount() - before, 0);
+
+  // The whole integration loop, after initialisation, allocates nothing either.
+  Simulator sim(*diagram);
+  sim.AdvanceTo(0.1);
+  const long before_run = test::AllocationCount();
+  sim.AdvanceTo(10.0);
+  EXPECT_EQ(test::AllocationCount() - before_run, 0);
+}
+
+TEST(SimulatorTest, AdvanceBackwardsIsRejected) {
+  test::ClosedLoopSpringMass system(1.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0);
+  Simulator sim(system);
+  sim.AdvanceTo(1.0);
+  EXPECT_THROW(sim.AdvanceTo(0.5), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace slung
