@@ -1,0 +1,201 @@
+#include "systems/plant/quadrotor_slung_load_plant.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+namespace slung {
+
+using Eigen::Vector3d;
+using Eigen::Vector4d;
+using Eigen::VectorXd;
+using StateVector = SlungLoadDynamics::StateVector;
+
+namespace {
+
+// Tension below −kSlackTolerance·m_p·g counts as slack; the margin keeps a cable that is
+// exactly unloaded (free fall) from tripping on round-off.
+constexpr double kSlackTolerance = 1e-9;
+
+Eigen::Matrix<double, QuadrotorSlungLoadPlant::kNumParameters, 1> ToVector(
+    const SlungLoadParameters& p) {
+  Eigen::Matrix<double, QuadrotorSlungLoadPlant::kNumParameters, 1> v;
+  v << p.quadrotor_mass, p.payload_mass, p.cable_length, p.gravity, p.inertia_diagonal;
+  return v;
+}
+
+SlungLoadParameters FromVector(const VectorXd& v) {
+  SlungLoadParameters p;
+  p.quadrotor_mass = v[QuadrotorSlungLoadPlant::kQuadrotorMass];
+  p.payload_mass = v[QuadrotorSlungLoadPlant::kPayloadMass];
+  p.cable_length = v[QuadrotorSlungLoadPlant::kCableLength];
+  p.gravity = v[QuadrotorSlungLoadPlant::kGravity];
+  p.inertia_diagonal = v.segment<3>(QuadrotorSlungLoadPlant::kInertiaX);
+  return p;
+}
+
+VectorXd ValidatedInitialState(const std::optional<VectorXd>& initial_state) {
+  if (!initial_state) {
+    return SlungLoadDynamics::MakeState(Vector3d::Zero(), Vector3d::Zero(),
+                                        SlungLoadDynamics::SwingVector::Zero());
+  }
+  const VectorXd& x = *initial_state;
+  if (x.size() != SlungLoadState::kSize) {
+    throw std::invalid_argument("QuadrotorSlungLoadPlant: initial state has size " +
+                                std::to_string(x.size()) + ", expected " +
+                                std::to_string(SlungLoadState::kSize));
+  }
+  if (!x.allFinite()) {
+    throw std::invalid_argument("QuadrotorSlungLoadPlant: initial state is not finite");
+  }
+  if (!(x.segment<3>(SlungLoadState::kCableDirection).norm() > 0.0)) {
+    throw std::invalid_argument("QuadrotorSlungLoadPlant: initial cable direction is zero");
+  }
+  if (!(x.segment<4>(SlungLoadState::kQuaternion).norm() > 0.0)) {
+    throw std::invalid_argument("QuadrotorSlungLoadPlant: initial quaternion is zero");
+  }
+  return SlungLoadDynamics::Normalized(x);
+}
+
+}  // namespace
+
+QuadrotorSlungLoadPlant::QuadrotorSlungLoadPlant(const SlungLoadParameters& parameters,
+                                                 const std::optional<VectorXd>& initial_state,
+                                                 std::string name)
+    : LeafSystem(std::move(name)), default_parameters_(parameters) {
+  default_parameters_.Validate();
+  DeclareContinuousState(ValidatedInitialState(initial_state));
+  DeclareNumericParameters(ToVector(default_parameters_));
+  DeclareVectorInputPort("thrust", 1);
+  DeclareVectorInputPort("torque", 3);
+  DeclareVectorInputPort("force_quadrotor", 3);
+  DeclareVectorInputPort("force_payload", 3);
+  DeclareVectorOutputPort("state", SlungLoadState::kSize, &QuadrotorSlungLoadPlant::CalcState,
+                          /*direct_feedthrough=*/false);
+  DeclareVectorOutputPort("swing", 4, &QuadrotorSlungLoadPlant::CalcSwing,
+                          /*direct_feedthrough=*/false);
+  DeclareVectorOutputPort("payload", 6, &QuadrotorSlungLoadPlant::CalcPayload,
+                          /*direct_feedthrough=*/false);
+  DeclareVectorOutputPort("acceleration", 3, &QuadrotorSlungLoadPlant::CalcAcceleration,
+                          /*direct_feedthrough=*/true);
+  DeclareVectorOutputPort("tension", 1, &QuadrotorSlungLoadPlant::CalcTension,
+                          /*direct_feedthrough=*/true);
+}
+
+SlungLoadParameters QuadrotorSlungLoadPlant::GetParameters(const Context& context) const {
+  ValidateContext(context);
+  return FromVector(context.get_numeric_parameters());
+}
+
+void QuadrotorSlungLoadPlant::SetParameters(Context* context,
+                                            const SlungLoadParameters& parameters) const {
+  ValidateContext(*context);
+  parameters.Validate();
+  context->get_mutable_numeric_parameters() = ToVector(parameters);
+}
+
+double QuadrotorSlungLoadPlant::payload_mass(const Context& context) const {
+  ValidateContext(context);
+  return context.get_numeric_parameters()[kPayloadMass];
+}
+
+void QuadrotorSlungLoadPlant::SetPayloadMass(Context* context, double mass) const {
+  SlungLoadParameters p = GetParameters(*context);
+  p.payload_mass = mass;
+  SetParameters(context, p);
+}
+
+VectorXd QuadrotorSlungLoadPlant::MakeState(const Vector3d& position, double alpha, double beta,
+                                            double alpha_dot, double beta_dot,
+                                            const Vector4d& quaternion_wxyz) {
+  return MakeState(position, Vector3d::Zero(),
+                   SlungLoadDynamics::SwingVector(alpha, beta, alpha_dot, beta_dot),
+                   quaternion_wxyz, Vector3d::Zero());
+}
+
+VectorXd QuadrotorSlungLoadPlant::MakeState(const Vector3d& position, const Vector3d& velocity,
+                                            const SlungLoadDynamics::SwingVector& swing,
+                                            const Vector4d& quaternion_wxyz,
+                                            const Vector3d& angular_velocity) {
+  if (!(quaternion_wxyz.norm() > 0.0) || !quaternion_wxyz.allFinite()) {
+    throw std::invalid_argument("QuadrotorSlungLoadPlant::MakeState: invalid quaternion");
+  }
+  return SlungLoadDynamics::MakeState(position, velocity, swing, quaternion_wxyz, angular_velocity);
+}
+
+void QuadrotorSlungLoadPlant::Evaluate(const Context& context, SlungLoadEvaluation* result) const {
+  const SlungLoadParameters p = FromVector(context.get_numeric_parameters());
+  const StateVector x = context.get_continuous_state();
+  SlungLoadInput u;
+  u.thrust = thrust_input().Eval(context)[0];
+  u.torque = torque_input().Eval(context);
+  u.force_quadrotor = force_quadrotor_input().Eval(context);
+  u.force_payload = force_payload_input().Eval(context);
+  SlungLoadDynamics::Evaluate(p, x, u, result);
+}
+
+void QuadrotorSlungLoadPlant::DoCalcTimeDerivatives(const Context& context,
+                                                    Eigen::Ref<VectorXd> derivatives) const {
+  SlungLoadEvaluation result;
+  Evaluate(context, &result);
+  derivatives = result.derivative;
+}
+
+std::string QuadrotorSlungLoadPlant::DoCheckInvariants(const Context& context) const {
+  const auto x = context.get_continuous_state();
+  if (!x.allFinite()) {
+    std::ostringstream message;
+    message << "plant '" << name() << "' state is not finite: [" << x.transpose() << "]";
+    return message.str();
+  }
+  SlungLoadEvaluation result;
+  Evaluate(context, &result);
+  const double mp = context.get_numeric_parameters()[kPayloadMass];
+  const double g = context.get_numeric_parameters()[kGravity];
+  if (!std::isfinite(result.tension)) {
+    return "plant '" + name() + "': cable tension is not finite (non-finite input?)";
+  }
+  if (result.tension < -kSlackTolerance * mp * g) {
+    std::ostringstream message;
+    message << "plant '" << name() << "': cable tension is negative (T = " << result.tension
+            << " N): the cable would go slack, violating the taut-cable assumption "
+               "(paper's Assumption 3)";
+    return message.str();
+  }
+  return {};
+}
+
+void QuadrotorSlungLoadPlant::CalcState(const Context& context, VectorXd* value) const {
+  const StateVector x = context.get_continuous_state();
+  *value = SlungLoadDynamics::Normalized(x);
+}
+
+void QuadrotorSlungLoadPlant::CalcSwing(const Context& context, VectorXd* value) const {
+  const auto x = context.get_continuous_state();
+  *value = SlungLoadDynamics::SwingFromCable(x.segment<3>(SlungLoadState::kCableDirection),
+                                             x.segment<3>(SlungLoadState::kCableRate));
+}
+
+void QuadrotorSlungLoadPlant::CalcPayload(const Context& context, VectorXd* value) const {
+  const StateVector x = SlungLoadDynamics::Normalized(context.get_continuous_state());
+  const double length = context.get_numeric_parameters()[kCableLength];
+  value->head<3>() = x.segment<3>(SlungLoadState::kPosition) +
+                     length * x.segment<3>(SlungLoadState::kCableDirection);
+  value->tail<3>() =
+      x.segment<3>(SlungLoadState::kVelocity) + length * x.segment<3>(SlungLoadState::kCableRate);
+}
+
+void QuadrotorSlungLoadPlant::CalcAcceleration(const Context& context, VectorXd* value) const {
+  SlungLoadEvaluation result;
+  Evaluate(context, &result);
+  *value = result.quadrotor_acceleration;
+}
+
+void QuadrotorSlungLoadPlant::CalcTension(const Context& context, VectorXd* value) const {
+  SlungLoadEvaluation result;
+  Evaluate(context, &result);
+  (*value)[0] = result.tension;
+}
+
+}  // namespace slung

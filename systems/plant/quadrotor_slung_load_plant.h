@@ -1,0 +1,100 @@
+#pragma once
+
+#include <Eigen/Dense>
+#include <optional>
+#include <string>
+
+#include "systems/framework/leaf_system.h"
+#include "systems/plant/slung_load_dynamics.h"
+#include "systems/plant/slung_load_parameters.h"
+#include "systems/plant/slung_load_state.h"
+
+namespace slung {
+
+/// Quadrotor with a cable-suspended point-mass payload on a taut cable (paper eqs. 1–15).
+///
+/// Continuous state: the 19 entries of SlungLoadState. Dynamics: SlungLoadDynamics
+/// (Newton–Euler with the rigid-cable constraint, docs/model.md).
+///
+/// Inputs:  "thrust" (1, N, along body z), "torque" (3, N·m, body frame),
+///          "force_quadrotor" (3, N, inertial), "force_payload" (3, N, inertial).
+/// Outputs: "state" (19, SlungLoadState layout, n and quaternion normalised, ṅ tangent),
+///          "swing" (4: α, β rad, α̇, β̇ rad/s), "payload" (6: p_l m, v_l m/s) — these three
+///          do not depend on the inputs; "acceleration" (3: p̈_q, m/s²) and "tension" (1, N)
+///          are direct feedthrough.
+///
+/// The physical parameters are the context's numeric parameters, so the payload mass can be
+/// changed per context (pick-up, release, Monte-Carlo). CheckInvariants reports a
+/// non-finite state and a negative cable tension (the cable would go slack, violating the
+/// paper's Assumption 3, so the model no longer applies).
+class QuadrotorSlungLoadPlant final : public LeafSystem {
+ public:
+  /// Index of each physical parameter in the context's numeric parameter vector.
+  enum ParameterIndex {
+    kQuadrotorMass = 0,
+    kPayloadMass,
+    kCableLength,
+    kGravity,
+    kInertiaX,
+    kInertiaY,
+    kInertiaZ,
+    kNumParameters
+  };
+
+  /// Throws std::invalid_argument for invalid parameters or an invalid initial state (wrong
+  /// size, non-finite, zero cable direction or quaternion). Default initial state: hovering at
+  /// the origin with the payload straight below, at rest.
+  explicit QuadrotorSlungLoadPlant(const SlungLoadParameters& parameters = {},
+                                   const std::optional<Eigen::VectorXd>& initial_state = {},
+                                   std::string name = "plant");
+
+  const InputPort& thrust_input() const { return get_input_port(0); }
+  const InputPort& torque_input() const { return get_input_port(1); }
+  const InputPort& force_quadrotor_input() const { return get_input_port(2); }
+  const InputPort& force_payload_input() const { return get_input_port(3); }
+  const OutputPort& state_output() const { return get_output_port(0); }
+  const OutputPort& swing_output() const { return get_output_port(1); }
+  const OutputPort& payload_output() const { return get_output_port(2); }
+  const OutputPort& acceleration_output() const { return get_output_port(3); }
+  const OutputPort& tension_output() const { return get_output_port(4); }
+
+  /// The parameters the plant was built with (the contexts' defaults).
+  const SlungLoadParameters& default_parameters() const { return default_parameters_; }
+  /// The parameters in `context` (this plant's own context).
+  SlungLoadParameters GetParameters(const Context& context) const;
+  /// Validates and stores `parameters` in `context`.
+  void SetParameters(Context* context, const SlungLoadParameters& parameters) const;
+  double payload_mass(const Context& context) const;
+  /// Throws std::invalid_argument unless `mass` is positive and finite.
+  void SetPayloadMass(Context* context, double mass) const;
+
+  /// A state at quadrotor position `position` (at rest) with swing angles α, β and rates,
+  /// attitude `quaternion_wxyz` (identity by default), zero body rates.
+  static Eigen::VectorXd MakeState(const Eigen::Vector3d& position, double alpha = 0.0,
+                                   double beta = 0.0, double alpha_dot = 0.0, double beta_dot = 0.0,
+                                   const Eigen::Vector4d& quaternion_wxyz = Eigen::Vector4d(1, 0, 0,
+                                                                                            0));
+  /// The general form: position, velocity, (α, β, α̇, β̇), attitude, body rates.
+  static Eigen::VectorXd MakeState(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
+                                   const SlungLoadDynamics::SwingVector& swing,
+                                   const Eigen::Vector4d& quaternion_wxyz,
+                                   const Eigen::Vector3d& angular_velocity);
+
+ private:
+  // Reads parameters, state and inputs from `context` and evaluates the dynamics.
+  void Evaluate(const Context& context, SlungLoadEvaluation* result) const;
+
+  void DoCalcTimeDerivatives(const Context& context,
+                             Eigen::Ref<Eigen::VectorXd> derivatives) const override;
+  std::string DoCheckInvariants(const Context& context) const override;
+
+  void CalcState(const Context& context, Eigen::VectorXd* value) const;
+  void CalcSwing(const Context& context, Eigen::VectorXd* value) const;
+  void CalcPayload(const Context& context, Eigen::VectorXd* value) const;
+  void CalcAcceleration(const Context& context, Eigen::VectorXd* value) const;
+  void CalcTension(const Context& context, Eigen::VectorXd* value) const;
+
+  SlungLoadParameters default_parameters_;
+};
+
+}  // namespace slung
