@@ -1,0 +1,121 @@
+#include "analysis/gnuplot.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "analysis/atomic_file.h"
+
+namespace slung {
+namespace {
+
+namespace fs = std::filesystem;
+
+class GnuplotTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("slung_gnuplot_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    // Keep the PNGs for a look when SLUNG_KEEP_TEST_PLOTS is set.
+    if (std::getenv("SLUNG_KEEP_TEST_PLOTS") == nullptr) fs::remove_all(dir_);
+  }
+  fs::path dir_;
+};
+
+Figure DampedSine(const std::string& title, double decay) {
+  Figure f{title, "time [s]", "swing angle [rad]", {}};
+  PlotSeries a{"alpha (decay " + std::to_string(decay) + ")", {}, {}};
+  PlotSeries b{"beta", {}, {}};
+  for (int k = 0; k <= 500; ++k) {
+    const double t = 0.02 * k;
+    a.x.push_back(t);
+    a.y.push_back(0.3 * std::exp(-decay * t) * std::sin(3.0 * t));
+    b.x.push_back(t);
+    b.y.push_back(0.2 * std::exp(-decay * t) * std::cos(3.0 * t));
+  }
+  f.series = {a, b};
+  return f;
+}
+
+bool HasPngSignature(const std::string& bytes) {
+  static const std::string kSignature = "\x89PNG\r\n\x1a\n";
+  return bytes.compare(0, kSignature.size(), kSignature) == 0;
+}
+
+TEST_F(GnuplotTest, RendersSinglePanelPng) {
+  if (!IsGnuplotAvailable()) GTEST_SKIP() << "gnuplot not found; figures are skipped";
+  const std::string path = (dir_ / "single.png").string();
+  RenderPng(DampedSine("Payload swing (it's a test)", 0.3), path);
+  const std::string bytes = ReadFile(path);
+  EXPECT_TRUE(HasPngSignature(bytes));
+  EXPECT_GT(bytes.size(), 1000u);
+  // Only the PNG: no temporary files next to it.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
+}
+
+TEST_F(GnuplotTest, RendersStackedPanels) {
+  if (!IsGnuplotAvailable()) GTEST_SKIP() << "gnuplot not found; figures are skipped";
+  const std::string path = (dir_ / "stacked.png").string();
+  Figure position{"Position error", "time [s]", "error [m]", {}};
+  PlotSeries ex{"e_x", {}, {}};
+  for (int k = 0; k <= 100; ++k) {
+    ex.x.push_back(0.1 * k);
+    ex.y.push_back(k == 50 ? std::nan("") : std::exp(-0.1 * k));  // a gap at NaN
+  }
+  position.series = {ex};
+  PngOptions options;
+  options.title = "3x1 test figure";
+  RenderPng({position, DampedSine("Swing", 0.5), DampedSine("Swing, slower decay", 0.1)}, path,
+            options);
+  EXPECT_TRUE(HasPngSignature(ReadFile(path)));
+}
+
+TEST_F(GnuplotTest, ScriptQuotesLabelsAndLaysOutPanels) {
+  Figure f = DampedSine("it's", 1.0);
+  PngOptions options;
+  options.columns = 2;
+  const std::string script =
+      MakeGnuplotScript({f, f, f, f}, "/tmp/d.dat", "/tmp/o.png", options, "png");
+  EXPECT_THAT(script, ::testing::HasSubstr("set multiplot layout 2,2"));
+  EXPECT_THAT(script, ::testing::HasSubstr("set title 'it''s'"));
+  EXPECT_THAT(script, ::testing::HasSubstr("index 7 "));  // 4 panels × 2 series
+  EXPECT_THAT(script, ::testing::HasSubstr("size 1000,680"));
+}
+
+TEST_F(GnuplotTest, InvalidFiguresAreRejectedBeforeRunningGnuplot) {
+  const std::string path = (dir_ / "bad.png").string();
+  EXPECT_THROW(RenderPng(std::vector<Figure>{}, path), std::invalid_argument);
+  EXPECT_THROW(RenderPng(Figure{"empty", "x", "y", {}}, path), std::invalid_argument);
+  EXPECT_THROW(RenderPng(Figure{"t", "x", "y", {{"s", {1.0, 2.0}, {1.0}}}}, path),
+               std::invalid_argument);
+  EXPECT_FALSE(fs::exists(path));
+}
+
+TEST_F(GnuplotTest, MissingGnuplotIsDetected) {
+  const char* previous = std::getenv("SLUNG_GNUPLOT");
+  const std::string saved = previous ? previous : "";
+  ::setenv("SLUNG_GNUPLOT", "/nonexistent/gnuplot-binary", 1);
+  EXPECT_FALSE(IsGnuplotAvailable());
+  const std::string path = (dir_ / "never.png").string();
+  EXPECT_THROW(RenderPng(DampedSine("x", 1.0), path), GnuplotError);
+  EXPECT_FALSE(fs::exists(path));
+  if (previous) {
+    ::setenv("SLUNG_GNUPLOT", saved.c_str(), 1);
+  } else {
+    ::unsetenv("SLUNG_GNUPLOT");
+  }
+}
+
+}  // namespace
+}  // namespace slung
