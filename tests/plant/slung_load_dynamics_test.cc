@@ -130,16 +130,18 @@ TEST(SlungLoadDynamicsTest, HoverIsAnEquilibriumWithTensionEqualToPayloadWeight)
 // the paper's symbols with the corrected terms: the centripetal factor |ṗ1|² = cβ² α̇² + β̇²
 // in (12), p3 = [−cβ, −sβ sα, −sβ cα], g_L = [p2ᵀ/cβ; p3ᵀ]/(m_q L) from (41), and
 // C2 = [2 α̇ β̇ sβ/cβ, −sβ cβ α̇²] in (13). F is the total force on the quadrotor except gravity.
-TEST(SlungLoadDynamicsTest, MatchesThePaperSwingAngleModel) {
+// The paper has no force on the payload; with one (F_l), projecting m_p p̈_l = −T p1 − m_p G + F_l
+// onto p1, p2, p3 adds (p1·F_l) p1/(m_q + m_p) to (14) and −[p2ᵀ/cβ; p3ᵀ] F_l/(m_p L) to (15).
+void ExpectPaperModel(bool with_payload_force, unsigned seed) {
   SlungLoadParameters p;
   p.payload_mass = 0.8;
   p.cable_length = 0.7;
   const SlungLoadDynamics dynamics(p);
   const double mq = p.quadrotor_mass, mp = p.payload_mass, length = p.cable_length;
   const Vector3d G(0, 0, p.gravity);
-  RandomCases cases(7);
+  RandomCases cases(seed);
   for (int i = 0; i < 500; ++i) {
-    const RandomCase c = cases.Next(/*with_payload_force=*/false);
+    const RandomCase c = cases.Next(with_payload_force);
     const double alpha = c.swing[0], beta = c.swing[1];
     const double alpha_dot = c.swing[2], beta_dot = c.swing[3];
     const double sb = std::sin(beta), cb = std::cos(beta);
@@ -147,15 +149,17 @@ TEST(SlungLoadDynamicsTest, MatchesThePaperSwingAngleModel) {
     const Matrix3d R =
         Eigen::Quaterniond(c.x[12], c.x[13], c.x[14], c.x[15]).normalized().toRotationMatrix();
     const Vector3d F = R * Vector3d(0, 0, c.u.thrust) + c.u.force_quadrotor;
+    const Vector3d& Fl = c.u.force_payload;
 
     const Matrix3d M11 = (Matrix3d::Identity() - mp / (mq + mp) * f.p1 * f.p1.transpose()) / mq;
     const Vector3d C1 =
         mp * length * (cb * cb * alpha_dot * alpha_dot + beta_dot * beta_dot) / (mq + mp) * f.p1 -
         G;
-    const Vector3d accel_paper = M11 * F + C1;
+    const Vector3d accel_paper = M11 * F + C1 + f.p1.dot(Fl) / (mq + mp) * f.p1;
     const double alpha_ddot_paper =
-        f.p2.dot(F) / (cb * mq * length) + 2 * alpha_dot * beta_dot * sb / cb;
-    const double beta_ddot_paper = f.p3.dot(F) / (mq * length) - sb * cb * alpha_dot * alpha_dot;
+        (f.p2.dot(F) / mq - f.p2.dot(Fl) / mp) / (cb * length) + 2 * alpha_dot * beta_dot * sb / cb;
+    const double beta_ddot_paper =
+        (f.p3.dot(F) / mq - f.p3.dot(Fl) / mp) / length - sb * cb * alpha_dot * alpha_dot;
 
     SlungLoadEvaluation e;
     dynamics.Evaluate(c.x, c.u, &e);
@@ -174,6 +178,14 @@ TEST(SlungLoadDynamicsTest, MatchesThePaperSwingAngleModel) {
     // The rates the state carries are those of the chart.
     EXPECT_NEAR(nd.x() / cb, beta_dot, 1e-12);
   }
+}
+
+TEST(SlungLoadDynamicsTest, MatchesThePaperSwingAngleModel) {
+  ExpectPaperModel(/*with_payload_force=*/false, 7);
+}
+
+TEST(SlungLoadDynamicsTest, MatchesThePaperSwingAngleModelExtendedWithAPayloadForce) {
+  ExpectPaperModel(/*with_payload_force=*/true, 8);
 }
 
 // The printed forms differ from the derived model; these show that each erratum matters.
