@@ -37,7 +37,8 @@ endif()
 file(GLOB_RECURSE SLUNG_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/systems/*.cc
      ${PROJECT_SOURCE_DIR}/analysis/*.cc
-     ${PROJECT_SOURCE_DIR}/design/*.cc)
+     ${PROJECT_SOURCE_DIR}/design/*.cc
+     ${PROJECT_SOURCE_DIR}/scenario/*.cc)
 add_library(slung ${SLUNG_SOURCES})
 add_library(slung::slung ALIAS slung)
 target_include_directories(slung PUBLIC
@@ -79,7 +80,7 @@ endif()
 # Installation: headers, library and a CMake package (find_package(slung) -> slung::slung).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-foreach(dir systems analysis design)
+foreach(dir systems analysis design scenario)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION include/slung/${dir}
           FILES_MATCHING PATTERN "*.h")
 endforeach()

@@ -1,0 +1,75 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "systems/controllers/gain_schedule.h"
+#include "systems/plant/slung_load_parameters.h"
+#include "systems/simulation/simulator.h"
+#include "systems/trajectories/helix_trajectory.h"
+#include "systems/trajectories/minimum_jerk_trajectory.h"
+
+namespace slung {
+
+/// The desired trajectory of a scenario.
+struct TrajectorySpec {
+  enum class Type { kSetPoint, kHelix, kMinimumJerk };
+  Type type = Type::kSetPoint;
+  Eigen::Vector3d set_point = Eigen::Vector3d::Ones();  // Sec. IV-A: p_d = [1, 1, 1] m
+  HelixParameters helix;                                 // Sec. IV-B
+  std::vector<Waypoint> waypoints;
+};
+
+/// Everything one flight needs: vehicle, payload, initial state, controller, disturbance,
+/// trajectory and integration settings. Defaults are the paper's values where it gives one
+/// (docs/scenarios.md lists each key, its default and where the default comes from).
+struct Scenario {
+  std::string name = "scenario";
+  SlungLoadParameters vehicle;  // includes the true payload mass
+
+  // Initial state.
+  Eigen::Vector3d initial_position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d initial_velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector2d initial_swing = Eigen::Vector2d::Zero();       // α, β, rad
+  Eigen::Vector2d initial_swing_rate = Eigen::Vector2d::Zero();  // α̇, β̇, rad/s
+  Eigen::Vector4d initial_quaternion = Eigen::Vector4d(1, 0, 0, 0);  // w, x, y, z
+  Eigen::Vector3d initial_body_rates = Eigen::Vector3d::Zero();
+
+  // Controller.
+  std::string controller = "var_param";
+  std::string gain_schedule_file;  // empty: the paper's Table 2
+  std::shared_ptr<const GainSchedule> gain_schedule;  // resolved
+  double initial_mass_estimate = 0.0;                 // kg; the payload is unknown
+  double max_mass_estimate = 2.0;                     // kg; the estimate is clamped to [0, max]
+  Eigen::Vector3d heading = Eigen::Vector3d(1, 0, 0);  // b_1d
+  double attitude_natural_frequency = 30.0;           // rad/s (docs/controllers.md)
+  double attitude_damping_ratio = 0.9;
+
+  // Disturbance (eq. 94).
+  bool drag_enabled = true;
+  double drag_mu1 = 0.172;
+  double drag_mu2 = 0.0025;
+
+  TrajectorySpec trajectory;
+
+  // Simulation.
+  double duration = 20.0;    // s
+  double log_period = 0.01;  // s
+  SimulatorConfig integrator;
+};
+
+/// Loads and validates a scenario file. Throws ConfigError naming the file, the key and the
+/// expected range for a missing file, malformed YAML, an unknown key (with the nearest valid
+/// one), a wrong type or an out-of-range value.
+Scenario LoadScenario(const std::string& path);
+/// Same from YAML text; relative paths inside resolve against `base_directory`.
+Scenario ParseScenario(const std::string& yaml_text, const std::string& source,
+                       const std::string& base_directory = ".");
+/// The resolved scenario: every parameter actually used.
+nlohmann::json ScenarioToJson(const Scenario& scenario);
+
+}  // namespace slung
