@@ -149,16 +149,16 @@ std::string QuadrotorSlungLoadPlant::DoCheckInvariants(const Context& context) c
     message << "plant '" << name() << "' state is not finite: [" << x.transpose() << "]";
     return message.str();
   }
-  SlungLoadEvaluation result;
-  Evaluate(context, &result);
+  // Through the (cached) output port, so a logger reading the tension shares the work.
+  const double tension = tension_output().Eval(context)[0];
   const double mp = context.get_numeric_parameters()[kPayloadMass];
   const double g = context.get_numeric_parameters()[kGravity];
-  if (!std::isfinite(result.tension)) {
+  if (!std::isfinite(tension)) {
     return "plant '" + name() + "': cable tension is not finite (non-finite input?)";
   }
-  if (result.tension < -kSlackTolerance * mp * g) {
+  if (tension < -kSlackTolerance * mp * g) {
     std::ostringstream message;
-    message << "plant '" << name() << "': cable tension is negative (T = " << result.tension
+    message << "plant '" << name() << "': cable tension is negative (T = " << tension
             << " N): the cable would go slack, violating the taut-cable assumption "
                "(paper's Assumption 3)";
     return message.str();
