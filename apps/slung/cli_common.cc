@@ -1,0 +1,33 @@
+#include "apps/slung/cli_common.h"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+namespace slung::cli {
+
+void PrepareOutputDirectory(const std::string& directory) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(directory, ec);
+  if (ec) throw BadInput{"cannot create output directory '" + directory + "': " + ec.message()};
+  if (!fs::is_directory(directory)) {
+    throw BadInput{"output path '" + directory + "' exists and is not a directory"};
+  }
+  const fs::path probe = fs::path(directory) / ".slung-write-probe";
+  {
+    std::ofstream out(probe);
+    if (!out) {
+      throw BadInput{"output directory '" + directory + "' is not writable: " +
+                     std::strerror(errno)};
+    }
+  }
+  fs::remove(probe, ec);
+}
+
+std::string JoinPath(const std::string& directory, const std::string& file) {
+  return (std::filesystem::path(directory) / file).string();
+}
+
+}  // namespace slung::cli

@@ -1,0 +1,28 @@
+#pragma once
+
+#include <string>
+
+namespace slung::cli {
+
+/// Exit codes of the slung command-line tool (documented in the README).
+enum ExitCode : int {
+  kOk = 0,
+  kInternalError = 1,     // a bug or an unexpected system failure
+  kBadInput = 2,          // bad command line, configuration file or output directory
+  kNumericalFailure = 3,  // the simulation failed (message gives the simulated time)
+  kVerificationFailed = 4,  // `slung verify`: some mass is not certified stable
+};
+
+/// Raised by commands for bad user input; main() prints it and exits with kBadInput.
+struct BadInput {
+  std::string message;
+};
+
+/// Creates `directory` if needed and checks that files can be created in it; throws BadInput
+/// naming the directory otherwise. Writes nothing that stays behind.
+void PrepareOutputDirectory(const std::string& directory);
+
+/// Joins a directory and a file name.
+std::string JoinPath(const std::string& directory, const std::string& file);
+
+}  // namespace slung::cli

@@ -1,0 +1,15 @@
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace slung::cli {
+
+/// Each command adds its subcommand to `app` and returns the function that runs it (returning
+/// an exit code). Commands throw BadInput / ConfigError / SimulationError; main() maps them.
+using CommandRunner = std::function<int()>;
+
+CommandRunner AddSimulateCommand(CLI::App& app);
+
+}  // namespace slung::cli

@@ -1,0 +1,66 @@
+// `slung simulate SCENARIO.yaml --out DIR`: one flight, written as trajectory.csv and
+// summary.json.
+#include <cstdio>
+#include <memory>
+
+#include "analysis/atomic_file.h"
+#include "apps/slung/cli_common.h"
+#include "apps/slung/commands.h"
+#include "scenario/scenario.h"
+#include "scenario/scenario_runner.h"
+
+namespace slung::cli {
+
+CommandRunner AddSimulateCommand(CLI::App& app) {
+  struct Options {
+    std::string scenario;
+    std::string out = "out/simulate";
+    bool no_timing = false;
+    bool quiet = false;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "simulate",
+      "Fly one scenario (vehicle, payload, controller, disturbance, trajectory, integrator "
+      "settings from a YAML file) and write DIR/trajectory.csv (one row per log sample: t, "
+      "position, velocity, swing angles and rates, attitude quaternion, body rates, thrust, "
+      "torque, external force, payload position, cable tension, mass estimate, reference) and "
+      "DIR/summary.json (IAE per channel, final error, settling time, peak swing, final mass "
+      "estimate, solver statistics, the resolved scenario).");
+  cmd->add_option("scenario", options->scenario, "Scenario YAML file (see examples/scenarios/)")
+      ->required();
+  cmd->add_option("--out,-o", options->out, "Output directory (created if missing)")
+      ->capture_default_str();
+  cmd->add_flag("--no-timing", options->no_timing,
+                "Leave the wall-clock time out of summary.json, so repeated runs give "
+                "byte-identical files");
+  cmd->add_flag("--quiet,-q", options->quiet, "Print nothing on success");
+  return [options]() {
+    const Scenario scenario = LoadScenario(options->scenario);
+    PrepareOutputDirectory(options->out);
+    const FlightResult result = RunScenario(scenario);
+    nlohmann::json summary = MakeSummary(scenario, result);
+    if (options->no_timing) summary.erase("wall_time");
+    const std::string csv = JoinPath(options->out, "trajectory.csv");
+    const std::string json = JoinPath(options->out, "summary.json");
+    WriteCsv(csv, result.log);
+    WriteJson(json, summary);
+    if (!options->quiet) {
+      std::printf("%s: %.1f s simulated in %.3f s wall (%lld steps, %lld RHS evaluations)\n",
+                  scenario.name.c_str(), result.simulated_time, result.wall_time,
+                  static_cast<long long>(result.statistics.steps),
+                  static_cast<long long>(result.statistics.rhs_evaluations));
+      std::printf("  IAE x %.4f  y %.4f  z %.4f  alpha %.4f  beta %.4f\n",
+                  summary["iae"]["x"].get<double>(), summary["iae"]["y"].get<double>(),
+                  summary["iae"]["z"].get<double>(), summary["iae"]["alpha"].get<double>(),
+                  summary["iae"]["beta"].get<double>());
+      std::printf("  final |e_p| %.2e m, final mass estimate %.4f kg (true %.4f kg)\n",
+                  summary["final_position_error"]["norm"].get<double>(),
+                  summary["final_mass_estimate"].get<double>(), scenario.vehicle.payload_mass);
+      std::printf("  wrote %s and %s\n", csv.c_str(), json.c_str());
+    }
+    return kOk;
+  };
+}
+
+}  // namespace slung::cli

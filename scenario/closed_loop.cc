@@ -1,0 +1,120 @@
+#include "scenario/closed_loop.h"
+
+#include <stdexcept>
+
+#include "scenario/flight_log_channels.h"
+#include "systems/controllers/geometric_attitude_controller.h"
+#include "systems/controllers/mass_estimator.h"
+#include "systems/controllers/parameter_adaptive_position_controller.h"
+#include "systems/disturbances/drag_disturbance.h"
+#include "systems/framework/diagram_builder.h"
+#include "systems/primitives/constant_vector_source.h"
+#include "systems/trajectories/helix_trajectory.h"
+#include "systems/trajectories/minimum_jerk_trajectory.h"
+#include "systems/trajectories/set_point_trajectory.h"
+
+namespace slung {
+
+Eigen::VectorXd InitialPlantState(const Scenario& s) {
+  SlungLoadDynamics::SwingVector swing;
+  swing << s.initial_swing[0], s.initial_swing[1], s.initial_swing_rate[0],
+      s.initial_swing_rate[1];
+  return QuadrotorSlungLoadPlant::MakeState(s.initial_position, s.initial_velocity, swing,
+                                            s.initial_quaternion, s.initial_body_rates);
+}
+
+namespace {
+
+std::unique_ptr<Trajectory> MakeTrajectory(const TrajectorySpec& spec) {
+  switch (spec.type) {
+    case TrajectorySpec::Type::kSetPoint:
+      return std::make_unique<SetPointTrajectory>(spec.set_point);
+    case TrajectorySpec::Type::kHelix:
+      return std::make_unique<HelixTrajectory>(spec.helix);
+    case TrajectorySpec::Type::kMinimumJerk:
+      return std::make_unique<MinimumJerkTrajectory>(spec.waypoints);
+  }
+  throw std::logic_error("unknown trajectory type");
+}
+
+}  // namespace
+
+ClosedLoop BuildClosedLoop(const Scenario& s, bool log) {
+  if (!s.gain_schedule) throw std::invalid_argument("BuildClosedLoop: scenario has no schedule");
+  ClosedLoop loop;
+  DiagramBuilder builder;
+  auto* plant =
+      builder.AddSystem<QuadrotorSlungLoadPlant>(s.vehicle, InitialPlantState(s), "plant");
+  auto* trajectory = builder.AddSystem(MakeTrajectory(s.trajectory));
+
+  ControllerModel model;
+  model.quadrotor_mass = s.vehicle.quadrotor_mass;
+  model.cable_length = s.vehicle.cable_length;
+  model.gravity = s.vehicle.gravity;
+  model.heading = s.heading;
+  auto* position =
+      builder.AddSystem<ParameterAdaptivePositionController>(model, *s.gain_schedule);
+  MassEstimatorOptions estimator_options;
+  estimator_options.initial_estimate = s.initial_mass_estimate;
+  estimator_options.max_estimate = s.max_mass_estimate;
+  auto* estimator = builder.AddSystem<MassEstimator>(*s.gain_schedule, estimator_options);
+
+  GeometricAttitudeControllerOptions attitude_options;
+  attitude_options.inertia_diagonal = s.vehicle.inertia_diagonal;
+  attitude_options.use_default_gains = false;
+  attitude_options.gains = AttitudeGains::FromBandwidth(
+      s.vehicle.inertia_diagonal, s.attitude_natural_frequency, s.attitude_damping_ratio);
+  auto* attitude = builder.AddSystem<GeometricAttitudeController>(attitude_options);
+
+  const OutputPort* quadrotor_force = nullptr;
+  if (s.drag_enabled) {
+    DragParameters drag;
+    drag.linear = s.drag_mu1;
+    drag.quadratic = s.drag_mu2;
+    auto* disturbance = builder.AddSystem<DragDisturbance>(drag);
+    builder.Connect(plant->state_output(), disturbance->GetInputPort("state"));
+    quadrotor_force = &disturbance->GetOutputPort("force");
+  } else {
+    quadrotor_force = &builder.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(3),
+                                                               "no_drag")->get_output_port();
+  }
+  auto* payload_force =
+      builder.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(3), "payload_force");
+
+  builder.Connect(plant->state_output(), position->GetInputPort("state"));
+  builder.Connect(trajectory->get_output_port(), position->GetInputPort("reference"));
+  builder.Connect(estimator->GetOutputPort("mass_estimate"), position->GetInputPort("mass_estimate"));
+  builder.Connect(position->GetOutputPort("u_q"), estimator->GetInputPort("u_q"));
+  builder.Connect(plant->state_output(), attitude->GetInputPort("state"));
+  builder.Connect(position->GetOutputPort("desired_attitude"),
+                  attitude->GetInputPort("desired_attitude"));
+  builder.Connect(position->GetOutputPort("thrust"), plant->thrust_input());
+  builder.Connect(attitude->GetOutputPort("torque"), plant->torque_input());
+  builder.Connect(*quadrotor_force, plant->force_quadrotor_input());
+  builder.Connect(payload_force->get_output_port(), plant->force_payload_input());
+
+  if (log) {
+    auto* channels = builder.AddSystem<FlightLogChannels>();
+    builder.Connect(plant->state_output(), channels->GetInputPort("state"));
+    builder.Connect(plant->swing_output(), channels->GetInputPort("swing"));
+    builder.Connect(plant->payload_output(), channels->GetInputPort("payload"));
+    builder.Connect(plant->tension_output(), channels->GetInputPort("tension"));
+    builder.Connect(position->GetOutputPort("thrust"), channels->GetInputPort("thrust"));
+    builder.Connect(attitude->GetOutputPort("torque"), channels->GetInputPort("torque"));
+    builder.Connect(*quadrotor_force, channels->GetInputPort("force_quadrotor"));
+    builder.Connect(estimator->GetOutputPort("mass_estimate"),
+                    channels->GetInputPort("mass_estimate"));
+    builder.Connect(trajectory->get_output_port(), channels->GetInputPort("reference"));
+    const auto& labels = FlightLogChannels::ChannelLabels();
+    loop.logger = builder.AddSystem<VectorLogSink>(static_cast<int>(labels.size()), s.log_period,
+                                                   labels, "logger");
+    builder.Connect(channels->get_output_port(), loop.logger->get_input_port());
+  }
+  loop.plant = plant;
+  loop.position_controller = position;
+  loop.mass_estimator = estimator;
+  loop.diagram = builder.Build(s.name);
+  return loop;
+}
+
+}  // namespace slung

@@ -1,0 +1,26 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "systems/framework/leaf_system.h"
+
+namespace slung {
+
+/// Gathers the signals of a closed-loop flight into the row layout of trajectory.csv
+/// (without the time column), for a VectorLogSink.
+///
+/// Inputs: "state"(19), "swing"(4), "payload"(6), "tension"(1), "thrust"(1), "torque"(3),
+/// "force_quadrotor"(3), "mass_estimate"(1), "reference"(9). Output "channels" (direct
+/// feedthrough), labelled by ChannelLabels().
+class FlightLogChannels final : public LeafSystem {
+ public:
+  FlightLogChannels();
+  /// x, y, z, vx, …, x_d, y_d, z_d: the CSV header after "t".
+  static const std::vector<std::string>& ChannelLabels();
+
+ private:
+  void CalcChannels(const Context& context, Eigen::VectorXd* out) const;
+};
+
+}  // namespace slung
