@@ -128,11 +128,13 @@ double ConfigReader::GetDouble(const std::string& key, double fallback, double m
 
 double ConfigReader::GetPositive(const std::string& key, double fallback,
                                  const std::string& unit) const {
-  const double value = GetDouble(key, fallback, -std::numeric_limits<double>::infinity(),
-                                 std::numeric_limits<double>::infinity(), unit);
-  if (!(value > 0.0)) {
+  const YAML::Node n = Get(key);
+  if (!n) return fallback;
+  double value = 0.0;
+  const bool parsed = n.IsScalar() && YAML::convert<double>::decode(n, value);
+  if (!parsed || !std::isfinite(value) || !(value > 0.0)) {
     Fail(key, "expected a positive finite number" + (unit.empty() ? "" : " (" + unit + ")") +
-                  ", got " + Get(key).Scalar());
+                  ", got " + Describe(n));
   }
   return value;
 }

@@ -138,6 +138,13 @@ TEST(SimulatorTest, MonitorSeesEveryStepAndInvariantViolationStops) {
 }
 
 TEST(SimulatorTest, RightHandSidePathMakesNoHeapAllocation) {
+  if (!test::kAllocationCounting) GTEST_SKIP() << "allocation counting is off under sanitizers";
+  {  // The counter sees Eigen's allocations (malloc), not only operator new.
+    const long before = test::AllocationCount();
+    Eigen::VectorXd v(51);
+    v.setZero();
+    EXPECT_GT(test::AllocationCount(), before);
+  }
   DiagramBuilder builder;
   auto* velocity = builder.AddSystem<test::IntegratorBlock>(1, 0.0, "velocity");
   auto* position = builder.AddSystem<test::IntegratorBlock>(1, 1.0, "position");
