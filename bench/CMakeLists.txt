@@ -4,4 +4,5 @@ foreach(src ${SLUNG_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE slung benchmark::benchmark benchmark::benchmark_main
                         slung_options)
+  target_compile_definitions(${name} PRIVATE SLUNG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -147,7 +147,9 @@ double CvodeIntegrator::DoStep(double t_target, double t_stop) {
       s.stop_time = t_stop;
     }
     double t_ret = s.t_internal;
-    const int flag = CVode(s.mem, t_target, s.y, &t_ret, CV_ONE_STEP);
+    // In one-step mode tout only bounds the first step size; use the horizon, not the next
+    // output time, so output sampling does not change the steps CVODE takes.
+    const int flag = CVode(s.mem, t_stop, s.y, &t_ret, CV_ONE_STEP);
     if (flag < 0) {
       RethrowPendingFailure(t_ret);
       char* name = CVodeGetReturnFlagName(flag);

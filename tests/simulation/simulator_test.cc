@@ -171,6 +171,35 @@ TEST(SimulatorTest, RightHandSidePathMakesNoHeapAllocation) {
   EXPECT_EQ(test::AllocationCount() - before_run, 0);
 }
 
+TEST(SimulatorTest, LoggingDoesNotPerturbTheSolution) {
+  // Outputs between steps are interpolated, so the steps CVODE takes, and the final state,
+  // must not depend on how often a sink records.
+  auto final_state = [](double log_period, int64_t* steps) {
+    DiagramBuilder builder;
+    auto* mass = builder.AddSystem<test::SpringMass>(1.0, 0.05, 3.0, 1.0, 0.0);
+    Eigen::MatrixXd k(1, 2);
+    k << -1.0, -0.2;
+    auto* gain = builder.AddSystem<Gain>(k, "feedback");
+    builder.Connect(mass->get_output_port(), gain->get_input_port());
+    builder.Connect(gain->get_output_port(), mass->get_input_port());
+    if (log_period > 0) {
+      auto* log = builder.AddSystem<VectorLogSink>(2, log_period);
+      builder.Connect(mass->get_output_port(), log->get_input_port());
+    }
+    auto diagram = builder.Build();
+    Simulator sim(*diagram);
+    sim.AdvanceTo(10.0);
+    *steps = sim.statistics().steps;
+    return Eigen::VectorXd(sim.get_context().get_continuous_state());
+  };
+  int64_t s0 = 0, s1 = 0, s2 = 0;
+  const Eigen::VectorXd none = final_state(0.0, &s0);
+  EXPECT_EQ(final_state(0.01, &s1), none);
+  EXPECT_EQ(final_state(0.7, &s2), none);
+  EXPECT_EQ(s1, s0);
+  EXPECT_EQ(s2, s0);
+}
+
 TEST(SimulatorTest, AdvanceBackwardsIsRejected) {
   test::ClosedLoopSpringMass system(1.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0);
   Simulator sim(system);
