@@ -54,7 +54,18 @@ class FusedHelixFlight final : public LeafSystem {
     return m;
   }
 
+  // Same safety check as the diagram's plant: the cable tension at every accepted step.
+  std::string DoCheckInvariants(const Context& c) const override {
+    double tension = 0.0;
+    Derivatives(c, nullptr, &tension);
+    return tension < 0.0 ? "cable tension negative" : "";
+  }
+
   void DoCalcTimeDerivatives(const Context& c, Eigen::Ref<Eigen::VectorXd> d) const override {
+    Derivatives(c, &d, nullptr);
+  }
+
+  void Derivatives(const Context& c, Eigen::Ref<Eigen::VectorXd>* d, double* tension) const {
     const auto x = c.get_continuous_state();
     const SlungLoadDynamics::StateVector plant = x.head<SlungLoadState::kSize>();
     const double m_hat = std::clamp(x[SlungLoadState::kSize], 0.0, max_estimate_);
@@ -72,11 +83,13 @@ class FusedHelixFlight final : public LeafSystem {
     u.force_quadrotor = DragDisturbance::Force(drag_, plant.segment<3>(SlungLoadState::kVelocity));
     SlungLoadEvaluation e;
     SlungLoadDynamics::Evaluate(parameters_, plant, u, &e);
-    d.head<SlungLoadState::kSize>() = e.derivative;
+    if (tension != nullptr) *tension = e.tension;
+    if (d == nullptr) return;
+    d->head<SlungLoadState::kSize>() = e.derivative;
     const double raw = x[SlungLoadState::kSize];
     double rate = schedule_->Evaluate(m_hat).km * control.u_q[2];
     if ((raw <= 0.0 && rate < 0.0) || (raw >= max_estimate_ && rate > 0.0)) rate = 0.0;
-    d[SlungLoadState::kSize] = rate;
+    (*d)[SlungLoadState::kSize] = rate;
   }
 
   SlungLoadParameters parameters_;
