@@ -1,0 +1,210 @@
+#include "systems/baseline/sliding_mode_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "systems/plant/slung_load_state.h"
+#include "systems/trajectories/trajectory.h"
+
+namespace slung {
+namespace {
+
+bool PositiveFinite(double x) { return x > 0.0 && std::isfinite(x); }
+
+double Saturate(double x) { return std::clamp(x, -1.0, 1.0); }
+
+// Keeps a diagonal entry of M away from zero with its sign: M_yy = 1 − (c₁/L) cα/cβ can only
+// vanish for swings far outside Assumption 2 (cβ ≤ c₁/L), where the law is not meant to work;
+// the clamp keeps the command finite there.
+double GuardPivot(double m) {
+  constexpr double kMin = 0.05;
+  if (std::abs(m) >= kMin) return m;
+  return m >= 0.0 ? kMin : -kMin;
+}
+
+}  // namespace
+
+SlidingModeGains DesignSlidingModeGains(const SlidingModeDesign& d, double cable_length,
+                                        double gravity) {
+  if (!PositiveFinite(d.position_bandwidth) || !PositiveFinite(d.horizontal_reaching_rate) ||
+      !PositiveFinite(d.vertical_bandwidth) || !PositiveFinite(d.vertical_reaching_rate)) {
+    throw std::invalid_argument(
+        "DesignSlidingModeGains: bandwidths and reaching rates must be positive");
+  }
+  if (!(d.swing_damping >= 0.0) || !std::isfinite(d.swing_damping)) {
+    throw std::invalid_argument("DesignSlidingModeGains: swing damping must be >= 0");
+  }
+  if (!PositiveFinite(cable_length) || !PositiveFinite(gravity)) {
+    throw std::invalid_argument("DesignSlidingModeGains: L and g must be positive");
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (!PositiveFinite(d.switching_gain[i])) {
+      throw std::invalid_argument("DesignSlidingModeGains: switching gains must be positive");
+    }
+  }
+  const double wa = std::sqrt(gravity / cable_length);
+  const double wp = d.position_bandwidth;
+  const double zeta = d.swing_damping;
+  // (p + ω_p)(p² + 2ζω_a p + ω_a²) = p³ + a2 p² + a1 p + a0.
+  const double a2 = wp + 2.0 * zeta * wa;
+  const double a1 = wa * wa + 2.0 * zeta * wa * wp;
+  const double a0 = wp * wa * wa;
+  SlidingModeGains g;
+  g.swing_rate = cable_length - gravity / a1;
+  g.lambda_horizontal = a0 / a1;
+  g.swing_angle = cable_length * g.lambda_horizontal - a2 * gravity / a1;
+  g.lambda_vertical = d.vertical_bandwidth;
+  g.switching_gain = d.switching_gain;
+  g.boundary_layer.x() = d.switching_gain.x() / d.horizontal_reaching_rate;
+  g.boundary_layer.y() = d.switching_gain.y() / d.horizontal_reaching_rate;
+  g.boundary_layer.z() = d.switching_gain.z() / d.vertical_reaching_rate;
+  return g;
+}
+
+SlidingModeController::SlidingModeController(const ControllerModel& model,
+                                             const SlidingModeGains& gains, std::string name)
+    : LeafSystem(std::move(name)), model_(model), gains_(gains) {
+  if (!PositiveFinite(model_.quadrotor_mass) || !PositiveFinite(model_.cable_length) ||
+      !PositiveFinite(model_.gravity)) {
+    throw std::invalid_argument(
+        "SlidingModeController: quadrotor_mass, cable_length and gravity must be positive");
+  }
+  if (!(model_.heading.norm() > 0.0) || !model_.heading.allFinite()) {
+    throw std::invalid_argument("SlidingModeController: heading b1d must be nonzero");
+  }
+  model_.heading.normalize();
+  for (int i = 0; i < 3; ++i) {
+    if (!PositiveFinite(gains_.switching_gain[i]) || !PositiveFinite(gains_.boundary_layer[i])) {
+      throw std::invalid_argument(
+          "SlidingModeController: switching gains and boundary layers must be positive");
+    }
+  }
+  if (!std::isfinite(gains_.lambda_horizontal) || !std::isfinite(gains_.lambda_vertical) ||
+      !std::isfinite(gains_.swing_angle) || !(gains_.swing_rate < model_.cable_length) ||
+      !std::isfinite(gains_.swing_rate)) {
+    throw std::invalid_argument(
+        "SlidingModeController: surface coefficients must be finite with c1 < L");
+  }
+  state_port_ = DeclareVectorInputPort("state", SlungLoadState::kSize).index();
+  reference_port_ = DeclareVectorInputPort("reference", Trajectory::kSize).index();
+  mass_port_ = DeclareVectorInputPort("mass_estimate", 1).index();
+  using Self = SlidingModeController;
+  DeclareVectorOutputPort("thrust", 1, &Self::CalcThrust, true);
+  DeclareVectorOutputPort("desired_attitude", 9, &Self::CalcAttitude, true);
+  DeclareVectorOutputPort("u_q", 3, &Self::CalcUq, true);
+  DeclareVectorOutputPort("force", 3, &Self::CalcForce, true);
+  DeclareVectorOutputPort("surface", 3, &Self::CalcSurface, true);
+  packed_port_ = DeclareVectorOutputPort("packed", kPackedSize, &Self::CalcPacked, true).index();
+}
+
+void SlidingModeController::Compute(const StateVector& x, const ReferenceSample& ref,
+                                    double mass_estimate, SlidingModeOutput* out) const {
+  const double mq = model_.quadrotor_mass;
+  const double length = model_.cable_length;
+  const double g = model_.gravity;
+  const double m_hat = std::max(mass_estimate, 0.0);
+  const SlidingModeGains& k = gains_;
+
+  const Eigen::Vector3d p = x.segment<3>(SlungLoadState::kPosition);
+  const Eigen::Vector3d v = x.segment<3>(SlungLoadState::kVelocity);
+  const Eigen::Vector3d n_raw = x.segment<3>(SlungLoadState::kCableDirection);
+  const Eigen::Vector3d n = n_raw / n_raw.norm();
+  const Eigen::Vector3d n_dot_raw = x.segment<3>(SlungLoadState::kCableRate);
+  const Eigen::Vector3d n_dot = n_dot_raw - n.dot(n_dot_raw) * n;
+
+  const Eigen::Vector4d swing = ParameterAdaptiveControlLaw::SwingFromCable(n, n_dot);
+  const double alpha = swing(0), beta = swing(1), alpha_dot = swing(2), beta_dot = swing(3);
+  const double ca = std::cos(alpha), sa = std::sin(alpha);
+  const double cb = std::max(std::cos(beta), 1e-9), sb = std::sin(beta);
+  const Eigen::Vector3d p2(0.0, ca, -sa);
+  const Eigen::Vector3d p3(-cb, -sb * sa, -sb * ca);
+
+  // Lag angles: θ̈ = −(g/L)θ − (ẍ_q)/L to first order on both axes.
+  const Eigen::Vector2d theta(beta, -alpha);
+  const Eigen::Vector2d theta_dot(beta_dot, -alpha_dot);
+
+  const Eigen::Vector3d e = p - ref.position;
+  const Eigen::Vector3d e_dot = v - ref.velocity;
+  const Eigen::Vector3d lambda(k.lambda_horizontal, k.lambda_horizontal, k.lambda_vertical);
+  Eigen::Vector3d s = e_dot + lambda.cwiseProduct(e);
+  s.head<2>() += k.swing_rate * theta_dot + k.swing_angle * theta;
+
+  // Swing acceleration for v = 0 (eq. 15 with F_d; ω_L of eq. 42 with the corrected second
+  // entry), then ṡ = M v + f.
+  const Eigen::Vector3d w = Eigen::Vector3d(0.0, 0.0, g) + ref.acceleration;
+  const double alpha_dd0 = 2.0 * alpha_dot * beta_dot * sb / cb + p2.dot(w) / (length * cb);
+  const double beta_dd0 = -sb * cb * alpha_dot * alpha_dot + p3.dot(w) / length;
+  const Eigen::Vector2d theta_dd0(beta_dd0, -alpha_dd0);
+  Eigen::Vector3d f = lambda.cwiseProduct(e_dot);
+  f.head<2>() += k.swing_rate * theta_dd0 + k.swing_angle * theta_dot;
+
+  Eigen::Vector3d r;
+  for (int i = 0; i < 3; ++i) {
+    r[i] = -f[i] - k.switching_gain[i] * Saturate(s[i] / k.boundary_layer[i]);
+  }
+  // M = I + (c₁/L)[p3ᵀ; −p2ᵀ/cβ; 0]: back substitution.
+  const double c = k.swing_rate / length;
+  const double m_xx = GuardPivot(1.0 + c * p3.x());
+  const double m_xy = c * p3.y();
+  const double m_xz = c * p3.z();
+  const double m_yy = GuardPivot(1.0 - c * p2.y() / cb);
+  const double m_yz = -c * p2.z() / cb;
+  Eigen::Vector3d u;
+  u.z() = r.z();
+  u.y() = (r.y() - m_yz * u.z()) / m_yy;
+  u.x() = (r.x() - m_xy * u.y() - m_xz * u.z()) / m_xx;
+
+  // The var-param model (eqs. 39–40 with the corrected centripetal term, 50–51) with m̂.
+  const Eigen::Vector3d gravity(0.0, 0.0, g);
+  const Eigen::Vector3d omega_q =
+      (m_hat * length * n_dot.squaredNorm() / (mq + m_hat)) * n - gravity - ref.acceleration;
+  const Eigen::Vector3d a = -omega_q + u;
+  const Eigen::Vector3d force = mq * a + m_hat * n.dot(a) * n;
+
+  out->force = force;
+  out->thrust = force.norm();
+  out->desired_attitude = ParameterAdaptiveControlLaw::DesiredAttitude(force, model_.heading);
+  out->u_q = u;
+  out->surface = s;
+}
+
+void SlidingModeController::CalcPacked(const Context& context, Eigen::VectorXd* packed) const {
+  const StateVector x = get_input_port(state_port_).Eval(context);
+  const Eigen::VectorXd& r = get_input_port(reference_port_).Eval(context);
+  ReferenceSample ref;
+  ref.position = r.segment<3>(Trajectory::kPosition);
+  ref.velocity = r.segment<3>(Trajectory::kVelocity);
+  ref.acceleration = r.segment<3>(Trajectory::kAcceleration);
+  const double m_hat = get_input_port(mass_port_).Eval(context)(0);
+  SlidingModeOutput out;
+  Compute(x, ref, m_hat, &out);
+  (*packed)(kThrust) = out.thrust;
+  packed->segment<9>(kAttitude) =
+      Eigen::Map<const Eigen::Matrix<double, 9, 1>>(out.desired_attitude.data());
+  packed->segment<3>(kUq) = out.u_q;
+  packed->segment<3>(kForce) = out.force;
+  packed->segment<3>(kSurface) = out.surface;
+}
+
+const Eigen::VectorXd& SlidingModeController::Packed(const Context& context) const {
+  return get_output_port(packed_port_).Eval(context);
+}
+
+void SlidingModeController::CalcThrust(const Context& c, Eigen::VectorXd* o) const {
+  (*o)(0) = Packed(c)(kThrust);
+}
+void SlidingModeController::CalcAttitude(const Context& c, Eigen::VectorXd* o) const {
+  *o = Packed(c).segment<9>(kAttitude);
+}
+void SlidingModeController::CalcUq(const Context& c, Eigen::VectorXd* o) const {
+  *o = Packed(c).segment<3>(kUq);
+}
+void SlidingModeController::CalcForce(const Context& c, Eigen::VectorXd* o) const {
+  *o = Packed(c).segment<3>(kForce);
+}
+void SlidingModeController::CalcSurface(const Context& c, Eigen::VectorXd* o) const {
+  *o = Packed(c).segment<3>(kSurface);
+}
+
+}  // namespace slung
