@@ -1,18 +1,20 @@
 #include "design/routh_hurwitz.h"
 
+#include <cmath>
 #include <utility>
 
 namespace slung {
 namespace {
 
 StabilityCondition MakeCondition(std::string_view block, std::string_view name,
-                                 std::string expression, double value) {
+                                 std::string expression, double value, double scale = 0.0) {
   StabilityCondition c;
   c.name.reserve(block.size() + 2 + name.size());
   c.name.append(block).append(": ").append(name);
   c.expression = std::move(expression);
   c.value = value;
-  c.pass = value > 0.0;
+  c.scale = scale;
+  c.pass = value > kConditionTolerance * scale;
   return c;
 }
 
@@ -43,9 +45,12 @@ std::vector<StabilityCondition> QuarticHurwitzConditions(const QuarticCoefficien
   out.push_back(MakeCondition(block, "a2", "a2", c.a2));
   out.push_back(MakeCondition(block, "a1", "a1", c.a1));
   out.push_back(MakeCondition(block, "a0", "a0", c.a0));
-  out.push_back(MakeCondition(block, "a3*a2 - a1", "a3*a2 - a1", c.a3 * c.a2 - c.a1));
-  out.push_back(MakeCondition(block, "a3*a2*a1 - a1^2 - a3^2*a0", "a3*a2*a1 - a1^2 - a3^2*a0",
-                              c.a3 * c.a2 * c.a1 - c.a1 * c.a1 - c.a3 * c.a3 * c.a0));
+  out.push_back(MakeCondition(block, "a3*a2 - a1", "a3*a2 - a1", c.a3 * c.a2 - c.a1,
+                              std::abs(c.a3 * c.a2) + std::abs(c.a1)));
+  out.push_back(
+      MakeCondition(block, "a3*a2*a1 - a1^2 - a3^2*a0", "a3*a2*a1 - a1^2 - a3^2*a0",
+                    c.a3 * c.a2 * c.a1 - c.a1 * c.a1 - c.a3 * c.a3 * c.a0,
+                    std::abs(c.a3 * c.a2 * c.a1) + c.a1 * c.a1 + std::abs(c.a3 * c.a3 * c.a0)));
   return out;
 }
 
@@ -56,7 +61,8 @@ std::vector<StabilityCondition> CubicHurwitzConditions(const CubicCoefficients& 
   out.push_back(MakeCondition(block, "a2", "a2", c.a2));
   out.push_back(MakeCondition(block, "a1", "a1", c.a1));
   out.push_back(MakeCondition(block, "a0", "a0", c.a0));
-  out.push_back(MakeCondition(block, "a2*a1 - a0", "a2*a1 - a0", c.a2 * c.a1 - c.a0));
+  out.push_back(MakeCondition(block, "a2*a1 - a0", "a2*a1 - a0", c.a2 * c.a1 - c.a0,
+                              std::abs(c.a2 * c.a1) + std::abs(c.a0)));
   return out;
 }
 

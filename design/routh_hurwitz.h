@@ -14,8 +14,16 @@ struct StabilityCondition {
   std::string name;        ///< e.g. "x-beta: a3*a2 - a1"
   std::string expression;  ///< the same in gains (docs/stability.md), for reports
   double value = 0.0;
-  bool pass = false;  ///< value > 0 (strict: a zero value is a root on the imaginary axis)
+  /// Sum of the magnitudes of the terms that make up `value` (0 for a single coefficient).
+  double scale = 0.0;
+  /// value > kConditionTolerance · scale. Strict, and a determinant that cancels to rounding
+  /// counts as zero: that is a root on the imaginary axis (e.g. an undamped swing), which must
+  /// fail whichever way the rounding falls.
+  bool pass = false;
 };
+
+/// Relative size below which a Hurwitz determinant is treated as zero.
+inline constexpr double kConditionTolerance = 1e-12;
 
 /// Coefficients of the monic cubic λ³ + a2 λ² + a1 λ + a0.
 struct CubicCoefficients {
