@@ -113,6 +113,15 @@ Eigen::Matrix4d MassErrorSwingBlock(const SwingBlockGains& gains, double sign, d
   return SwingBlock(gains, sign, model.cable_length, err.a / model.cable_length, err.s);
 }
 
+QuarticCoefficients MassErrorSwingCharacteristicPolynomial(const SwingBlockGains& gains,
+                                                           double payload_mass,
+                                                           double estimated_payload_mass,
+                                                           const LinearModelParameters& model) {
+  const MassError err = ComputeMassError(payload_mass, estimated_payload_mass, model);
+  return SwingBlockCharacteristicPolynomial(gains, model.cable_length, err.a / model.cable_length,
+                                            err.s);
+}
+
 double MassErrorVerticalOffset(const PositionGains& gains_at_estimate, double payload_mass,
                                double estimated_payload_mass, const LinearModelParameters& model) {
   ComputeMassError(payload_mass, estimated_payload_mass, model);

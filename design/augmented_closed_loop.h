@@ -61,6 +61,15 @@ Eigen::Matrix4d MassErrorSwingBlock(const SwingBlockGains& gains, double sign, d
                                     double estimated_payload_mass,
                                     const LinearModelParameters& model);
 
+/// det(λI − A) of MassErrorSwingBlock: λ⁴ + (k_d + k_dL)λ³ + (k_p + k_pL + a/L)λ² + (g/L)k_dλ
+/// + (g/L)k_p (a1, a0 keep g/L because (a/L) + s/L = g/L); docs/stability.md gives its
+/// Hurwitz determinant Δ3 = (g/L)[(k_d + k_dL)(k_d k_pL − k_dL k_p) + (a/L) k_d k_dL +
+/// k_d² (a/L − g/L)].
+QuarticCoefficients MassErrorSwingCharacteristicPolynomial(const SwingBlockGains& gains,
+                                                           double payload_mass,
+                                                           double estimated_payload_mass,
+                                                           const LinearModelParameters& model);
+
 /// The steady altitude error with a frozen wrong estimate: e_z* = g (m̂ − m_p)/((m_q + m̂) k_pz)
 /// (positive: too much thrust). m.
 double MassErrorVerticalOffset(const PositionGains& gains_at_estimate, double payload_mass,

@@ -35,7 +35,8 @@ class Evaluator {
   void operator()(const Context& context, Evaluation* e) {
     system_.CalcTimeDerivatives(context, full_);
     e->xdot.resize(static_cast<Eigen::Index>(rows_.size()));
-    for (size_t i = 0; i < rows_.size(); ++i) e->xdot(static_cast<Eigen::Index>(i)) = full_(rows_[i]);
+    for (size_t i = 0; i < rows_.size(); ++i)
+      e->xdot(static_cast<Eigen::Index>(i)) = full_(rows_[i]);
     if (!outputs_) return;
     e->y.resize(output_offsets_.back());
     for (int k = 0; k < system_.num_output_ports(); ++k) {
@@ -168,8 +169,7 @@ LinearModel ExpressInCoordinates(const LinearModel& model, const Eigen::MatrixXd
   if (basis.rows() != n || basis.cols() == 0 || basis.cols() > n) {
     throw std::invalid_argument("ExpressInCoordinates: basis must be " + std::to_string(n) +
                                 "×k with 1 ≤ k ≤ " + std::to_string(n) + ", got " +
-                                std::to_string(basis.rows()) + "×" +
-                                std::to_string(basis.cols()));
+                                std::to_string(basis.rows()) + "×" + std::to_string(basis.cols()));
   }
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(basis);
   if (qr.rank() < basis.cols()) {

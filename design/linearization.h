@@ -27,13 +27,13 @@ struct LinearizationOptions {
 /// A linear model δẋ = A δx + B δu, δy = C δx + D δu of a System about an operating point,
 /// in the coordinates of `state_indices`.
 struct LinearModel {
-  Eigen::MatrixXd a;  ///< ∂f/∂x, n×n with n = state_indices.size()
-  Eigen::MatrixXd b;  ///< ∂f/∂u, n×m over the input ports concatenated (m = 0 without inputs)
-  Eigen::MatrixXd c;  ///< ∂y/∂x over the output ports concatenated (0 rows unless requested)
-  Eigen::MatrixXd d;  ///< ∂y/∂u
-  Eigen::VectorXd x0;     ///< the perturbed states at the operating point
-  Eigen::VectorXd u0;     ///< the inputs at the operating point (concatenated)
-  Eigen::VectorXd y0;     ///< the outputs at the operating point (when requested)
+  Eigen::MatrixXd a;   ///< ∂f/∂x, n×n with n = state_indices.size()
+  Eigen::MatrixXd b;   ///< ∂f/∂u, n×m over the input ports concatenated (m = 0 without inputs)
+  Eigen::MatrixXd c;   ///< ∂y/∂x over the output ports concatenated (0 rows unless requested)
+  Eigen::MatrixXd d;   ///< ∂y/∂u
+  Eigen::VectorXd x0;  ///< the perturbed states at the operating point
+  Eigen::VectorXd u0;  ///< the inputs at the operating point (concatenated)
+  Eigen::VectorXd y0;  ///< the outputs at the operating point (when requested)
   Eigen::VectorXd xdot0;  ///< f(x0, u0) for the perturbed states: ≈ 0 at an equilibrium
   /// Indices into the system's continuous state of the rows/columns of A.
   std::vector<int> state_indices;

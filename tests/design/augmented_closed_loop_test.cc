@@ -210,6 +210,42 @@ TEST(AugmentedClosedLoopTest, MassErrorReducesToA2AtTheTrueMass) {
   EXPECT_GT(sweep[2].vertical_offset, 0.0);
 }
 
+// The closed-form Hurwitz determinant of a swing block under a frozen wrong estimate, typed
+// independently: Δ3 = w[(d + d_L)(d k_L − d_L k) + a' d d_L + d²(a' − w)], w = g/L,
+// a' = g(m_q + m_p)/((m_q + m̂)L).
+TEST(AugmentedClosedLoopTest, MassErrorHurwitzDeterminantClosedForm) {
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> u(0.0, 2.0);
+  for (int trial = 0; trial < 500; ++trial) {
+    const SwingBlockGains g = XBetaGains(testing::RandomGains(&rng, -1.0, 6.0));
+    const double mp = u(rng), estimate = u(rng);
+    const LinearModelParameters model = Model();
+    const QuarticCoefficients c = MassErrorSwingCharacteristicPolynomial(g, mp, estimate, model);
+    const double w = model.gravity / model.cable_length;
+    const double a = w * (model.quadrotor_mass + mp) / (model.quadrotor_mass + estimate);
+    const double d = g.kd_position, k = g.kp_position, dl = g.kd_swing, kl = g.kp_swing;
+    const double expected = w * ((d + dl) * (d * kl - dl * k) + a * d * dl + d * d * (a - w));
+    const auto conditions = QuarticHurwitzConditions(c, "x-beta");
+    EXPECT_NEAR(conditions[5].value, expected, 1e-9 * (1.0 + std::abs(expected)));
+    EXPECT_NEAR(c.a1, w * d, 1e-12 * (1.0 + std::abs(w * d)));
+    EXPECT_NEAR(c.a0, w * k, 1e-12 * (1.0 + std::abs(w * k)));
+    // And the polynomial is that of the block.
+    const Eigen::VectorXd poly = testing::MonicPolynomialFromRoots(
+        MassErrorSwingBlock(g, -1.0, mp, estimate, model).eigenvalues());
+    EXPECT_NEAR(poly(2), c.a2, 1e-8 * (1.0 + std::abs(c.a2)));
+    EXPECT_NEAR(poly(4), c.a0, 1e-7 * (1.0 + std::abs(c.a0)));
+  }
+  // With a zero estimate Table 2 has no swing gains, yet the swing is damped when m_p > 0:
+  // Δ3 = w d² (a' − w) > 0 because a' > w, through the tilt of the mismatched thrust.
+  const LinearModelParameters model = Model();
+  const SwingBlockGains zero = XBetaGains(Table2Gains(0.0));
+  for (double mp : {0.1, 0.5, 1.0}) {
+    EXPECT_TRUE(AllConditionsPass(QuarticHurwitzConditions(
+        MassErrorSwingCharacteristicPolynomial(zero, mp, 0.0, model), "x-beta")));
+    EXPECT_LT(SpectralAbscissa(MassErrorClosedLoopMatrix(Table2Gains(0.0), mp, 0.0, model)), 0.0);
+  }
+}
+
 TEST(AugmentedClosedLoopTest, RejectsBadModel) {
   LinearModelParameters bad;
   bad.quadrotor_mass = 0.0;

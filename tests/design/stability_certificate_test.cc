@@ -77,6 +77,26 @@ TEST(StabilityCertificateTest, Table2FromZeroToOneAndAHalfKilograms) {
   EXPECT_TRUE(heavier.pass);
 }
 
+// Beyond 1.5 kg: Δ3/(w m) = (3 + 1.4m)(7.6 − 1.92m) + 1.2w(5 − m) is a quadratic in m whose
+// positive root m* ≈ 4.38 kg is where Table 2 stops being stabilising (a swing pair crosses
+// the imaginary axis), before K_dq reaches zero at 5 kg.
+TEST(StabilityCertificateTest, Table2LosesStabilityAtTheRootOfDelta3) {
+  const double w = 9.81;
+  const double qa = -1.4 * 1.92, qb = 1.4 * 7.6 - 3.0 * 1.92 - 1.2 * w, qc = 3.0 * 7.6 + 6.0 * w;
+  const double m_star = (-qb - std::sqrt(qb * qb - 4.0 * qa * qc)) / (2.0 * qa);
+  ASSERT_GT(m_star, 4.0);
+  ASSERT_LT(m_star, 5.0);
+  const PaperGainSchedule paper;
+  const StabilityCertificate below = CertifyGainSchedule(paper, {m_star - 0.01}, {});
+  const StabilityCertificate above = CertifyGainSchedule(paper, {m_star + 0.01}, {});
+  EXPECT_TRUE(below.pass);
+  EXPECT_FALSE(above.pass);
+  EXPECT_LT(below.masses[0].spectral_abscissa, 0.0);
+  EXPECT_GT(above.masses[0].spectral_abscissa, 0.0);
+  EXPECT_FALSE(above.masses[0].conditions[5].pass);
+  EXPECT_TRUE(above.masses[0].conditions[4].pass);
+}
+
 TEST(StabilityCertificateTest, MarginDecidesPass) {
   const PaperGainSchedule paper;
   const StabilityCertificate base = CertifyGainSchedule(paper, {1.0}, CertificateOptions{});

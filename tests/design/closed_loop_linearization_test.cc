@@ -1,0 +1,304 @@
+// The test that ties the linear analysis (design/closed_loop_matrix, A2 of eq. 70) to the
+// simulated system: the full nonlinear closed loop of a scenario (plant, var-param position
+// controller, geometric attitude controller, mass estimator), linearised numerically at hover,
+// has position–swing modes equal to the eigenvalues of A2 up to the finite bandwidth of the
+// attitude loop. Prints the tables quoted in docs/stability.md ("Linearisation").
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "design/augmented_closed_loop.h"
+#include "design/closed_loop_matrix.h"
+#include "design/linearization.h"
+#include "scenario/closed_loop.h"
+#include "scenario/scenario.h"
+#include "systems/controllers/geometric_attitude_controller.h"
+#include "systems/controllers/paper_gain_schedule.h"
+#include "systems/plant/slung_load_state.h"
+#include "tests/design/design_test_util.h"
+
+namespace slung {
+namespace {
+
+// Local coordinates of the closed loop at hover: the 10 of A2 (eq. 70), then the attitude
+// (rotation vector δθ, R = R_d Exp(δθ)) and body rates, then (optionally) m̂ − m_p.
+constexpr int kNumSlow = ClosedLoopState::kSize;  // e_p, ė_p, (α, β), (α̇, β̇)
+constexpr int kAttitude = 10;
+constexpr int kRates = 13;
+constexpr int kNumLocal = 16;
+
+// The paper's p_d (Sec. IV-A) as the hover point.
+const Eigen::Vector3d kHoverPoint(1.0, 1.0, 1.0);
+
+Scenario HoverScenario(double payload_mass, double attitude_frequency) {
+  Scenario s;
+  s.name = "hover";
+  s.vehicle.payload_mass = payload_mass;
+  s.gain_schedule = std::make_shared<PaperGainSchedule>();
+  s.initial_mass_estimate = payload_mass;
+  s.drag_enabled = false;  // drag vanishes at rest anyway; off so nothing else enters
+  s.trajectory.type = TrajectorySpec::Type::kSetPoint;
+  s.trajectory.set_point = kHoverPoint;
+  s.initial_position = kHoverPoint;
+  s.attitude_natural_frequency = attitude_frequency;
+  return s;
+}
+
+struct HoverModel {
+  Eigen::MatrixXd a;                 // in the local coordinates (16, or 17 with m̂ free)
+  double invariance_residual = 0.0;  // of the chart (ExpressInCoordinates)
+  double max_abs_xdot0 = 0.0;        // |f| at the operating point
+  int num_states = 0;                // of the whole diagram
+};
+
+// Linearises BuildClosedLoop(scenario) at its initial state. With `estimator_free` the mass
+// estimate is a coordinate (last); otherwise it is held at its initial value.
+HoverModel LinearizeHover(const Scenario& scenario, bool estimator_free) {
+  const ClosedLoop loop = BuildClosedLoop(scenario, /*log=*/false);
+  const Diagram& d = *loop.diagram;
+  auto context = d.CreateDefaultContext();
+  const int plant = d.continuous_state_offset(d.GetSubsystemIndex(*loop.plant));
+  const int estimator = d.continuous_state_offset(d.GetSubsystemIndex(*loop.mass_estimator));
+  HoverModel out;
+  out.num_states = d.num_continuous_states();
+
+  LinearizationOptions options;
+  options.inputs = false;  // the closed loop has no exported inputs
+  std::vector<int> held;
+  for (int i = 0; i < out.num_states; ++i) {
+    const bool is_plant = i >= plant && i < plant + SlungLoadState::kSize;
+    if (!is_plant && !(estimator_free && i == estimator)) held.push_back(i);
+  }
+  options.state_indices = StateIndicesExcept(out.num_states, held);
+  const LinearModel full = Linearize(d, *context, options);
+  out.max_abs_xdot0 = full.xdot0.cwiseAbs().maxCoeff();
+
+  // Row of `state_indices` holding diagram state i.
+  auto row = [&](int i) {
+    return static_cast<int>(std::find(full.state_indices.begin(), full.state_indices.end(), i) -
+                            full.state_indices.begin());
+  };
+  const int nz = kNumLocal + (estimator_free ? 1 : 0);
+  // ∂x/∂z at hover (γ = 0, γ̇ = 0, R = I): n = [sβ, −cβ sα, −cβ cα] gives ∂n/∂α = −e_y,
+  // ∂n/∂β = e_x and ṅ = (∂n/∂γ) γ̇; q = (cos(|δθ|/2), sin(|δθ|/2) δθ/|δθ|) gives ∂q_xyz/∂δθ = I/2.
+  Eigen::MatrixXd phi = Eigen::MatrixXd::Zero(static_cast<int>(full.state_indices.size()), nz);
+  using S = SlungLoadState;
+  using Q = ClosedLoopState;
+  for (int k = 0; k < 3; ++k) {
+    phi(row(plant + S::kPosition + k), Q::kPositionError + k) = 1.0;
+    phi(row(plant + S::kVelocity + k), Q::kVelocityError + k) = 1.0;
+    phi(row(plant + S::kQuaternion + 1 + k), kAttitude + k) = 0.5;
+    phi(row(plant + S::kAngularVelocity + k), kRates + k) = 1.0;
+  }
+  phi(row(plant + S::kCableDirection + 1), Q::kSwingAngle + 0) = -1.0;  // α
+  phi(row(plant + S::kCableDirection + 0), Q::kSwingAngle + 1) = 1.0;   // β
+  phi(row(plant + S::kCableRate + 1), Q::kSwingRate + 0) = -1.0;        // α̇
+  phi(row(plant + S::kCableRate + 0), Q::kSwingRate + 1) = 1.0;         // β̇
+  if (estimator_free) phi(row(estimator), kNumLocal) = 1.0;
+  const LinearModel local = ExpressInCoordinates(full, phi, &out.invariance_residual);
+  out.a = local.a;
+  return out;
+}
+
+// Indices of the `count` eigenvalues of smallest modulus, and the ratio between the next
+// modulus and the largest selected one (the spectral gap that makes the selection unambiguous).
+std::vector<int> SlowestModes(const Eigen::VectorXcd& ev, int count, double* gap) {
+  std::vector<int> order(ev.size());
+  for (int i = 0; i < ev.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](int i, int j) { return std::abs(ev(i)) < std::abs(ev(j)); });
+  *gap = std::abs(ev(order[count])) / std::abs(ev(order[count - 1]));
+  order.resize(count);
+  return order;
+}
+
+struct SlowSubsystem {
+  Eigen::VectorXcd eigenvalues;  // the kNumSlow slowest of the linearisation
+  Eigen::MatrixXd matrix;        // the flow on their invariant subspace, in (e_p, ė_p, γ, γ̇)
+  double gap = 0.0;
+  double imaginary_residue = 0.0;
+};
+
+// The slow invariant subspace V (eigenvectors of the kNumSlow slowest modes) is a graph over
+// the first kNumSlow coordinates; in those coordinates the flow on it is T Λ T⁻¹, T = V's top
+// rows. As the attitude loop gets faster this tends to A2 itself (not just its spectrum), which
+// fixes the signs of the coupling blocks (the printed (71) is only similar to A2).
+SlowSubsystem SlowPart(const Eigen::MatrixXd& a) {
+  const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> solver(a.cast<std::complex<double>>());
+  SlowSubsystem out;
+  const std::vector<int> slow = SlowestModes(solver.eigenvalues(), kNumSlow, &out.gap);
+  Eigen::MatrixXcd t(kNumSlow, kNumSlow);
+  out.eigenvalues.resize(kNumSlow);
+  for (int k = 0; k < kNumSlow; ++k) {
+    out.eigenvalues(k) = solver.eigenvalues()(slow[k]);
+    t.col(k) = solver.eigenvectors().col(slow[k]).head(kNumSlow);
+  }
+  const Eigen::MatrixXcd m = t * out.eigenvalues.asDiagonal() * t.inverse();
+  out.matrix = m.real();
+  out.imaginary_residue = m.imag().cwiseAbs().maxCoeff();
+  return out;
+}
+
+Eigen::VectorXcd A2Eigenvalues(double payload_mass, const Scenario& s) {
+  return ClosedLoopMatrix(PaperGainSchedule().Evaluate(payload_mass), s.vehicle.cable_length,
+                          s.vehicle.gravity)
+      .eigenvalues();
+}
+
+TEST(ClosedLoopLinearizationTest, HoverIsAnExactEquilibriumAndTheChartIsInvariant) {
+  for (double mp : {0.5, 1.0}) {
+    const HoverModel h = LinearizeHover(HoverScenario(mp, 30.0), false);
+    // Plant (19) + mass estimator (1); the set-point trajectory has no state.
+    EXPECT_EQ(h.num_states, SlungLoadState::kSize + 1);
+    // f(x*) = 0 up to round-off of the thrust against gravity ((m_q + m_p) g ≈ 15 N).
+    EXPECT_LT(h.max_abs_xdot0, 1e-12) << mp;
+    // The motion stays on |n| = 1, n·ṅ = 0, |q| = 1: the 16 local coordinates are exact.
+    EXPECT_LT(h.invariance_residual, 1e-8) << mp;
+  }
+}
+
+TEST(ClosedLoopLinearizationTest, SlowModesApproachA2AsTheAttitudeLoopGetsFaster) {
+  const std::vector<double> frequencies = {30.0, 100.0, 300.0, 1000.0};
+  for (double mp : {0.5, 1.0}) {
+    const Scenario base = HoverScenario(mp, 30.0);
+    const Eigen::VectorXcd a2_eigenvalues = A2Eigenvalues(mp, base);
+    const Matrix10d a2 = ClosedLoopMatrix(PaperGainSchedule().Evaluate(mp),
+                                          base.vehicle.cable_length, base.vehicle.gravity);
+    const Matrix10d printed = PrintedClosedLoopMatrix(PaperGainSchedule().Evaluate(mp),
+                                                      base.vehicle.cable_length,
+                                                      base.vehicle.gravity);
+    const double a2_max_modulus = a2_eigenvalues.cwiseAbs().maxCoeff();
+    std::printf("m_p = %.1f kg: A2 eigenvalues", mp);
+    for (int i = 0; i < kNumSlow; ++i) {
+      std::printf(" %.4f%+.4fi", a2_eigenvalues(i).real(), a2_eigenvalues(i).imag());
+    }
+    std::printf("\n%10s %14s %14s %14s %14s %10s\n", "w_att", "eig error", "err*w_att",
+                "|A_slow-A2|", "|A_slow-A71|", "gap");
+    std::vector<double> errors;
+    for (double w : frequencies) {
+      const HoverModel h = LinearizeHover(HoverScenario(mp, w), false);
+      const SlowSubsystem slow = SlowPart(h.a);
+      const double error = testing::EigenvalueSetDistance(slow.eigenvalues, a2_eigenvalues);
+      const double matrix_error = (slow.matrix - a2).cwiseAbs().maxCoeff();
+      const double printed_error = (slow.matrix - printed).cwiseAbs().maxCoeff();
+      std::printf("%10.0f %14.3e %14.4f %14.3e %14.3e %10.1f\n", w, error, error * w,
+                  matrix_error, printed_error, slow.gap);
+      // The 10 slowest modes are well separated from the 6 attitude modes (modulus ~ ω_att).
+      EXPECT_GT(slow.gap, 3.0) << w;
+      EXPECT_LT(slow.imaginary_residue, 1e-6);
+      // The roll/pitch loop is a second-order lag ω²/(s² + 2ζωs + ω²) ≈ 1 − (2ζ/ω)s on the
+      // horizontal force, so a slow mode λ moves by O((2ζ/ω)|λ|²): bound it by that with the
+      // largest |λ| of A2 (a loose bound, since only the horizontal part of each mode lags).
+      const double lag = 2.0 * base.attitude_damping_ratio / w;
+      EXPECT_LT(error, lag * a2_max_modulus * a2_max_modulus) << mp << " " << w;
+      // The flow on the slow subspace approaches A2 entry by entry — and not the printed
+      // (71), whose coupling blocks have the other sign.
+      EXPECT_LT(matrix_error, 4.0 * lag * a2_max_modulus * a2_max_modulus) << mp << " " << w;
+      EXPECT_GT(printed_error, 0.5) << mp << " " << w;
+      errors.push_back(error);
+    }
+    // The error is first order in 1/ω_att: it falls by about the frequency ratio each step.
+    for (size_t i = 1; i < errors.size(); ++i) {
+      const double ratio = errors[i - 1] / errors[i];
+      const double expected = frequencies[i] / frequencies[i - 1];
+      EXPECT_GT(ratio, 0.6 * expected) << mp << " step " << i;
+      EXPECT_LT(ratio, 1.6 * expected) << mp << " step " << i;
+    }
+  }
+}
+
+TEST(ClosedLoopLinearizationTest, VerticalAndYawModesAreExactAtAnyAttitudeBandwidth) {
+  for (double mp : {0.5, 1.0}) {
+    const HoverModel h = LinearizeHover(HoverScenario(mp, 30.0), false);
+    const Eigen::VectorXcd ev = h.a.eigenvalues();
+    // At hover the thrust magnitude acts at once and tilt enters ë_z only to second order, so
+    // the z block λ² + k_dz λ + k_pz (eq. 70) is exact: for Table 2, (λ + 1)(λ + 6).
+    const PositionGains k = PaperGainSchedule().Evaluate(mp);
+    // Yaw decouples too: J_z λ² + K_Ω,z λ + k_R = 0 (GeometricAttitudeController, eq. 24).
+    const Scenario s = HoverScenario(mp, 30.0);
+    const AttitudeGains att = AttitudeGains::FromBandwidth(
+        s.vehicle.inertia_diagonal, s.attitude_natural_frequency, s.attitude_damping_ratio);
+    auto roots = [](double a, double b, double c) {
+      const std::complex<double> disc = std::sqrt(std::complex<double>(b * b - 4 * a * c));
+      return std::pair{(-b + disc) / (2 * a), (-b - disc) / (2 * a)};
+    };
+    const auto [z1, z2] = roots(1.0, k.kdq(2), k.kpq(2));
+    const auto [y1, y2] = roots(s.vehicle.inertia_diagonal(2), att.komega(2), att.kr(2));
+    for (const std::complex<double> target : {z1, z2, y1, y2}) {
+      double nearest = 1e300;
+      for (int i = 0; i < ev.size(); ++i) nearest = std::min(nearest, std::abs(ev(i) - target));
+      EXPECT_LT(nearest, 1e-6 * std::max(1.0, std::abs(target))) << mp << " " << target;
+    }
+  }
+}
+
+TEST(ClosedLoopLinearizationTest, FreeMassEstimateMatchesTheAugmentedLoop) {
+  // With m̂ a state, the linearisation is the 11×11 AugmentedClosedLoopMatrix (A2 bordered by
+  // the estimator row +k_m u_qz and the thrust column g/M), again up to the attitude lag.
+  for (double mp : {0.5, 1.0}) {
+    const Scenario s = HoverScenario(mp, 1000.0);
+    LinearModelParameters model;
+    model.quadrotor_mass = s.vehicle.quadrotor_mass;
+    model.cable_length = s.vehicle.cable_length;
+    model.gravity = s.vehicle.gravity;
+    const Matrix11d aug = AugmentedClosedLoopMatrix(PaperGainSchedule().Evaluate(mp), mp, model,
+                                                    EstimatorSign::kCorrected);
+    const HoverModel h = LinearizeHover(s, true);
+    ASSERT_EQ(h.a.rows(), kNumLocal + 1);
+    // The vertical-estimator part is exact (no tilt involved): compare the (e_z, ė_z, m̂) rows.
+    const int z = ClosedLoopState::kPositionError + 2, vz = ClosedLoopState::kVelocityError + 2;
+    const int m_lin = kNumLocal, m_aug = 10;
+    const int lin_idx[3] = {z, vz, m_lin};
+    const int aug_idx[3] = {z, vz, m_aug};
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        EXPECT_NEAR(h.a(lin_idx[i], lin_idx[j]), aug(aug_idx[i], aug_idx[j]), 1e-6)
+            << mp << " " << i << " " << j;
+      }
+    }
+    // All 11 slow eigenvalues.
+    const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> solver(h.a.cast<std::complex<double>>());
+    double gap = 0;
+    const std::vector<int> slow = SlowestModes(solver.eigenvalues(), 11, &gap);
+    Eigen::VectorXcd lin(11);
+    for (int k = 0; k < 11; ++k) lin(k) = solver.eigenvalues()(slow[k]);
+    const Eigen::VectorXcd expected = aug.eigenvalues();
+    const double lag = 2.0 * s.attitude_damping_ratio / s.attitude_natural_frequency;
+    const double r = expected.cwiseAbs().maxCoeff();
+    EXPECT_LT(testing::EigenvalueSetDistance(lin, expected), lag * r * r) << mp;
+    // The printed sign −k_m u_qz would put a real eigenvalue in the right half plane; the
+    // simulated estimator has none.
+    EXPECT_LT(lin.real().maxCoeff(), 0.0) << mp;
+  }
+}
+
+TEST(ClosedLoopLinearizationTest, FrozenWrongEstimateMatchesTheMassErrorLoop) {
+  // A frozen estimate m̂ ≠ m_p: the equilibrium sits at e_z* = MassErrorVerticalOffset and
+  // the linearisation there is MassErrorClosedLoopMatrix (gains K(m̂), swing stiffness a/L).
+  const double mp = 0.5;
+  LinearModelParameters model;
+  for (double estimate : {0.25, 1.0}) {
+    Scenario s = HoverScenario(mp, 1000.0);
+    s.initial_mass_estimate = estimate;
+    const PositionGains k = PaperGainSchedule().Evaluate(estimate);
+    const double ez = MassErrorVerticalOffset(k, mp, estimate, model);
+    s.initial_position = kHoverPoint + Eigen::Vector3d(0, 0, ez);
+    const HoverModel h = LinearizeHover(s, false);
+    // The predicted offset is an equilibrium of the full nonlinear loop.
+    EXPECT_LT(h.max_abs_xdot0, 1e-10) << estimate;
+    const SlowSubsystem slow = SlowPart(h.a);
+    const Matrix10d expected = MassErrorClosedLoopMatrix(k, mp, estimate, model);
+    const double lag = 2.0 * s.attitude_damping_ratio / s.attitude_natural_frequency;
+    const double r = expected.eigenvalues().cwiseAbs().maxCoeff();
+    EXPECT_LT(testing::EigenvalueSetDistance(slow.eigenvalues, expected.eigenvalues()), lag * r * r)
+        << estimate;
+    EXPECT_LT((slow.matrix - expected).cwiseAbs().maxCoeff(), 4.0 * lag * r * r) << estimate;
+  }
+}
+
+}  // namespace
+}  // namespace slung
