@@ -125,6 +125,17 @@ std::unique_ptr<Diagram> DiagramBuilder::Build(std::string name) {
     }
   }
   for (const auto& e : exported_outputs_) known(e.port->system(), "ExportOutput");
+  std::set<std::string> input_names, output_names;
+  for (const auto& e : exported_inputs_) {
+    if (!input_names.insert(e.name).second) {
+      errors.push_back("ExportInput: two diagram inputs are named '" + e.name + "'");
+    }
+  }
+  for (const auto& e : exported_outputs_) {
+    if (!output_names.insert(e.name).second) {
+      errors.push_back("ExportOutput: two diagram outputs are named '" + e.name + "'");
+    }
+  }
 
   // Algebraic loops: nodes are output ports; an edge o1 -> o2 means o2 depends directly on o1
   // (o1 feeds an input of o2's system and o2 is direct-feedthrough).

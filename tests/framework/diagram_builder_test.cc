@@ -88,6 +88,19 @@ TEST(DiagramBuilderTest, DuplicateNames) {
   EXPECT_THAT(BuildError(builder), HasSubstr("two systems are named 'twin'"));
 }
 
+TEST(DiagramBuilderTest, DuplicateExportedNames) {
+  DiagramBuilder builder;
+  auto* a = builder.AddSystem<Gain>(1.0, 1, "a");
+  auto* b = builder.AddSystem<Gain>(1.0, 1, "b");
+  builder.ExportInput(a->get_input_port(), "u");
+  builder.ExportInput(b->get_input_port(), "u");
+  builder.ExportOutput(a->get_output_port(), "y");
+  builder.ExportOutput(b->get_output_port(), "y");
+  const std::string error = BuildError(builder);
+  EXPECT_THAT(error, HasSubstr("two diagram inputs are named 'u'"));
+  EXPECT_THAT(error, HasSubstr("two diagram outputs are named 'y'"));
+}
+
 TEST(DiagramBuilderTest, AlgebraicLoopListsTheCycle) {
   DiagramBuilder builder;
   auto* source = builder.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(1), "src");
