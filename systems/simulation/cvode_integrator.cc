@@ -164,7 +164,7 @@ double CvodeIntegrator::DoStep(double t_target, double t_stop) {
     if (flag == CV_TSTOP_RETURN) s.stop_time = NAN;  // CVODE disables a reached stop time
     s.t_internal = t_ret;
     if (++s.steps_towards_target > options_.max_steps) {
-      throw SimulationError(t_ret, "CVODE took more than " + std::to_string(options_.max_steps) +
+      throw SimulationError(t_ret, "CVODE error CV_TOO_MUCH_WORK: more than " + std::to_string(options_.max_steps) +
                                        " steps without reaching t = " +
                                        std::to_string(t_target) + " (too much work)");
     }

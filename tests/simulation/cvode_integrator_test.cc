@@ -133,7 +133,13 @@ TEST(CvodeIntegratorTest, TooMuchWorkIsReported) {
   config.relative_tolerance = 1e-12;
   config.absolute_tolerance = 1e-14;
   Simulator sim(*diagram, nullptr, config);
-  EXPECT_THROW(sim.AdvanceTo(10.0), SimulationError);
+  try {
+    sim.AdvanceTo(10.0);
+    FAIL() << "expected a SimulationError";
+  } catch (const SimulationError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("CV_TOO_MUCH_WORK"));
+    EXPECT_GT(e.time(), 0.0);
+  }
 }
 
 }  // namespace
