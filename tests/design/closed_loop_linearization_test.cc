@@ -168,9 +168,8 @@ TEST(ClosedLoopLinearizationTest, SlowModesApproachA2AsTheAttitudeLoopGetsFaster
     const Eigen::VectorXcd a2_eigenvalues = A2Eigenvalues(mp, base);
     const Matrix10d a2 = ClosedLoopMatrix(PaperGainSchedule().Evaluate(mp),
                                           base.vehicle.cable_length, base.vehicle.gravity);
-    const Matrix10d printed = PrintedClosedLoopMatrix(PaperGainSchedule().Evaluate(mp),
-                                                      base.vehicle.cable_length,
-                                                      base.vehicle.gravity);
+    const Matrix10d printed = PrintedClosedLoopMatrix(
+        PaperGainSchedule().Evaluate(mp), base.vehicle.cable_length, base.vehicle.gravity);
     const double a2_max_modulus = a2_eigenvalues.cwiseAbs().maxCoeff();
     std::printf("m_p = %.1f kg: A2 eigenvalues", mp);
     for (int i = 0; i < kNumSlow; ++i) {
@@ -185,8 +184,8 @@ TEST(ClosedLoopLinearizationTest, SlowModesApproachA2AsTheAttitudeLoopGetsFaster
       const double error = testing::EigenvalueSetDistance(slow.eigenvalues, a2_eigenvalues);
       const double matrix_error = (slow.matrix - a2).cwiseAbs().maxCoeff();
       const double printed_error = (slow.matrix - printed).cwiseAbs().maxCoeff();
-      std::printf("%10.0f %14.3e %14.4f %14.3e %14.3e %10.1f\n", w, error, error * w,
-                  matrix_error, printed_error, slow.gap);
+      std::printf("%10.0f %14.3e %14.4f %14.3e %14.3e %10.1f\n", w, error, error * w, matrix_error,
+                  printed_error, slow.gap);
       // The 10 slowest modes are well separated from the 6 attitude modes (modulus ~ ω_att).
       EXPECT_GT(slow.gap, 3.0) << w;
       EXPECT_LT(slow.imaginary_residue, 1e-6);

@@ -118,6 +118,15 @@ TEST(ClosedLoopMatrixTest, MatchesLinearisationOfNonlinearClosedLoop) {
   }
 }
 
+// The proof of Theorem 2 calls A2 "negative definite"; it is Hurwitz but never negative
+// definite: qᵀ A2 q = 0 for q = (e_p, 0, 0, 0), so A2 + A2ᵀ has a non-negative eigenvalue.
+TEST(ClosedLoopMatrixTest, A2IsHurwitzButNotNegativeDefinite) {
+  const Matrix10d a = ClosedLoopMatrix(Table2Gains(1.0), kL, kG);
+  EXPECT_LT(SpectralAbscissa(a), 0.0);
+  const Eigen::SelfAdjointEigenSolver<Matrix10d> sym(a + a.transpose());
+  EXPECT_GE(sym.eigenvalues().maxCoeff(), 0.0);
+}
+
 TEST(ClosedLoopMatrixTest, SpectralAbscissaOfKnownMatrices) {
   Eigen::Matrix3d a;
   a << -1.0, 5.0, 0.0, -5.0, -1.0, 0.0, 0.0, 0.0, -0.25;  // −1 ± 5i, −0.25
