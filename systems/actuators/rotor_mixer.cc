@@ -74,8 +74,7 @@ void RotorMixer::DoCalcTimeDerivatives(const Context& context,
                                        Eigen::Ref<Eigen::VectorXd> derivatives) const {
   const Eigen::Vector4d command = RotorCommands(get_input_port(0).Eval(context)[0],
                                                 get_input_port(1).Eval(context).head<3>(), nullptr);
-  derivatives = (command - context.get_continuous_state().head<4>()) /
-                configuration_.time_constant;
+  derivatives = (command - context.get_continuous_state().head<4>()) / configuration_.time_constant;
 }
 
 void RotorMixer::CalcThrust(const Context& context, Eigen::VectorXd* out) const {

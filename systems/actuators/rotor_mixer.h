@@ -1,8 +1,7 @@
 #pragma once
 
-#include <string>
-
 #include <Eigen/Dense>
+#include <string>
 
 #include "systems/framework/leaf_system.h"
 
@@ -12,11 +11,11 @@ namespace slung {
 struct RotorConfiguration {
   enum class Frame { kX, kPlus };
   Frame frame = Frame::kX;
-  double arm_length = 0.17;       // m, centre to rotor
+  double arm_length = 0.17;        // m, centre to rotor
   double yaw_coefficient = 0.016;  // m: reaction torque per unit thrust, τ_z,i = ±c t_i
-  double min_thrust = 0.0;        // N per rotor
-  double max_thrust = 6.0;        // N per rotor
-  double time_constant = 0.0;     // s, first-order motor lag; 0: instantaneous
+  double min_thrust = 0.0;         // N per rotor
+  double max_thrust = 6.0;         // N per rotor
+  double time_constant = 0.0;      // s, first-order motor lag; 0: instantaneous
 
   /// Throws std::invalid_argument naming the field for non-positive or inconsistent values.
   void Validate() const;
