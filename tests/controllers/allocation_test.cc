@@ -87,12 +87,14 @@ class CountAllocations {
   long count() const { return g_allocations; }
 };
 
-void SkipIfNotCounting() {
-  if (!SLUNG_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocation counting disabled (sanitizer build)";
-}
+// A macro, not a function: GTEST_SKIP() returns from the function it is written in.
+#define SLUNG_SKIP_IF_NOT_COUNTING()                                  \
+  if (!SLUNG_COUNT_ALLOCATIONS) {                                     \
+    GTEST_SKIP() << "allocation counting disabled (sanitizer build)"; \
+  }
 
 TEST(ControlAllocationTest, CountingWorks) {
-  SkipIfNotCounting();
+  SLUNG_SKIP_IF_NOT_COUNTING();
   CountAllocations c;
   Eigen::VectorXd v(100);
   v.setZero();
@@ -100,7 +102,7 @@ TEST(ControlAllocationTest, CountingWorks) {
 }
 
 TEST(ControlAllocationTest, PureLawsDoNotAllocate) {
-  SkipIfNotCounting();
+  SLUNG_SKIP_IF_NOT_COUNTING();
   const PaperGainSchedule paper;
   const auto linear = KnotGainSchedule::Sample(paper, {0.0, 0.5, 1.0, 2.0},
                                                KnotGainSchedule::Interpolation::kPiecewiseLinear);
@@ -132,7 +134,7 @@ TEST(ControlAllocationTest, PureLawsDoNotAllocate) {
 }
 
 TEST(ControlAllocationTest, ClosedLoopRightHandSideDoesNotAllocate) {
-  SkipIfNotCounting();
+  SLUNG_SKIP_IF_NOT_COUNTING();
   for (int variant = 0; variant < 2; ++variant) {
     DiagramBuilder b;
     SlungLoadParameters params;
