@@ -72,6 +72,9 @@ class Context {
 
   /// Marks all cached outputs in the tree stale.
   void Invalidate() { ++root_->epoch_; }
+  /// Counts mutations anywhere in the tree (time, state, parameters, fixed inputs). The
+  /// Simulator compares it across AdvanceTo calls to notice changes made by the caller.
+  int64_t change_count() const { return root_->epoch_; }
 
  private:
   friend class System;

@@ -117,7 +117,12 @@ void Simulator::CheckAndMonitor() {
 
 void Simulator::AdvanceTo(double t_final) {
   if (!std::isfinite(t_final)) throw std::invalid_argument("AdvanceTo: non-finite time");
-  if (!initialized_) Initialize();
+  if (!initialized_) {
+    Initialize();
+  } else if (context_->change_count() != last_change_count_) {
+    integrator_->Reset();  // the caller changed the context: CVODE's history no longer applies
+    CheckAndMonitor();
+  }
   if (t_final < context_->get_time()) {
     throw std::invalid_argument("AdvanceTo: t_final is before the current time");
   }
@@ -135,6 +140,7 @@ void Simulator::AdvanceTo(double t_final) {
       CheckAndMonitor();
     }
   }
+  last_change_count_ = context_->change_count();
 }
 
 }  // namespace slung

@@ -47,6 +47,8 @@ class Simulator {
   /// Fires the events due at the initial time and starts the integrator.
   void Initialize();
   /// Advances to `t_final`. Throws SimulationError (with the simulated time) on failure.
+  /// Changes made to the context between calls (state, parameters such as the payload mass,
+  /// fixed inputs) are noticed and restart the integrator from the changed context.
   void AdvanceTo(double t_final);
 
   const IntegratorStatistics& statistics() const { return integrator_->statistics(); }
@@ -65,6 +67,7 @@ class Simulator {
   std::vector<long> next_k_;  // next firing of event i is at offset + next_k_[i] * period
   std::vector<Eigen::VectorXd> next_discrete_;
   bool initialized_ = false;
+  int64_t last_change_count_ = -1;  // context's change count when AdvanceTo last returned
 };
 
 /// Creates the integrator described by `config` for `system` and `context`.

@@ -200,6 +200,23 @@ TEST(SimulatorTest, LoggingDoesNotPerturbTheSolution) {
   EXPECT_EQ(s2, s0);
 }
 
+TEST(SimulatorTest, ChangesToTheContextBetweenAdvancesAreHonoured) {
+  // ẋ = u with a fixed input: changing the input and the state between AdvanceTo calls must
+  // restart CVODE from the new values, not continue from its own copy.
+  test::IntegratorBlock block(1, 0.0, "x");
+  Simulator sim(block);
+  block.get_input_port().FixValue(&sim.get_mutable_context(), 1.0);
+  sim.AdvanceTo(1.0);
+  EXPECT_NEAR(sim.get_context().get_continuous_state()[0], 1.0, 1e-9);
+  sim.get_mutable_context().get_mutable_continuous_state()[0] = 10.0;
+  block.get_input_port().FixValue(&sim.get_mutable_context(), -2.0);
+  sim.AdvanceTo(2.0);
+  EXPECT_NEAR(sim.get_context().get_continuous_state()[0], 8.0, 1e-9);
+  EXPECT_EQ(sim.statistics().reinitializations, 2);
+  sim.AdvanceTo(3.0);  // no change: no restart
+  EXPECT_EQ(sim.statistics().reinitializations, 2);
+}
+
 TEST(SimulatorTest, AdvanceBackwardsIsRejected) {
   test::ClosedLoopSpringMass system(1.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0);
   Simulator sim(system);
