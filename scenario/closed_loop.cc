@@ -3,6 +3,9 @@
 #include <stdexcept>
 
 #include "scenario/flight_log_channels.h"
+#include "scenario/smc_setup.h"
+#include "systems/baseline/input_shaper.h"
+#include "systems/baseline/sliding_mode_controller.h"
 #include "systems/controllers/geometric_attitude_controller.h"
 #include "systems/controllers/mass_estimator.h"
 #include "systems/controllers/parameter_adaptive_position_controller.h"
@@ -17,8 +20,7 @@ namespace slung {
 
 Eigen::VectorXd InitialPlantState(const Scenario& s) {
   SlungLoadDynamics::SwingVector swing;
-  swing << s.initial_swing[0], s.initial_swing[1], s.initial_swing_rate[0],
-      s.initial_swing_rate[1];
+  swing << s.initial_swing[0], s.initial_swing[1], s.initial_swing_rate[0], s.initial_swing_rate[1];
   return QuadrotorSlungLoadPlant::MakeState(s.initial_position, s.initial_velocity, swing,
                                             s.initial_quaternion, s.initial_body_rates);
 }
@@ -52,8 +54,27 @@ ClosedLoop BuildClosedLoop(const Scenario& s, bool log) {
   model.cable_length = s.vehicle.cable_length;
   model.gravity = s.vehicle.gravity;
   model.heading = s.heading;
-  auto* position =
-      builder.AddSystem<ParameterAdaptivePositionController>(model, *s.gain_schedule);
+  // The position controller: the paper's var-param law, or the SMC baseline reading the
+  // shaped reference (the logged reference stays the unshaped task, so errors are measured
+  // against what was asked for).
+  LeafSystem* position = nullptr;
+  const OutputPort* reference_for_controller = &trajectory->get_output_port();
+  if (s.controller == "smc") {
+    position = builder.AddSystem<SlidingModeController>(model, ResolveSmcGains(s));
+    const ResolvedShaper shaper = ResolveSmcShaper(s);
+    // Before t = 0 the reference is taken to be the initial state at rest, so a set point
+    // away from p_0 is a step the shaper splits up.
+    Eigen::VectorXd initial_reference = Eigen::VectorXd::Zero(Trajectory::kSize);
+    initial_reference.segment<3>(Trajectory::kPosition) = s.initial_position;
+    initial_reference.segment<3>(Trajectory::kVelocity) = s.initial_velocity;
+    auto* input_shaper =
+        builder.AddSystem<InputShaper>(Trajectory::kSize, shaper.impulses, shaper.sample_period,
+                                       initial_reference, 0.0, "reference_shaper");
+    builder.Connect(trajectory->get_output_port(), input_shaper->GetInputPort("u"));
+    reference_for_controller = &input_shaper->GetOutputPort("y");
+  } else {
+    position = builder.AddSystem<ParameterAdaptivePositionController>(model, *s.gain_schedule);
+  }
   MassEstimatorOptions estimator_options;
   estimator_options.initial_estimate = s.initial_mass_estimate;
   estimator_options.max_estimate = s.max_mass_estimate;
@@ -75,15 +96,16 @@ ClosedLoop BuildClosedLoop(const Scenario& s, bool log) {
     builder.Connect(plant->state_output(), disturbance->GetInputPort("state"));
     quadrotor_force = &disturbance->GetOutputPort("force");
   } else {
-    quadrotor_force = &builder.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(3),
-                                                               "no_drag")->get_output_port();
+    quadrotor_force = &builder.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(3), "no_drag")
+                           ->get_output_port();
   }
   auto* payload_force =
       builder.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(3), "payload_force");
 
   builder.Connect(plant->state_output(), position->GetInputPort("state"));
-  builder.Connect(trajectory->get_output_port(), position->GetInputPort("reference"));
-  builder.Connect(estimator->GetOutputPort("mass_estimate"), position->GetInputPort("mass_estimate"));
+  builder.Connect(*reference_for_controller, position->GetInputPort("reference"));
+  builder.Connect(estimator->GetOutputPort("mass_estimate"),
+                  position->GetInputPort("mass_estimate"));
   builder.Connect(position->GetOutputPort("u_q"), estimator->GetInputPort("u_q"));
   builder.Connect(plant->state_output(), attitude->GetInputPort("state"));
   builder.Connect(position->GetOutputPort("desired_attitude"),

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "scenario/config_reader.h"
+#include "scenario/smc_setup.h"
 #include "systems/controllers/gain_schedule_yaml.h"
 #include "systems/controllers/paper_gain_schedule.h"
 
@@ -39,14 +40,73 @@ void ReadInitialState(const ConfigReader& r, Scenario* s) {
   }
 }
 
+// A number, or the word "auto" (kept as NaN: derived from the design, docs/baseline.md §4).
+double GetAutoDouble(const ConfigReader& r, const std::string& key, double fallback, double min,
+                     double max, const std::string& unit) {
+  if (r.Has(key)) {
+    const YAML::Node node = r.node()[key];
+    if (node.IsScalar() && node.as<std::string>() == "auto") {
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  return r.GetDouble(key, fallback, min, max, unit);
+}
+
+void ReadSmc(const ConfigReader& r, Scenario* s) {
+  const std::vector<std::string> manual_keys = {"position_bandwidth", "swing_frequency",
+                                                "swing_damping",      "horizontal_reaching_rate",
+                                                "vertical_bandwidth", "vertical_reaching_rate"};
+  std::vector<std::string> keys = {"tuning", "design_mass", "switching_gain", "shaper"};
+  keys.insert(keys.end(), manual_keys.begin(), manual_keys.end());
+  r.ExpectKeys(keys);
+  SmcSpec& smc = s->smc;
+  smc.match_var_param = r.GetChoice("tuning", smc.match_var_param ? "match_var_param" : "manual",
+                                    {"match_var_param", "manual"}) == "match_var_param";
+  SlidingModeDesign& d = smc.design;
+  if (smc.match_var_param) {
+    for (const std::string& key : manual_keys) {
+      if (r.Has(key)) r.Fail(key, "only used with tuning: manual");
+    }
+    smc.design_mass = r.GetPositive("design_mass", smc.design_mass, "kg");
+  } else {
+    if (r.Has("design_mass")) r.Fail("design_mass", "only used with tuning: match_var_param");
+    d.position_bandwidth = r.GetPositive("position_bandwidth", d.position_bandwidth, "rad/s");
+    d.swing_frequency = r.GetPositive("swing_frequency", d.swing_frequency, "rad/s");
+    d.swing_damping =
+        r.GetDouble("swing_damping", d.swing_damping, 0.0, 0.99, "(0 to 0.99, a damping ratio)");
+    d.horizontal_reaching_rate =
+        r.GetPositive("horizontal_reaching_rate", d.horizontal_reaching_rate, "1/s");
+    d.vertical_bandwidth = r.GetPositive("vertical_bandwidth", d.vertical_bandwidth, "rad/s");
+    d.vertical_reaching_rate =
+        r.GetPositive("vertical_reaching_rate", d.vertical_reaching_rate, "1/s");
+  }
+  const Eigen::VectorXd k = r.GetVector("switching_gain", d.switching_gain);
+  if ((k.array() <= 0.0).any()) {
+    r.Fail("switching_gain", "expected 3 positive switching gains [K_x, K_y, K_z] (m/s^2)");
+  }
+  d.switching_gain = k;
+  const ConfigReader h = r.Child("shaper");
+  h.ExpectKeys({"type", "frequency", "damping", "max_sample_period"});
+  const std::string type = h.GetChoice("type", "zvd", {"none", "zv", "zvd", "zvdd"});
+  s->smc.shaper = type == "none"   ? SmcSpec::Shaper::kNone
+                  : type == "zv"   ? SmcSpec::Shaper::kZv
+                  : type == "zvdd" ? SmcSpec::Shaper::kZvdd
+                                   : SmcSpec::Shaper::kZvd;
+  s->smc.shaper_frequency = GetAutoDouble(h, "frequency", s->smc.shaper_frequency, 1e-3, 1e3,
+                                          "rad/s (or auto: sqrt(g/L))");
+  s->smc.shaper_damping = GetAutoDouble(h, "damping", s->smc.shaper_damping, 0.0, 0.99,
+                                        "(0 to 0.99, or auto: swing_damping)");
+  s->smc.shaper_max_sample_period =
+      h.GetDouble("max_sample_period", s->smc.shaper_max_sample_period, 1e-4, 0.1, "s");
+}
+
 void ReadController(const ConfigReader& r, const std::string& base, Scenario* s) {
   r.ExpectKeys({"type", "gain_schedule", "initial_mass_estimate", "max_mass_estimate", "heading",
-                "attitude"});
-  s->controller = r.GetChoice("type", s->controller, {"var_param"});
+                "attitude", "smc"});
+  s->controller = r.GetChoice("type", s->controller, {"var_param", "smc"});
   s->max_mass_estimate = r.GetPositive("max_mass_estimate", s->max_mass_estimate, "kg");
-  s->initial_mass_estimate =
-      r.GetDouble("initial_mass_estimate", s->initial_mass_estimate, 0.0, s->max_mass_estimate,
-                  "kg (0 to max_mass_estimate)");
+  s->initial_mass_estimate = r.GetDouble("initial_mass_estimate", s->initial_mass_estimate, 0.0,
+                                         s->max_mass_estimate, "kg (0 to max_mass_estimate)");
   s->heading = r.GetVector("heading", s->heading);
   if (s->heading.head<2>().norm() < 1e-6) {
     r.Fail("heading", "expected a heading b_1d with a horizontal component");
@@ -67,6 +127,7 @@ void ReadController(const ConfigReader& r, const std::string& base, Scenario* s)
   s->attitude_natural_frequency =
       a.GetPositive("natural_frequency", s->attitude_natural_frequency, "rad/s");
   s->attitude_damping_ratio = a.GetPositive("damping_ratio", s->attitude_damping_ratio);
+  ReadSmc(r.Child("smc"), s);
 }
 
 void ReadDisturbance(const ConfigReader& r, Scenario* s) {
@@ -118,8 +179,8 @@ void ReadSimulation(const ConfigReader& r, Scenario* s) {
   s->log_period = r.GetPositive("log_period", s->log_period, "s");
   if (s->log_period > s->duration) r.Fail("log_period", "expected log_period <= duration");
   SimulatorConfig& c = s->integrator;
-  const std::string method = r.GetChoice("integrator", "cvode_adams",
-                                         {"cvode_adams", "cvode_bdf", "rk4"});
+  const std::string method =
+      r.GetChoice("integrator", "cvode_adams", {"cvode_adams", "cvode_bdf", "rk4"});
   c.integrator = method == "cvode_bdf" ? SimulatorConfig::Integrator::kCvodeBdf
                  : method == "rk4"     ? SimulatorConfig::Integrator::kRungeKutta4
                                        : SimulatorConfig::Integrator::kCvodeAdams;
@@ -145,6 +206,15 @@ Scenario Read(const ConfigReader& root, const std::string& base) {
   ReadTrajectory(root.Child("trajectory"), &s);
   ReadSimulation(root.Child("simulation"), &s);
   if (!s.gain_schedule) s.gain_schedule = std::make_shared<PaperGainSchedule>();
+  if (s.controller == "smc") {
+    // The design depends on the schedule (tuning: match_var_param): check it now, so a bad
+    // combination is reported as a configuration error rather than at assembly time.
+    try {
+      ResolveSmcShaper(s);
+    } catch (const std::invalid_argument& e) {
+      root.Child("controller").Fail("smc", e.what());
+    }
+  }
   return s;
 }
 
@@ -173,12 +243,10 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
                   {"cable_length", s.vehicle.cable_length},
                   {"gravity", s.vehicle.gravity}};
   j["payload"] = {{"mass", s.vehicle.payload_mass}};
-  j["initial_state"] = {{"position", Vec(s.initial_position)},
-                        {"velocity", Vec(s.initial_velocity)},
-                        {"swing", Vec(s.initial_swing)},
-                        {"swing_rate", Vec(s.initial_swing_rate)},
-                        {"quaternion", Vec(s.initial_quaternion)},
-                        {"body_rates", Vec(s.initial_body_rates)}};
+  j["initial_state"] = {
+      {"position", Vec(s.initial_position)},     {"velocity", Vec(s.initial_velocity)},
+      {"swing", Vec(s.initial_swing)},           {"swing_rate", Vec(s.initial_swing_rate)},
+      {"quaternion", Vec(s.initial_quaternion)}, {"body_rates", Vec(s.initial_body_rates)}};
   j["controller"] = {
       {"type", s.controller},
       {"gain_schedule", s.gain_schedule_file.empty() ? "paper" : s.gain_schedule_file},
@@ -189,6 +257,35 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
       {"attitude",
        {{"natural_frequency", s.attitude_natural_frequency},
         {"damping_ratio", s.attitude_damping_ratio}}}};
+  if (s.controller == "smc") {
+    const SlidingModeDesign d = ResolveSmcDesign(s);
+    const SlidingModeGains g = ResolveSmcGains(s);
+    const ResolvedShaper shaper = ResolveSmcShaper(s);
+    j["controller"]["smc"] = {
+        {"tuning", s.smc.match_var_param ? "match_var_param" : "manual"},
+        {"design_mass",
+         s.smc.match_var_param ? nlohmann::json(s.smc.design_mass) : nlohmann::json(nullptr)},
+        {"position_bandwidth", d.position_bandwidth},
+        {"swing_frequency", d.swing_frequency},
+        {"swing_damping", d.swing_damping},
+        {"horizontal_reaching_rate", d.horizontal_reaching_rate},
+        {"vertical_bandwidth", d.vertical_bandwidth},
+        {"vertical_reaching_rate", d.vertical_reaching_rate},
+        {"switching_gain", Vec(d.switching_gain)},
+        {"surface",
+         {{"lambda_horizontal", g.lambda_horizontal},
+          {"swing_rate_c1", g.swing_rate},
+          {"swing_angle_c0", g.swing_angle},
+          {"lambda_vertical", g.lambda_vertical},
+          {"boundary_layer", Vec(g.boundary_layer)}}},
+        {"shaper",
+         {{"type", shaper.type},
+          {"frequency", shaper.frequency},
+          {"damping", shaper.damping},
+          {"amplitudes", shaper.impulses.amplitudes},
+          {"times", shaper.impulses.times},
+          {"sample_period", shaper.sample_period}}}};
+  }
   j["disturbance"] = {
       {"drag", {{"enabled", s.drag_enabled}, {"mu1", s.drag_mu1}, {"mu2", s.drag_mu2}}}};
   json t;
@@ -214,10 +311,9 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
   }
   j["trajectory"] = t;
   const auto& c = s.integrator;
-  const char* method = c.integrator == SimulatorConfig::Integrator::kCvodeBdf ? "cvode_bdf"
-                       : c.integrator == SimulatorConfig::Integrator::kRungeKutta4
-                           ? "rk4"
-                           : "cvode_adams";
+  const char* method = c.integrator == SimulatorConfig::Integrator::kCvodeBdf      ? "cvode_bdf"
+                       : c.integrator == SimulatorConfig::Integrator::kRungeKutta4 ? "rk4"
+                                                                                   : "cvode_adams";
   j["simulation"] = {{"duration", s.duration},
                      {"log_period", s.log_period},
                      {"integrator", method},

@@ -1,12 +1,13 @@
 #pragma once
 
+#include <Eigen/Dense>
+#include <limits>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include <Eigen/Dense>
-#include <nlohmann/json.hpp>
-
+#include "systems/baseline/sliding_mode_design.h"
 #include "systems/controllers/gain_schedule.h"
 #include "systems/plant/slung_load_parameters.h"
 #include "systems/simulation/simulator.h"
@@ -20,8 +21,24 @@ struct TrajectorySpec {
   enum class Type { kSetPoint, kHelix, kMinimumJerk };
   Type type = Type::kSetPoint;
   Eigen::Vector3d set_point = Eigen::Vector3d::Ones();  // Sec. IV-A: p_d = [1, 1, 1] m
-  HelixParameters helix;                                 // Sec. IV-B
+  HelixParameters helix;                                // Sec. IV-B
   std::vector<Waypoint> waypoints;
+};
+
+/// The sliding-mode baseline (controller.type: smc) and its reference input shaper
+/// (docs/baseline.md gives the law, how every default was chosen, and the shaper design).
+struct SmcSpec {
+  /// true: the design is MatchVarParamAtHover of the gain schedule at design_mass (the SMC gets
+  /// the var-param controller's linearised closed loop at hover); false: `design` as given.
+  bool match_var_param = true;
+  double design_mass = 0.75;  // kg: the middle of the paper's payload range [0.5, 1]
+  SlidingModeDesign design;   // manual design (its switching_gain is used in both modes)
+  enum class Shaper { kNone, kZv, kZvd, kZvdd };
+  Shaper shaper = Shaper::kZvd;
+  /// Mode the shaper cancels; NaN: the SMC's closed-loop swing mode (ω_s, ζ_s).
+  double shaper_frequency = std::numeric_limits<double>::quiet_NaN();  // rad/s
+  double shaper_damping = std::numeric_limits<double>::quiet_NaN();
+  double shaper_max_sample_period = 0.01;  // s; SuggestShaperSamplePeriod's upper bound
 };
 
 /// Everything one flight needs: vehicle, payload, initial state, controller, disturbance,
@@ -34,20 +51,21 @@ struct Scenario {
   // Initial state.
   Eigen::Vector3d initial_position = Eigen::Vector3d::Zero();
   Eigen::Vector3d initial_velocity = Eigen::Vector3d::Zero();
-  Eigen::Vector2d initial_swing = Eigen::Vector2d::Zero();       // α, β, rad
-  Eigen::Vector2d initial_swing_rate = Eigen::Vector2d::Zero();  // α̇, β̇, rad/s
+  Eigen::Vector2d initial_swing = Eigen::Vector2d::Zero();           // α, β, rad
+  Eigen::Vector2d initial_swing_rate = Eigen::Vector2d::Zero();      // α̇, β̇, rad/s
   Eigen::Vector4d initial_quaternion = Eigen::Vector4d(1, 0, 0, 0);  // w, x, y, z
   Eigen::Vector3d initial_body_rates = Eigen::Vector3d::Zero();
 
   // Controller.
   std::string controller = "var_param";
-  std::string gain_schedule_file;  // empty: the paper's Table 2
-  std::shared_ptr<const GainSchedule> gain_schedule;  // resolved
-  double initial_mass_estimate = 0.0;                 // kg; the payload is unknown
-  double max_mass_estimate = 2.0;                     // kg; the estimate is clamped to [0, max]
+  std::string gain_schedule_file;                      // empty: the paper's Table 2
+  std::shared_ptr<const GainSchedule> gain_schedule;   // resolved
+  double initial_mass_estimate = 0.0;                  // kg; the payload is unknown
+  double max_mass_estimate = 2.0;                      // kg; the estimate is clamped to [0, max]
   Eigen::Vector3d heading = Eigen::Vector3d(1, 0, 0);  // b_1d
-  double attitude_natural_frequency = 30.0;           // rad/s (docs/controllers.md)
+  double attitude_natural_frequency = 30.0;            // rad/s (docs/controllers.md)
   double attitude_damping_ratio = 0.9;
+  SmcSpec smc;  // used when controller == "smc"
 
   // Disturbance (eq. 94).
   bool drag_enabled = true;

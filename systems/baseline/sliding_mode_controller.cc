@@ -25,43 +25,6 @@ double GuardPivot(double m) {
 
 }  // namespace
 
-SlidingModeGains DesignSlidingModeGains(const SlidingModeDesign& d, double cable_length,
-                                        double gravity) {
-  if (!PositiveFinite(d.position_bandwidth) || !PositiveFinite(d.horizontal_reaching_rate) ||
-      !PositiveFinite(d.vertical_bandwidth) || !PositiveFinite(d.vertical_reaching_rate)) {
-    throw std::invalid_argument(
-        "DesignSlidingModeGains: bandwidths and reaching rates must be positive");
-  }
-  if (!(d.swing_damping >= 0.0) || !std::isfinite(d.swing_damping)) {
-    throw std::invalid_argument("DesignSlidingModeGains: swing damping must be >= 0");
-  }
-  if (!PositiveFinite(cable_length) || !PositiveFinite(gravity)) {
-    throw std::invalid_argument("DesignSlidingModeGains: L and g must be positive");
-  }
-  for (int i = 0; i < 3; ++i) {
-    if (!PositiveFinite(d.switching_gain[i])) {
-      throw std::invalid_argument("DesignSlidingModeGains: switching gains must be positive");
-    }
-  }
-  const double wa = std::sqrt(gravity / cable_length);
-  const double wp = d.position_bandwidth;
-  const double zeta = d.swing_damping;
-  // (p + ω_p)(p² + 2ζω_a p + ω_a²) = p³ + a2 p² + a1 p + a0.
-  const double a2 = wp + 2.0 * zeta * wa;
-  const double a1 = wa * wa + 2.0 * zeta * wa * wp;
-  const double a0 = wp * wa * wa;
-  SlidingModeGains g;
-  g.swing_rate = cable_length - gravity / a1;
-  g.lambda_horizontal = a0 / a1;
-  g.swing_angle = cable_length * g.lambda_horizontal - a2 * gravity / a1;
-  g.lambda_vertical = d.vertical_bandwidth;
-  g.switching_gain = d.switching_gain;
-  g.boundary_layer.x() = d.switching_gain.x() / d.horizontal_reaching_rate;
-  g.boundary_layer.y() = d.switching_gain.y() / d.horizontal_reaching_rate;
-  g.boundary_layer.z() = d.switching_gain.z() / d.vertical_reaching_rate;
-  return g;
-}
-
 SlidingModeController::SlidingModeController(const ControllerModel& model,
                                              const SlidingModeGains& gains, std::string name)
     : LeafSystem(std::move(name)), model_(model), gains_(gains) {

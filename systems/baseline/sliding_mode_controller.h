@@ -24,25 +24,6 @@ struct SlidingModeGains {
   Eigen::Vector3d boundary_layer = Eigen::Vector3d::Constant(0.5);  // φ, m/s
 };
 
-/// The design parameters from which SlidingModeGains follow in closed form (§3): the sliding
-/// motion of each horizontal axis has the characteristic polynomial
-/// (p + ω_p)(p² + 2 ζ_s ω_a p + ω_a²) with ω_a = √(g/L), the vertical one (p + λ_z), and inside
-/// the boundary layer every surface decays at the reaching rate κ = K/φ.
-struct SlidingModeDesign {
-  double position_bandwidth = 1.0;        // ω_p, rad/s (horizontal sliding pole)
-  double swing_damping = 0.5;             // ζ_s, damping the surface adds to the swing mode
-  double horizontal_reaching_rate = 4.0;  // κ_h = K/φ, 1/s
-  double vertical_bandwidth = 2.0;        // λ_z, 1/s
-  double vertical_reaching_rate = 4.0;    // κ_z, 1/s
-  Eigen::Vector3d switching_gain = Eigen::Vector3d(1.0, 1.0, 5.0);  // K, m/s²
-};
-
-/// Closed-form surface coefficients for `design` (docs/baseline.md §3): with the desired
-/// sliding cubic p³ + a₂p² + a₁p + a₀, c₁ = L − g/a₁, λ_h = a₀/a₁, c₀ = L λ_h − a₂ g/a₁.
-/// Throws std::invalid_argument for non-positive rates, ζ_s < 0 or non-positive K, L, g.
-SlidingModeGains DesignSlidingModeGains(const SlidingModeDesign& design, double cable_length,
-                                        double gravity);
-
 /// Everything one evaluation of the sliding-mode law produces.
 struct SlidingModeOutput {
   double thrust = 0.0;                                             // f = |F_d|, N
