@@ -11,5 +11,6 @@ namespace slung::cli {
 using CommandRunner = std::function<int()>;
 
 CommandRunner AddSimulateCommand(CLI::App& app);
+CommandRunner AddDesignCommand(CLI::App& app);
 
 }  // namespace slung::cli

@@ -1,0 +1,127 @@
+#pragma once
+
+#include <Eigen/Dense>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "design/design_config.h"
+#include "systems/controllers/knot_gain_schedule.h"
+
+namespace slung {
+
+/// Maps the decision vector of a design to a KnotGainSchedule: x holds log(gain) of every
+/// non-fixed KnotGain at every knot (knot-major), then log(k_m) if k_m is designed. Log gains
+/// keep every gain positive and make COBYLA's steps relative.
+class ScheduleParametrization {
+ public:
+  explicit ScheduleParametrization(const DesignConfig& config);
+
+  int size() const { return static_cast<int>(lower_.size()); }
+  const Eigen::VectorXd& lower() const { return lower_; }
+  const Eigen::VectorXd& upper() const { return upper_; }
+  /// The config's initial gains (the same at every knot).
+  Eigen::VectorXd Initial() const;
+  KnotGainSchedule ToSchedule(const Eigen::VectorXd& x) const;
+  /// x for `schedule` sampled at the knots, clamped into the bounds (fixed gains ignored).
+  Eigen::VectorXd FromSchedule(const GainSchedule& schedule) const;
+  /// Names of the entries of x, e.g. "kpl@0.4".
+  std::vector<std::string> Names() const;
+
+ private:
+  const DesignConfig& config_;
+  std::vector<int> free_gains_;  // KnotGain indices that are designed
+  bool km_free_ = false;
+  Eigen::VectorXd lower_, upper_;
+};
+
+/// max over `masses` of the spectral abscissa of A2 (eq. 70, derived form) for the schedule's
+/// gains at each mass, 1/s. Uses the x–β, y–α and z blocks (their spectra make up A2's).
+double MaxSpectralAbscissa(const GainSchedule& schedule, const std::vector<double>& masses,
+                           double cable_length, double gravity);
+
+/// What the flights of one schedule gave.
+struct FlightCaseResult {
+  std::string scenario;
+  double payload_mass = 0.0;                                              ///< kg
+  Eigen::Matrix<double, 5, 1> iae = Eigen::Matrix<double, 5, 1>::Zero();  ///< x, y, z, α, β
+  double max_thrust = 0.0;                                                ///< N, over the samples
+  bool failed = false;  ///< SimulationError (the message is in `failure`)
+  std::string failure;
+};
+
+/// One evaluation of a schedule: simulated IAE, thrust and the stability constraint.
+struct ScheduleEvaluation {
+  double objective = std::numeric_limits<double>::infinity();     ///< Σ weight·IAE
+  double max_abscissa = std::numeric_limits<double>::infinity();  ///< over the dense grid, 1/s
+  double max_thrust = std::numeric_limits<double>::infinity();    ///< N
+  bool simulation_failed = false;
+  bool stability_ok = false;  ///< max_abscissa ≤ −σ
+  bool thrust_ok = false;     ///< max_thrust ≤ f_max
+  bool feasible() const { return !simulation_failed && stability_ok && thrust_ok; }
+  std::vector<FlightCaseResult> cases;
+};
+
+/// Flies `scenarios` with the schedule (each scenario's own payload mass when `masses` is
+/// empty, else every scenario at every mass), on up to `jobs` threads. Results are in
+/// (scenario, mass) order and do not depend on `jobs`. The mass estimate starts from each
+/// scenario's initial_mass_estimate (the paper's m̂(0) = 0).
+std::vector<FlightCaseResult> FlyCases(const GainSchedule& schedule,
+                                       const std::vector<Scenario>& scenarios,
+                                       const std::vector<double>& masses, double log_period,
+                                       int jobs);
+
+/// Evaluates a schedule against a design's objective and constraints. The stability
+/// constraint is checked first; a schedule that violates it is not flown (its objective stays
+/// +inf), since an unstable linear loop makes a meaningless, and often failing, flight.
+ScheduleEvaluation EvaluateSchedule(const GainSchedule& schedule, const DesignConfig& config,
+                                    int jobs);
+
+/// Progress of a design run, reported after every evaluation.
+struct DesignProgress {
+  std::string stage;       ///< "start", "smooth", "global", "local"
+  int evaluations = 0;     ///< simulation-based evaluations so far
+  double objective = 0.0;  ///< of this evaluation
+  bool feasible = false;
+  double max_abscissa = 0.0;  ///< of this evaluation, 1/s
+  double max_thrust = 0.0;    ///< of this evaluation, N (inf if not flown)
+  double best_objective = std::numeric_limits<double>::infinity();  ///< best feasible so far
+  bool have_feasible = false;
+};
+
+struct DesignOptions {
+  int jobs = 0;  ///< threads per evaluation; 0: std::thread::hardware_concurrency()
+  std::function<void(const DesignProgress&)> progress;
+};
+
+/// The outcome of a design run.
+struct DesignResult {
+  bool feasible = false;  ///< a feasible schedule was found (else `schedule` is the start)
+  std::unique_ptr<KnotGainSchedule> schedule;
+  ScheduleEvaluation evaluation;        ///< of `schedule`
+  ScheduleEvaluation start_evaluation;  ///< of the start point
+  Eigen::VectorXd x;                    ///< decision vector of `schedule`
+  int evaluations = 0;                  ///< simulation-based evaluations
+  double smooth_cost_start = 0.0;       ///< H2 cost of the smooth stage at its start
+  double smooth_cost = 0.0;             ///< and at its result (NaN if not run)
+  std::string smooth_status;            ///< Ipopt's return status
+  std::string local_status;             ///< NLopt's result code of the local stage
+};
+
+/// The smooth stage's cost: the mean over `masses` of trace(P) with
+/// (A2 + σI)ᵀ P + P (A2 + σI) = −I (eq. 81 shifted by the margin), i.e. the H2 norm² of the
+/// margin-shifted loop from every initial-state direction. It is finite iff every A2 has
+/// spectral abscissa < −σ, so minimising it keeps the margin as a barrier. +inf otherwise.
+double SmoothStageCost(const GainSchedule& schedule, const std::vector<double>& masses,
+                       double margin, double cable_length, double gravity);
+
+/// Runs the design: start point (config.start), the Ipopt smooth stage (if start is
+/// "smooth"), the optional NLopt ISRES global stage, then NLopt COBYLA on the simulated
+/// objective. Every simulation-based evaluation is checked; the result is the best FEASIBLE
+/// point seen (never an infeasible one when a feasible point was evaluated). Deterministic:
+/// the same config gives the same schedule bytes whatever `options.jobs`.
+DesignResult DesignGainSchedule(const DesignConfig& config, const DesignOptions& options = {});
+
+}  // namespace slung
