@@ -198,13 +198,29 @@ Scenario Read(const ConfigReader& root, const std::string& base) {
   s.name = root.GetString("name", std::filesystem::path(root.source()).stem().string());
   ReadVehicle(root.Child("vehicle"), &s);
   const ConfigReader payload = root.Child("payload");
-  payload.ExpectKeys({"mass"});
+  payload.ExpectKeys({"mass", "changes"});
   s.vehicle.payload_mass = payload.GetPositive("mass", s.vehicle.payload_mass, "kg");
+  for (const ConfigReader& c : payload.Sequence("changes")) {
+    c.ExpectKeys({"time", "mass"});
+    if (!c.Has("time")) c.Fail("time", "missing (s)");
+    if (!c.Has("mass")) c.Fail("mass", "missing (kg)");
+    Scenario::PayloadChange change;
+    change.time = c.GetPositive("time", 0.0, "s");
+    change.mass = c.GetPositive("mass", 0.0, "kg; a release leaves a light hook, not zero");
+    if (!s.payload_changes.empty() && change.time <= s.payload_changes.back().time) {
+      c.Fail("time", "expected change times strictly increasing");
+    }
+    s.payload_changes.push_back(change);
+  }
   ReadInitialState(root.Child("initial_state"), &s);
   ReadController(root.Child("controller"), base, &s);
   ReadDisturbance(root.Child("disturbance"), &s);
   ReadTrajectory(root.Child("trajectory"), &s);
   ReadSimulation(root.Child("simulation"), &s);
+  if (!s.payload_changes.empty() && s.payload_changes.back().time >= s.duration) {
+    payload.Fail("changes", "expected every change time before simulation.duration (" +
+                                std::to_string(s.duration) + " s)");
+  }
   if (!s.gain_schedule) s.gain_schedule = std::make_shared<PaperGainSchedule>();
   if (s.controller == "smc") {
     // The design depends on the schedule (tuning: match_var_param): check it now, so a bad
@@ -243,6 +259,11 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
                   {"cable_length", s.vehicle.cable_length},
                   {"gravity", s.vehicle.gravity}};
   j["payload"] = {{"mass", s.vehicle.payload_mass}};
+  if (!s.payload_changes.empty()) {
+    nlohmann::json changes = nlohmann::json::array();
+    for (const auto& c : s.payload_changes) changes.push_back({{"time", c.time}, {"mass", c.mass}});
+    j["payload"]["changes"] = changes;
+  }
   j["initial_state"] = {
       {"position", Vec(s.initial_position)},     {"velocity", Vec(s.initial_velocity)},
       {"swing", Vec(s.initial_swing)},           {"swing_rate", Vec(s.initial_swing_rate)},

@@ -46,7 +46,19 @@ struct SmcSpec {
 /// (docs/scenarios.md lists each key, its default and where the default comes from).
 struct Scenario {
   std::string name = "scenario";
-  SlungLoadParameters vehicle;  // includes the true payload mass
+  SlungLoadParameters vehicle;  // includes the true payload mass (at t = 0)
+
+  /// Payload mass changes in flight (pick-up, release): at `time` the true mass becomes `mass`
+  /// (the payload keeps its position and velocity). Times strictly increasing, in (0, duration).
+  struct PayloadChange {
+    double time = 0.0;  // s
+    double mass = 0.0;  // kg
+  };
+  std::vector<PayloadChange> payload_changes;
+  /// The true payload mass at the end of the flight.
+  double final_payload_mass() const {
+    return payload_changes.empty() ? vehicle.payload_mass : payload_changes.back().mass;
+  }
 
   // Initial state.
   Eigen::Vector3d initial_position = Eigen::Vector3d::Zero();

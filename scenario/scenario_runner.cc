@@ -12,6 +12,13 @@ FlightResult RunScenario(const Scenario& scenario) {
   const auto start = std::chrono::steady_clock::now();
   ClosedLoop loop = BuildClosedLoop(scenario, /*log=*/true);
   Simulator simulator(*loop.diagram, nullptr, scenario.integrator);
+  for (const Scenario::PayloadChange& change : scenario.payload_changes) {
+    simulator.AdvanceTo(change.time);
+    // The simulator notices the changed parameter and restarts the integrator from it.
+    loop.plant->SetPayloadMass(
+        &loop.diagram->GetMutableSubsystemContext(*loop.plant, &simulator.get_mutable_context()),
+        change.mass);
+  }
   simulator.AdvanceTo(scenario.duration);
   FlightResult result;
   result.log = loop.logger->FindLog(simulator.get_context());
@@ -25,18 +32,18 @@ FlightResult RunScenario(const Scenario& scenario) {
 
 nlohmann::json MakeSummary(const Scenario& scenario, const FlightResult& result) {
   MetricsOptions options;
-  options.payload_mass = scenario.vehicle.payload_mass;
+  options.payload_mass = scenario.final_payload_mass();
   const RunMetrics m = ComputeRunMetrics(result.log, options);
   nlohmann::json j;
   j["scenario_name"] = scenario.name;
-  j["iae"] = {{"x", m.x.iae}, {"y", m.y.iae}, {"z", m.z.iae}, {"alpha", m.alpha.iae},
-              {"beta", m.beta.iae}};
-  j["final_position_error"] = {{"x", m.x.final_error},
-                               {"y", m.y.final_error},
-                               {"z", m.z.final_error},
-                               {"norm", std::sqrt(m.x.final_error * m.x.final_error +
-                                                  m.y.final_error * m.y.final_error +
-                                                  m.z.final_error * m.z.final_error)}};
+  j["iae"] = {
+      {"x", m.x.iae}, {"y", m.y.iae}, {"z", m.z.iae}, {"alpha", m.alpha.iae}, {"beta", m.beta.iae}};
+  j["final_position_error"] = {
+      {"x", m.x.final_error},
+      {"y", m.y.final_error},
+      {"z", m.z.final_error},
+      {"norm", std::sqrt(m.x.final_error * m.x.final_error + m.y.final_error * m.y.final_error +
+                         m.z.final_error * m.z.final_error)}};
   j["steady_state_position_error"] = m.steady_state_position_error;
   j["settling_time"] = m.settled ? nlohmann::json(m.settling_time) : nlohmann::json(nullptr);
   j["settling_band"] = m.settling_band;
