@@ -11,6 +11,7 @@ namespace slung::cli {
 using CommandRunner = std::function<int()>;
 
 CommandRunner AddSimulateCommand(CLI::App& app);
+CommandRunner AddReproduceCommand(CLI::App& app);
 CommandRunner AddDesignCommand(CLI::App& app);
 
 }  // namespace slung::cli

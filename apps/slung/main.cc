@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   std::map<CLI::App*, CommandRunner> commands;
   auto add = [&](CommandRunner runner) { commands[app.get_subcommands({}).back()] = runner; };
   add(AddSimulateCommand(app));
+  add(AddReproduceCommand(app));
   add(AddDesignCommand(app));
   try {
     app.parse(argc, argv);
