@@ -12,6 +12,7 @@ using CommandRunner = std::function<int()>;
 
 CommandRunner AddSimulateCommand(CLI::App& app);
 CommandRunner AddReproduceCommand(CLI::App& app);
+CommandRunner AddVerifyCommand(CLI::App& app);
 CommandRunner AddDesignCommand(CLI::App& app);
 
 }  // namespace slung::cli

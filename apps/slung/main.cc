@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   auto add = [&](CommandRunner runner) { commands[app.get_subcommands({}).back()] = runner; };
   add(AddSimulateCommand(app));
   add(AddReproduceCommand(app));
+  add(AddVerifyCommand(app));
   add(AddDesignCommand(app));
   try {
     app.parse(argc, argv);

@@ -149,6 +149,58 @@ Eigen::VectorXcd A2Eigenvalues(double payload_mass, const Scenario& s) {
       .eigenvalues();
 }
 
+// The hover closed loop with the attitude loop kept, derived by hand in the local coordinates
+// z = (q2, δθ, Ω), as a second formulation of what LinearizeHover computes numerically.
+// Perfect attitude gives A2; the finite-bandwidth attitude loop enters through the tilt:
+//   * the controller's desired force F_d = (m_q I + m_p n nᵀ)(g e3 + u_q + L E u_L) (eq. 50–51
+//     at hover, m̂ = m_p) has the horizontal part F_dh = m_q a_h − m_p g n_h, with a = u_q +
+//     L E u_L the commanded acceleration (the rows ë_p of A2) and n_h = (β, −α) (eq. 2);
+//   * R_d e3 = F_d/f with f = (m_q + m_p) g gives the desired tilt δθ_d = (−F_dy, F_dx, 0)/f;
+//   * the thrust acts along R e3 = e3 + δθ × e3, i.e. F_h = f (δθ_y, −δθ_x); the horizontal
+//     response to the force error is g_q (F_h − F_dh) = (F_h − F_dh)/m_q on the quadrotor and,
+//     through the pendulum γ̈ = −(g/L) γ + (1/L) Eᵀ p̈_q, (1/L) Eᵀ of that on the swing;
+//   * J δθ̈ = K_R (δθ_d − δθ) − K_Ω δθ̇ (eq. 24 with Ω_d = 0, e_R ≈ δθ_d − δθ).
+// The vertical channel is A2's: tilt enters ë_z only at second order.
+Eigen::MatrixXd HandDerivedHoverMatrix(const Scenario& s) {
+  using Q = ClosedLoopState;
+  const double mq = s.vehicle.quadrotor_mass, mp = s.vehicle.payload_mass;
+  const double l = s.vehicle.cable_length, g = s.vehicle.gravity;
+  const double f = (mq + mp) * g;
+  const PositionGains k = s.gain_schedule->Evaluate(mp);
+  const Matrix10d a2 = ClosedLoopMatrix(k, l, g);
+  const AttitudeGains att = AttitudeGains::FromBandwidth(
+      s.vehicle.inertia_diagonal, s.attitude_natural_frequency, s.attitude_damping_ratio);
+
+  // Horizontal desired force as a row map on z (2×16).
+  Eigen::MatrixXd fdh = Eigen::MatrixXd::Zero(2, kNumLocal);
+  fdh.leftCols(kNumSlow) = mq * a2.block(Q::kVelocityError, 0, 2, kNumSlow);
+  fdh(0, Q::kSwingAngle + 1) -= mp * g;  // −m_p g n_x, n_x = β
+  fdh(1, Q::kSwingAngle + 0) += mp * g;  // −m_p g n_y, n_y = −α
+  // Horizontal quadrotor acceleration error (F_h − F_dh)/m_q.
+  Eigen::MatrixXd dacc = -fdh / mq;
+  dacc(0, kAttitude + 1) += f / mq;
+  dacc(1, kAttitude + 0) -= f / mq;
+
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(kNumLocal, kNumLocal);
+  a.topLeftCorner(kNumSlow, kNumSlow) = a2;
+  a.middleRows(Q::kVelocityError, 2) += dacc;
+  // (1/L) Eᵀ Δp̈ with E = [e2 e3], e2 = e_y, e3 = −e_x: α̈ += Δp̈_y / L, β̈ −= Δp̈_x / L.
+  a.row(Q::kSwingRate + 0) += dacc.row(1) / l;
+  a.row(Q::kSwingRate + 1) -= dacc.row(0) / l;
+  // Attitude.
+  Eigen::MatrixXd theta_d = Eigen::MatrixXd::Zero(3, kNumLocal);
+  theta_d.row(0) = -fdh.row(1) / f;
+  theta_d.row(1) = fdh.row(0) / f;
+  const Eigen::Vector3d& j = s.vehicle.inertia_diagonal;
+  for (int i = 0; i < 3; ++i) {
+    a(kAttitude + i, kRates + i) = 1.0;
+    a.row(kRates + i) += att.kr(i) / j(i) * theta_d.row(i);
+    a(kRates + i, kAttitude + i) -= att.kr(i) / j(i);
+    a(kRates + i, kRates + i) -= att.komega(i) / j(i);
+  }
+  return a;
+}
+
 TEST(ClosedLoopLinearizationTest, HoverIsAnExactEquilibriumAndTheChartIsInvariant) {
   for (double mp : {0.5, 1.0}) {
     const HoverModel h = LinearizeHover(HoverScenario(mp, 30.0), false);
@@ -161,6 +213,26 @@ TEST(ClosedLoopLinearizationTest, HoverIsAnExactEquilibriumAndTheChartIsInvarian
   }
 }
 
+TEST(ClosedLoopLinearizationTest, LinearizationEqualsTheHandDerivedModelWithAttitudeLoop) {
+  // Exact agreement (up to finite-difference error) at every attitude bandwidth: the numerical
+  // linearisation of the diagram and the derivation above are two formulations of one model.
+  for (double mp : {0.5, 1.0}) {
+    for (double w : {30.0, 100.0, 300.0, 1000.0}) {
+      const Scenario s = HoverScenario(mp, w);
+      const HoverModel h = LinearizeHover(s, false);
+      const Eigen::MatrixXd hand = HandDerivedHoverMatrix(s);
+      const double scale = hand.cwiseAbs().maxCoeff();  // k_R/J ~ ω², up to 1e6
+      const double diff = (h.a - hand).cwiseAbs().maxCoeff();
+      std::printf("m_p = %.1f kg, w_att = %4.0f: max |A_lin - A_hand| = %.2e (max |A| = %.3g)\n",
+                  mp, w, diff, scale);
+      EXPECT_LT(diff, 1e-10 * scale) << mp << " " << w;
+      EXPECT_LT(testing::EigenvalueSetDistance(h.a.eigenvalues(), hand.eigenvalues()),
+                1e-6 * std::sqrt(scale))
+          << mp << " " << w;
+    }
+  }
+}
+
 TEST(ClosedLoopLinearizationTest, SlowModesApproachA2AsTheAttitudeLoopGetsFaster) {
   const std::vector<double> frequencies = {30.0, 100.0, 300.0, 1000.0};
   for (double mp : {0.5, 1.0}) {
@@ -170,42 +242,53 @@ TEST(ClosedLoopLinearizationTest, SlowModesApproachA2AsTheAttitudeLoopGetsFaster
                                           base.vehicle.cable_length, base.vehicle.gravity);
     const Matrix10d printed = PrintedClosedLoopMatrix(
         PaperGainSchedule().Evaluate(mp), base.vehicle.cable_length, base.vehicle.gravity);
-    const double a2_max_modulus = a2_eigenvalues.cwiseAbs().maxCoeff();
+    const double r = a2_eigenvalues.cwiseAbs().maxCoeff();
     std::printf("m_p = %.1f kg: A2 eigenvalues", mp);
     for (int i = 0; i < kNumSlow; ++i) {
       std::printf(" %.4f%+.4fi", a2_eigenvalues(i).real(), a2_eigenvalues(i).imag());
     }
-    std::printf("\n%10s %14s %14s %14s %14s %10s\n", "w_att", "eig error", "err*w_att",
-                "|A_slow-A2|", "|A_slow-A71|", "gap");
+    std::printf(", max Re %.4f\n%8s %11s %10s %11s %11s %11s %7s\n",
+                a2_eigenvalues.real().maxCoeff(), "w_att", "eig error", "err*w_att", "|As-A2|max",
+                "|As-A71|max", "max Re lin", "gap");
     std::vector<double> errors;
     for (double w : frequencies) {
       const HoverModel h = LinearizeHover(HoverScenario(mp, w), false);
       const SlowSubsystem slow = SlowPart(h.a);
       const double error = testing::EigenvalueSetDistance(slow.eigenvalues, a2_eigenvalues);
+      if (w == frequencies.front()) {
+        std::printf("  slow modes of the linearisation at w_att = %.0f:", w);
+        for (int i = 0; i < kNumSlow; ++i) {
+          std::printf(" %.4f%+.4fi", slow.eigenvalues(i).real(), slow.eigenvalues(i).imag());
+        }
+        std::printf("\n");
+      }
       const double matrix_error = (slow.matrix - a2).cwiseAbs().maxCoeff();
       const double printed_error = (slow.matrix - printed).cwiseAbs().maxCoeff();
-      std::printf("%10.0f %14.3e %14.4f %14.3e %14.3e %10.1f\n", w, error, error * w, matrix_error,
-                  printed_error, slow.gap);
+      std::printf("%8.0f %11.3e %10.3f %11.3e %11.3e %11.4f %7.1f\n", w, error, error * w,
+                  matrix_error, printed_error, h.a.eigenvalues().real().maxCoeff(), slow.gap);
       // The 10 slowest modes are well separated from the 6 attitude modes (modulus ~ ω_att).
       EXPECT_GT(slow.gap, 3.0) << w;
       EXPECT_LT(slow.imaginary_residue, 1e-6);
-      // The roll/pitch loop is a second-order lag ω²/(s² + 2ζωs + ω²) ≈ 1 − (2ζ/ω)s on the
-      // horizontal force, so a slow mode λ moves by O((2ζ/ω)|λ|²): bound it by that with the
-      // largest |λ| of A2 (a loose bound, since only the horizontal part of each mode lags).
-      const double lag = 2.0 * base.attitude_damping_ratio / w;
-      EXPECT_LT(error, lag * a2_max_modulus * a2_max_modulus) << mp << " " << w;
-      // The flow on the slow subspace approaches A2 entry by entry — and not the printed
-      // (71), whose coupling blocks have the other sign.
-      EXPECT_LT(matrix_error, 4.0 * lag * a2_max_modulus * a2_max_modulus) << mp << " " << w;
-      EXPECT_GT(printed_error, 0.5) << mp << " " << w;
       errors.push_back(error);
+      // The roll/pitch loop is a lag ω²/(s² + 2ζωs + ω²) = 1 − εs + O((εs)²), ε = 2ζ/ω, on
+      // the horizontal force, so a slow mode λ moves by O(ε|λ|²) ≤ ε r², r = max |λ(A2)|, once
+      // ε r ≪ 1. At ω = 30, ε r = 0.36 and the expansion is not yet accurate (the hand-derived
+      // model above covers that case exactly); from ω = 100 (ε r = 0.11) on, it bounds the error.
+      const double eps = 2.0 * base.attitude_damping_ratio / w;
+      if (eps * r > 0.15) continue;
+      EXPECT_LT(error, eps * r * r) << mp << " " << w;
+      EXPECT_LT(matrix_error, 2.0 * eps * r * r) << mp << " " << w;
+      // Entry by entry the flow on the slow subspace is A2, not the printed (71), which
+      // differs from A2 by 2 K_pq/L, 2 L K_pL, ... on the coupling blocks.
+      EXPECT_LT(matrix_error, 0.25 * (a2 - printed).cwiseAbs().maxCoeff()) << mp << " " << w;
+      EXPECT_GT(printed_error, 0.75 * (a2 - printed).cwiseAbs().maxCoeff()) << mp << " " << w;
     }
-    // The error is first order in 1/ω_att: it falls by about the frequency ratio each step.
-    for (size_t i = 1; i < errors.size(); ++i) {
+    // In that regime the error is first order in 1/ω: it falls by about the frequency ratio.
+    for (size_t i = 2; i < errors.size(); ++i) {
       const double ratio = errors[i - 1] / errors[i];
       const double expected = frequencies[i] / frequencies[i - 1];
-      EXPECT_GT(ratio, 0.6 * expected) << mp << " step " << i;
-      EXPECT_LT(ratio, 1.6 * expected) << mp << " step " << i;
+      EXPECT_GT(ratio, 0.8 * expected) << mp << " step " << i;
+      EXPECT_LT(ratio, 1.25 * expected) << mp << " step " << i;
     }
   }
 }
@@ -266,8 +349,9 @@ TEST(ClosedLoopLinearizationTest, FreeMassEstimateMatchesTheAugmentedLoop) {
     Eigen::VectorXcd lin(11);
     for (int k = 0; k < 11; ++k) lin(k) = solver.eigenvalues()(slow[k]);
     const Eigen::VectorXcd expected = aug.eigenvalues();
+    // The same first-order bound as for A2 (the estimator adds a slow vertical mode only).
     const double lag = 2.0 * s.attitude_damping_ratio / s.attitude_natural_frequency;
-    const double r = expected.cwiseAbs().maxCoeff();
+    const double r = A2Eigenvalues(mp, s).cwiseAbs().maxCoeff();
     EXPECT_LT(testing::EigenvalueSetDistance(lin, expected), lag * r * r) << mp;
     // The printed sign −k_m u_qz would put a real eigenvalue in the right half plane; the
     // simulated estimator has none.
@@ -296,6 +380,24 @@ TEST(ClosedLoopLinearizationTest, FrozenWrongEstimateMatchesTheMassErrorLoop) {
     EXPECT_LT(testing::EigenvalueSetDistance(slow.eigenvalues, expected.eigenvalues()), lag * r * r)
         << estimate;
     EXPECT_LT((slow.matrix - expected).cwiseAbs().maxCoeff(), 4.0 * lag * r * r) << estimate;
+  }
+}
+
+TEST(ClosedLoopLinearizationTest, HoverStabilityOverMassAtTheDefaultAttitudeBandwidth) {
+  // The certificate judges A2 (perfect attitude); the hover loop with the scenario's default
+  // attitude loop (ω = 30 rad/s, ζ = 0.9) has its own spectral abscissa. Both over the range.
+  std::printf("%8s %14s %14s %14s\n", "m_p", "max Re A2", "max Re lin", "max Re hand");
+  for (int i = 1; i <= 30; ++i) {
+    const double mp = 0.05 * i;
+    const Scenario s = HoverScenario(mp, 30.0);
+    const double a2 = A2Eigenvalues(mp, s).real().maxCoeff();
+    const double lin = LinearizeHover(s, false).a.eigenvalues().real().maxCoeff();
+    const double hand = HandDerivedHoverMatrix(s).eigenvalues().real().maxCoeff();
+    if (i % 2 == 0 || i == 1) std::printf("%8.2f %14.5f %14.5f %14.5f\n", mp, a2, lin, hand);
+    EXPECT_NEAR(lin, hand, 1e-7) << mp;
+    // Table 2 is Hurwitz for every m_p > 0 (docs/stability.md), and so is the hover loop.
+    EXPECT_LT(a2, 0.0) << mp;
+    EXPECT_LT(lin, 0.0) << mp;
   }
 }
 

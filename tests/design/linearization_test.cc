@@ -247,21 +247,24 @@ TEST(LinearizeTest, LeavesTheContextUnchanged) {
 }
 
 TEST(LinearizeTest, CoordinatesOnAnInvariantManifold) {
-  for (double mu : {0.25, 5.0, 50.0})  // 2μ ≠ 1: the two modes differ {
+  // 2μ ≠ 1, so the radial and tangential modes differ (with 2μ = 1, A = −I and every
+  // direction would be invariant).
+  for (double mu : {0.25, 5.0, 50.0}) {
     CircleFlow s(mu);
-  auto context = s.CreateDefaultContext();
-  const LinearModel full = Linearize(s, *context);
-  EXPECT_LT(MaxAbs(full.a - Eigen::Vector2d(-2 * mu, -1).asDiagonal().toDenseMatrix()), kTol * mu);
-  // Tangent of x = (cos θ, sin θ) at θ = 0: the radial rate μ must not enter.
-  double residual = -1;
-  const LinearModel on_circle = ExpressInCoordinates(full, Eigen::Vector2d(0, 1), &residual);
-  ASSERT_EQ(on_circle.a.rows(), 1);
-  EXPECT_NEAR(on_circle.a(0, 0), -1.0, kTol);
-  EXPECT_LT(residual, kTol);
-  // A direction that is not tangent to an invariant manifold shows up in the residual.
-  ExpressInCoordinates(full, Eigen::Vector2d(1, 1).normalized(), &residual);
-  EXPECT_GT(residual, 0.1);
-}
+    auto context = s.CreateDefaultContext();
+    const LinearModel full = Linearize(s, *context);
+    EXPECT_LT(MaxAbs(full.a - Eigen::Vector2d(-2 * mu, -1).asDiagonal().toDenseMatrix()),
+              kTol * mu);
+    // Tangent of x = (cos θ, sin θ) at θ = 0: the radial rate μ must not enter.
+    double residual = -1;
+    const LinearModel on_circle = ExpressInCoordinates(full, Eigen::Vector2d(0, 1), &residual);
+    ASSERT_EQ(on_circle.a.rows(), 1);
+    EXPECT_NEAR(on_circle.a(0, 0), -1.0, kTol);
+    EXPECT_LT(residual, kTol);
+    // A direction that is not tangent to an invariant manifold shows up in the residual.
+    ExpressInCoordinates(full, Eigen::Vector2d(1, 1).normalized(), &residual);
+    EXPECT_GT(residual, 0.1);
+  }
 }
 
 TEST(LinearizeTest, CoordinatesCarryInputsAndOutputs) {

@@ -1,0 +1,99 @@
+// `slung verify SCHEDULE.yaml [--masses a:b:step] [--margin σ] [--out FILE.json]`: the
+// stability certificate of a gain schedule (design/stability_certificate.h) over payload mass.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "analysis/atomic_file.h"
+#include "apps/slung/cli_common.h"
+#include "apps/slung/commands.h"
+#include "design/stability_certificate.h"
+#include "systems/controllers/gain_schedule_yaml.h"
+
+namespace slung::cli {
+
+CommandRunner AddVerifyCommand(CLI::App& app) {
+  struct Options {
+    std::string schedule;
+    std::string masses = "0:1.5:0.05";
+    double margin = 0.0;
+    std::string out;
+    bool quiet = false;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "verify",
+      "Certify a gain schedule: at every payload mass of the range, evaluate the schedule, build "
+      "the linear closed loop A2 (eq. 70) and report its eigenvalues, spectral abscissa, the "
+      "Routh-Hurwitz conditions of its x-beta, y-alpha and z blocks with their values, and the "
+      "extreme eigenvalues of the Lyapunov solution P2 (eq. 81). A mass passes when every "
+      "Routh-Hurwitz condition is > 0 and max Re(lambda) <= -margin. Exit code 0 if every mass "
+      "passes, 4 if any fails, 2 for bad input.");
+  cmd->add_option("schedule", options->schedule,
+                  "Gain schedule YAML file (type: paper or type: knots; see examples/schedules/)")
+      ->required();
+  cmd->add_option("--masses,-m", options->masses,
+                  "Payload masses in kg: \"a:b:step\" (a, a+step, ..., b) or a single mass \"a\"")
+      ->capture_default_str();
+  cmd->add_option("--margin", options->margin,
+                  "Required stability margin sigma >= 0 (1/s): pass needs max Re(lambda) <= "
+                  "-sigma")
+      ->capture_default_str();
+  cmd->add_option("--out,-o", options->out,
+                  "Also write the certificate as JSON to this file (written atomically; "
+                  "nothing is written without --out)");
+  cmd->add_flag("--quiet,-q", options->quiet, "Print nothing but errors and the final verdict");
+  return [options]() {
+    // Validate every input before computing or writing anything.
+    if (!std::isfinite(options->margin) || options->margin < 0.0) {
+      throw BadInput{"--margin: expected a finite number >= 0 (1/s), got " +
+                     std::to_string(options->margin)};
+    }
+    std::vector<double> masses;
+    try {
+      masses = ParseMassRange(options->masses);
+    } catch (const std::invalid_argument& e) {
+      throw BadInput{std::string("--masses: ") + e.what()};
+    }
+    std::unique_ptr<GainSchedule> schedule;
+    try {
+      schedule = LoadGainSchedule(options->schedule);
+    } catch (const std::runtime_error& e) {
+      throw BadInput{e.what()};
+    }
+    CertificateOptions certificate_options;
+    certificate_options.margin = options->margin;
+    const StabilityCertificate certificate =
+        CertifyGainSchedule(*schedule, masses, certificate_options);
+    if (!options->out.empty()) {
+      nlohmann::json json = CertificateToJson(certificate);
+      json["schedule_file"] = options->schedule;
+      WriteJson(options->out, json);
+    }
+    if (!options->quiet) std::printf("%s", FormatCertificateText(certificate).c_str());
+    int failed = 0;
+    double first_failure = 0.0;
+    for (const MassCertificate& m : certificate.masses) {
+      if (m.pass) continue;
+      if (failed == 0) first_failure = m.payload_mass;
+      ++failed;
+    }
+    if (failed > 0) {
+      std::fprintf(stderr,
+                   "slung: verification failed: %d of %zu masses not certified (first at m_p = "
+                   "%g kg)\n",
+                   failed, certificate.masses.size(), first_failure);
+      return static_cast<int>(kVerificationFailed);
+    }
+    if (options->quiet) {
+      std::printf("verified: %zu masses in [%g, %g] kg pass\n", certificate.masses.size(),
+                  masses.front(), masses.back());
+    }
+    return static_cast<int>(kOk);
+  };
+}
+
+}  // namespace slung::cli

@@ -1,0 +1,207 @@
+// Runs `slung verify` as a user would: exit codes, the certificate text and JSON, bad input.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "design/closed_loop_matrix.h"
+#include "systems/controllers/gain_schedule_yaml.h"
+#include "systems/controllers/paper_gain_schedule.h"
+
+namespace slung {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct CommandResult {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult Slung(const std::string& args) {
+  const std::string command = std::string(SLUNG_BINARY_DIR) + "/bin/slung " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buffer;
+  while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+nlohmann::json ReadJson(const fs::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+const std::string kPaper = std::string(SLUNG_SOURCE_DIR) + "/examples/schedules/paper-table2.yaml";
+const std::string kUnstable =
+    std::string(SLUNG_SOURCE_DIR) + "/examples/schedules/unstable-example.yaml";
+
+// Independent of the certificate code: the spectral abscissa of A2 from its eigenvalues.
+double Abscissa(const GainSchedule& schedule, double mass) {
+  return ClosedLoopMatrix(schedule.Evaluate(mass), 1.0, 9.81).eigenvalues().real().maxCoeff();
+}
+
+class SlungVerifyTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("slung_verify_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string Json() const { return (dir_ / "cert.json").string(); }
+  // Runs verify with `args` and checks it was rejected as bad input without writing a file.
+  std::string ExpectBadInput(const std::string& args) {
+    const CommandResult run = Slung("verify " + args + " --out " + Json());
+    EXPECT_EQ(run.exit_code, 2) << run.output;
+    EXPECT_FALSE(fs::exists(Json())) << "certificate written despite bad input";
+    return run.output;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(SlungVerifyTest, HelpDescribesTheCommand) {
+  const CommandResult top = Slung("--help");
+  EXPECT_EQ(top.exit_code, 0);
+  EXPECT_THAT(top.output, HasSubstr("verify"));
+  const CommandResult help = Slung("verify --help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_THAT(help.output, HasSubstr("--masses"));
+  EXPECT_THAT(help.output, HasSubstr("--margin"));
+  EXPECT_THAT(help.output, HasSubstr("Routh-Hurwitz"));
+  EXPECT_THAT(help.output, HasSubstr("0:1.5:0.05"));  // the default range is shown
+}
+
+// Finding: Table 2 is not Hurwitz at m_p = 0. K_pL = 16m/5 and K_dL = 2m vanish there, and
+// each swing block's characteristic polynomial factors as (λ² + g/L)(λ² + K_dq λ + K_pq): the
+// undamped pendulum. Every m_p > 0 of the range is certified.
+TEST_F(SlungVerifyTest, PaperTable2FailsOnlyAtZeroPayloadMass) {
+  const PaperGainSchedule paper;
+  EXPECT_NEAR(Abscissa(paper, 0.0), 0.0, 1e-9);
+  const CommandResult full = Slung("verify " + kPaper + " --out " + Json());
+  EXPECT_EQ(full.exit_code, 4) << full.output;
+  EXPECT_THAT(full.output, HasSubstr("Overall: FAIL"));
+  EXPECT_THAT(full.output, HasSubstr("1 of 31 masses not certified (first at m_p = 0 kg)"));
+  const nlohmann::json cert = ReadJson(Json());
+  EXPECT_FALSE(cert["pass"].get<bool>());
+  ASSERT_EQ(cert["masses"].size(), 31u);  // 0:1.5:0.05 by default
+  EXPECT_EQ(cert["schedule_file"], kPaper);
+  for (const auto& m : cert["masses"]) {
+    const double mass = m["payload_mass"].get<double>();
+    EXPECT_EQ(m["pass"].get<bool>(), mass > 0.0) << mass;
+  }
+
+  const CommandResult positive = Slung("verify " + kPaper + " --masses 0.05:1.5:0.05");
+  EXPECT_EQ(positive.exit_code, 0) << positive.output;
+  EXPECT_THAT(positive.output, HasSubstr("Overall: PASS"));
+}
+
+TEST_F(SlungVerifyTest, CertificateAgreesWithEigenvaluesComputedHere) {
+  const CommandResult run = Slung("verify " + kPaper + " --masses 0.1:1.5:0.1 --out " + Json());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json cert = ReadJson(Json());
+  const PaperGainSchedule paper;
+  ASSERT_EQ(cert["masses"].size(), 15u);
+  for (const auto& m : cert["masses"]) {
+    const double mass = m["payload_mass"].get<double>();
+    EXPECT_NEAR(m["spectral_abscissa"].get<double>(), Abscissa(paper, mass), 1e-9) << mass;
+    EXPECT_EQ(m["eigenvalues"].size(), 10u);
+    EXPECT_EQ(m["gains"]["kpl"][0].get<double>(), 16.0 * mass / 5.0);
+    EXPECT_TRUE(m["pass"].get<bool>());
+    EXPECT_GT(m["lyapunov"]["min_eigenvalue"].get<double>(), 0.0);
+  }
+}
+
+TEST_F(SlungVerifyTest, MarginIsEnforced) {
+  // The smallest decay rate of Table 2 over 0.5–1 kg, computed here from A2's eigenvalues.
+  const PaperGainSchedule paper;
+  double sigma = 1e300;
+  for (double m = 0.5; m <= 1.0 + 1e-9; m += 0.1) sigma = std::min(sigma, -Abscissa(paper, m));
+  ASSERT_GT(sigma, 0.0);
+  char below[64], above[64];
+  std::snprintf(below, sizeof(below), "%.6f", 0.9 * sigma);
+  std::snprintf(above, sizeof(above), "%.6f", 1.1 * sigma);
+  EXPECT_EQ(Slung("verify " + kPaper + " --masses 0.5:1:0.1 --margin " + below).exit_code, 0);
+  const CommandResult fail = Slung("verify " + kPaper + " --masses 0.5:1:0.1 --margin " + above);
+  EXPECT_EQ(fail.exit_code, 4) << fail.output;
+  EXPECT_THAT(fail.output, HasSubstr("FAIL"));
+}
+
+TEST_F(SlungVerifyTest, UnstableScheduleFailsWithExit4) {
+  const CommandResult run = Slung("verify " + kUnstable + " --out " + Json());
+  EXPECT_EQ(run.exit_code, 4) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("Overall: FAIL"));
+  EXPECT_THAT(run.output, HasSubstr("Failing Routh-Hurwitz conditions"));
+  const nlohmann::json cert = ReadJson(Json());
+  EXPECT_FALSE(cert["pass"].get<bool>());
+  // Independently: the heavy knot is unstable, the light one stable, and each mass's verdict
+  // is the sign of the spectral abscissa.
+  const auto schedule = LoadGainSchedule(kUnstable);
+  EXPECT_GT(Abscissa(*schedule, 1.5), 0.0);
+  EXPECT_LT(Abscissa(*schedule, 0.0), 0.0);
+  int passed = 0, failed = 0;
+  for (const auto& m : cert["masses"]) {
+    const double mass = m["payload_mass"].get<double>();
+    const double abscissa = Abscissa(*schedule, mass);
+    if (std::abs(abscissa) < 1e-6) continue;  // too close to the boundary to call
+    EXPECT_EQ(m["pass"].get<bool>(), abscissa < 0.0) << mass;
+    (abscissa < 0.0 ? passed : failed)++;
+  }
+  EXPECT_GT(passed, 0);
+  EXPECT_GT(failed, 0);
+}
+
+TEST_F(SlungVerifyTest, QuietPrintsOnlyTheVerdict) {
+  const CommandResult ok = Slung("verify " + kPaper + " --masses 0.5:1:0.25 --quiet");
+  EXPECT_EQ(ok.exit_code, 0);
+  EXPECT_EQ(ok.output, "verified: 3 masses in [0.5, 1] kg pass\n");
+  const CommandResult bad = Slung("verify " + kUnstable + " -q");
+  EXPECT_EQ(bad.exit_code, 4);
+  EXPECT_THAT(bad.output, HasSubstr("verification failed"));
+  EXPECT_THAT(bad.output, ::testing::Not(HasSubstr("Routh-Hurwitz")));
+}
+
+TEST_F(SlungVerifyTest, BadMassRangeExits2) {
+  EXPECT_THAT(ExpectBadInput(kPaper + " --masses 1:0:0.1"), HasSubstr("end must be >= start"));
+  EXPECT_THAT(ExpectBadInput(kPaper + " --masses 0:1:0"), HasSubstr("step must be > 0"));
+  EXPECT_THAT(ExpectBadInput(kPaper + " --masses 0:1"), HasSubstr("a:b:step"));
+  EXPECT_THAT(ExpectBadInput(kPaper + " --masses x:1:0.1"), HasSubstr("--masses"));
+  EXPECT_THAT(ExpectBadInput(kPaper + " --masses=-1"), HasSubstr("start must be >= 0"));
+}
+
+TEST_F(SlungVerifyTest, BadMarginExits2) {
+  EXPECT_THAT(ExpectBadInput(kPaper + " --margin=-0.1"), HasSubstr("--margin"));
+  EXPECT_THAT(ExpectBadInput(kPaper + " --margin nan"), HasSubstr("--margin"));
+  ExpectBadInput(kPaper + " --margin fast");
+}
+
+TEST_F(SlungVerifyTest, BadScheduleFileExits2) {
+  EXPECT_THAT(ExpectBadInput((dir_ / "missing.yaml").string()),
+              HasSubstr("missing.yaml: cannot open gain schedule file"));
+  const fs::path bad = dir_ / "bad.yaml";
+  std::ofstream(bad) << "type: knots\nknots:\n  - {mass: 0.0, kpq: [1, 1]}\n";
+  EXPECT_THAT(ExpectBadInput(bad.string()), HasSubstr("bad.yaml"));
+  EXPECT_EQ(Slung("verify").exit_code, 2);  // no schedule given
+}
+
+TEST_F(SlungVerifyTest, UnwritableOutputExits2) {
+  const CommandResult run =
+      Slung("verify " + kPaper + " --masses 0.5 --out " + (dir_ / "no/such/dir/c.json").string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("no/such/dir/c.json"));
+}
+
+}  // namespace
+}  // namespace slung
