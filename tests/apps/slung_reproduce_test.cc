@@ -1,0 +1,177 @@
+// Runs `slung reproduce` as a user would: progress, outputs, determinism, bad input, no gnuplot,
+// and the SMC scenario keys through `slung simulate`.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+struct CommandResult {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult Run(const std::string& command_line) {
+  const std::string command = command_line + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buffer;
+  while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+CommandResult Slung(const std::string& args, const std::string& env = "") {
+  return Run(env + (env.empty() ? "" : " ") + std::string(SLUNG_BINARY_DIR) + "/bin/slung " + args);
+}
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int Lines(const std::string& text) {
+  int n = 0;
+  for (char c : text) n += c == '\n';
+  return n;
+}
+
+class SlungReproduceTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("slung_reproduce_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Out(const std::string& name = "out") const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+TEST_F(SlungReproduceTest, HelpListsTheCasesAndOutputs) {
+  const CommandResult help = Slung("reproduce --help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_THAT(help.output, HasSubstr("table3.csv"));
+  EXPECT_THAT(help.output, HasSubstr("report.html"));
+  EXPECT_THAT(help.output, HasSubstr("p2p-0.5, p2p-1, helix-0.5, helix-1"));
+  EXPECT_THAT(Slung("--help").output, HasSubstr("reproduce"));
+}
+
+TEST_F(SlungReproduceTest, UnknownCaseIsBadInputAndWritesNothing) {
+  const CommandResult run = Slung("reproduce --cases p2p-0.5,circle --out " + Out());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("unknown case 'circle'"));
+  EXPECT_THAT(run.output, HasSubstr("valid: p2p-0.5, p2p-1, helix-0.5, helix-1"));
+  EXPECT_FALSE(fs::exists(Out()));
+}
+
+TEST_F(SlungReproduceTest, UnwritableOutputIsBadInput) {
+  std::ofstream(dir_ / "a-file") << "not a directory\n";
+  const CommandResult run = Slung("reproduce --cases p2p-1 --out " + (dir_ / "a-file").string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("a-file"));
+  const CommandResult nested =
+      Slung("reproduce --cases p2p-1 --out " + (dir_ / "a-file" / "sub").string());
+  EXPECT_EQ(nested.exit_code, 2) << nested.output;
+  EXPECT_THAT(nested.output, HasSubstr("cannot create output directory"));
+  EXPECT_THAT(Slung("reproduce --jobs -1 --out " + Out()).exit_code, 2);
+}
+
+// Without gnuplot: exit 0, a warning, the CSV and the reports, and no figures.
+TEST_F(SlungReproduceTest, MissingGnuplotStillWritesTableAndReport) {
+  const CommandResult run =
+      Slung("reproduce --cases p2p-1 --out " + Out(), "SLUNG_GNUPLOT=/nonexistent/gnuplot");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("warning"));
+  EXPECT_THAT(run.output, HasSubstr("/nonexistent/gnuplot"));
+  EXPECT_EQ(Lines(Slurp(fs::path(Out()) / "table3.csv")), 6);
+  EXPECT_THAT(Slurp(fs::path(Out()) / "report.md"), HasSubstr("Figures skipped"));
+  EXPECT_THAT(Slurp(fs::path(Out()) / "report.html"), HasSubstr("Figures skipped"));
+  EXPECT_FALSE(fs::exists(fs::path(Out()) / "figures"));
+}
+
+// The whole reproduction: progress for every flight, 20 cells, the report's path printed last,
+// figures embedded in the HTML; a second run (with another thread count) gives the same table.
+TEST_F(SlungReproduceTest, FullRunIsDeterministic) {
+  const CommandResult first = Slung("reproduce --jobs 2 --out " + Out("a"));
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  for (const char* step :
+       {"[1/8]", "[2/8]", "[3/8]", "[4/8]", "[5/8]", "[6/8]", "[7/8]", "[8/8]"}) {
+    EXPECT_THAT(first.output, HasSubstr(step));
+  }
+  const std::string last_line = [&] {
+    std::string s = first.output.substr(0, first.output.size() - 1);
+    return s.substr(s.rfind('\n') + 1);
+  }();
+  EXPECT_EQ(last_line, (fs::path(Out("a")) / "report.html").string());
+  const std::string table = Slurp(fs::path(Out("a")) / "table3.csv");
+  EXPECT_EQ(Lines(table), 21);
+  const std::string html = Slurp(fs::path(Out("a")) / "report.html");
+  EXPECT_THAT(html, HasSubstr("of 20 cells of Table 3"));
+  if (!fs::exists(fs::path(Out("a")) / "figures")) {
+    EXPECT_THAT(first.output, HasSubstr("warning"));  // no gnuplot on this machine
+  } else {
+    EXPECT_EQ(std::distance(fs::directory_iterator(fs::path(Out("a")) / "figures"),
+                            fs::directory_iterator()),
+              12);
+    EXPECT_THAT(html, HasSubstr("src=\"data:image/png;base64,"));
+    EXPECT_THAT(Slurp(fs::path(Out("a")) / "report.md"),
+                HasSubstr("](figures/p2p-0.5-a-position-swing.png)"));
+  }
+  const CommandResult second = Slung("reproduce --jobs 1 --no-figures -q --out " + Out("b"));
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  EXPECT_THAT(second.output, Not(HasSubstr("[1/8]")));
+  EXPECT_EQ(Slurp(fs::path(Out("b")) / "table3.csv"), table);
+}
+
+// The SMC baseline as a scenario for `slung simulate`: the keys, their resolution in
+// summary.json and their errors.
+TEST_F(SlungReproduceTest, SmcScenarioKeys) {
+  const fs::path yaml = dir_ / "smc.yaml";
+  std::ofstream(yaml) << "controller:\n  type: smc\n  smc:\n    switching_gain: [1, 1, 6]\n"
+                         "    shaper: {type: zv}\nsimulation: {duration: 2}\n";
+  const CommandResult run = Slung("simulate " + yaml.string() + " -q --out " + Out());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const auto summary = nlohmann::json::parse(Slurp(fs::path(Out()) / "summary.json"));
+  const auto& smc = summary["scenario"]["controller"]["smc"];
+  EXPECT_EQ(smc["tuning"], "match_var_param");
+  EXPECT_EQ(smc["shaper"]["type"], "zv");
+  EXPECT_EQ(smc["shaper"]["amplitudes"].size(), 2u);
+  EXPECT_EQ(smc["switching_gain"][2], 6.0);
+
+  std::ofstream(yaml) << "controller:\n  type: smc\n  smc: {position_bandwidth: 1}\n";
+  CommandResult bad = Slung("simulate " + yaml.string() + " --out " + Out("bad"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.output, HasSubstr("controller.smc.position_bandwidth"));
+  EXPECT_THAT(bad.output, HasSubstr("tuning: manual"));
+
+  std::ofstream(yaml) << "controller:\n  type: smc\n  smc:\n    tuning: manual\n"
+                         "    swing_damping: 1.5\n";
+  bad = Slung("simulate " + yaml.string() + " --out " + Out("bad"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.output, HasSubstr("controller.smc.swing_damping"));
+
+  std::ofstream(yaml) << "controller:\n  type: smc\n  smc: {shaper: {type: zvd, frequency: 0}}\n";
+  bad = Slung("simulate " + yaml.string() + " --out " + Out("bad"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.output, HasSubstr("controller.smc.shaper.frequency"));
+  EXPECT_FALSE(fs::exists(Out("bad")));
+}
+
+}  // namespace
