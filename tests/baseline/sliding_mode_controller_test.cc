@@ -286,6 +286,59 @@ TEST(SlidingModeControllerTest, HoverIsAnEquilibriumOfTheClosedLoop) {
   }
 }
 
+// The ZVD shaper designed on the SMC's closed-loop swing mode (ω_s, ζ_s of the design) removes
+// that mode from the response to a small step (in the layer, so the loop is linear): after the
+// last impulse the swing no longer oscillates (only the real poles' tail is left), whereas the
+// unshaped step leaves it ringing.
+TEST(SlidingModeControllerTest, ShaperOnTheClosedLoopSwingModeRemovesTheRingingAfterAStep) {
+  struct Response {
+    double residual = 0.0;  // max |β| after the ZVD's last impulse
+    int sign_changes = 0;
+  };
+  auto scenario = [](SmcSpec::Shaper shaper) {
+    Scenario s;
+    s.controller = "smc";
+    s.gain_schedule = std::make_shared<PaperGainSchedule>();
+    s.vehicle.payload_mass = 0.75;
+    s.initial_mass_estimate = 0.75;
+    s.drag_enabled = false;
+    s.trajectory.set_point = Eigen::Vector3d(0.05, 0.0, 0.0);
+    s.duration = 10.0;
+    s.log_period = 0.005;
+    s.smc.shaper = shaper;
+    return s;
+  };
+  const ResolvedShaper zvd = ResolveSmcShaper(scenario(SmcSpec::Shaper::kZvd));
+  const SlidingModeDesign design = ResolveSmcDesign(scenario(SmcSpec::Shaper::kZvd));
+  EXPECT_DOUBLE_EQ(zvd.frequency, design.swing_frequency);
+  EXPECT_DOUBLE_EQ(zvd.damping, design.swing_damping);
+  const double window = zvd.impulses.times.back();
+  auto fly = [&](SmcSpec::Shaper shaper) {
+    const Scenario s = scenario(shaper);
+    ClosedLoop loop = BuildClosedLoop(s, true);
+    Simulator sim(*loop.diagram, nullptr, s.integrator);
+    sim.AdvanceTo(s.duration);
+    const TimeSeries& log = loop.logger->FindLog(sim.get_context());
+    const int beta = log.ColumnIndex("beta");
+    Response r;
+    double previous = 0.0;
+    for (int k = 0; k < log.size(); ++k) {
+      if (log.time(k) < window) continue;
+      const double b = log.value(k, beta);
+      r.residual = std::max(r.residual, std::abs(b));
+      if (previous != 0.0 && b * previous < 0.0) ++r.sign_changes;
+      previous = b;
+    }
+    return r;
+  };
+  const Response shaped = fly(SmcSpec::Shaper::kZvd);
+  const Response unshaped = fly(SmcSpec::Shaper::kNone);
+  EXPECT_GT(window, 1.0);
+  EXPECT_EQ(shaped.sign_changes, 0);
+  EXPECT_GE(unshaped.sign_changes, 2);
+  EXPECT_LT(shaped.residual, 0.4 * unshaped.residual);
+}
+
 struct LayerRun {
   TimeSeries surface;  // s (3)
   Eigen::Vector3d layer;
