@@ -152,8 +152,10 @@ class Evaluator {
   }
   double ThrustConstraint(const Eigen::VectorXd& x) {
     const ScheduleEvaluation& e = Evaluate(x);
-    if (e.simulation_failed || !std::isfinite(e.max_thrust)) return 1.0;
-    return (e.max_thrust - config_.max_thrust) / config_.max_thrust;
+    // In newtons: relative units made COBYLA's penalty too weak to pull it back from a few
+    // newtons over the limit.
+    if (e.simulation_failed || !std::isfinite(e.max_thrust)) return config_.max_thrust;
+    return e.max_thrust - config_.max_thrust;
   }
 
   void set_stage(const std::string& stage) { stage_ = stage; }
@@ -584,9 +586,23 @@ DesignResult DesignGainSchedule(const DesignConfig& config, const DesignOptions&
   }
   if (config.local_max_evaluations > 0) {
     evaluator.set_stage("local");
-    result.local_status =
-        RunNloptStage(nlopt::LN_COBYLA, config.local_max_evaluations, config.local_initial_step,
-                      config.local_xtol_rel, param, &evaluator, &x);
+    // COBYLA rounds, each restarted from the best feasible point with half the previous step:
+    // COBYLA's merit function can keep it wandering just outside the thrust limit (a max over
+    // flights, so not smooth), and a restart at the best feasible point brings it back.
+    const int budget_end = evaluator.evaluations() + config.local_max_evaluations;
+    double step = config.local_initial_step;
+    int rounds = 0;
+    while (evaluator.evaluations() < budget_end) {
+      const int remaining = budget_end - evaluator.evaluations();
+      const int round_budget = std::min(remaining, std::max(remaining / 2, 40));
+      if (evaluator.have_best()) x = evaluator.best_x();
+      result.local_status = RunNloptStage(nlopt::LN_COBYLA, round_budget, step,
+                                          config.local_xtol_rel, param, &evaluator, &x);
+      ++rounds;
+      step *= 0.5;
+      if (step < 1e-3 * config.local_initial_step) break;
+    }
+    result.local_status += " (" + std::to_string(rounds) + " COBYLA rounds)";
   } else {
     result.local_status = "not run";
   }

@@ -1,8 +1,10 @@
 // `slung design DESIGN.yaml --out SCHEDULE.yaml [--jobs N] [--plots DIR]`: searches a gain
 // schedule (design/gain_schedule_design.h), writes it, and beside it SCHEDULE.summary.json and
 // SCHEDULE.summary.md comparing it with Table 2 (IAE per report case, stability margins).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -133,36 +135,47 @@ void WritePlots(const std::string& dir, const GainSchedule& designed, const Desi
   grid.title = "Gains vs payload mass";
   RenderPng(gains, JoinPath(dir, "gains.png"), grid);
 
-  // Pole migration (x-beta block; y-alpha has the same spectrum) and spectral abscissa.
-  std::vector<Figure> poles(2);
+  // Pole migration: real parts and |imaginary parts| of the eigenvalues vs mass, one curve per
+  // eigenvalue (sorted by real part at each mass). The y-alpha block has the x-beta spectrum.
+  std::vector<Figure> poles(4);
   Figure abscissa{"Spectral abscissa of A2", "payload mass [kg]", "max Re(lambda) [1/s]", {}};
   for (int s = 0; s < 2; ++s) {
     const GainSchedule& schedule = s == 0 ? static_cast<const GainSchedule&>(paper) : designed;
-    poles[s].title = std::string(s == 0 ? "Table 2" : "designed") +
-                     ": eigenvalues of A2 (x-beta and z blocks) over 0-1.5 kg";
-    poles[s].xlabel = "Re(lambda) [1/s]";
-    poles[s].ylabel = "Im(lambda) [1/s]";
-    PlotSeries swing{"x-beta block", {}, {}}, vertical{"z block", {}, {}};
-    PlotSeries ab{s == 0 ? "Table 2" : "designed", {}, {}};
+    const std::string who = s == 0 ? "Table 2" : "designed";
+    Figure& re = poles[s];
+    Figure& im = poles[2 + s];
+    re = {who + ": Re(lambda) of A2", "payload mass [kg]", "Re(lambda) [1/s]", {}};
+    im = {who + ": |Im(lambda)| of A2", "payload mass [kg]", "|Im(lambda)| [1/s]", {}};
+    for (int i = 0; i < 6; ++i) {
+      const std::string label =
+          i < 4 ? "x-beta " + std::to_string(i + 1) : "z " + std::to_string(i - 3);
+      re.series.push_back({label, {}, {}});
+      im.series.push_back({label, {}, {}});
+    }
+    PlotSeries ab{who, {}, {}};
     for (double m : masses) {
       const PositionGains g = schedule.Evaluate(m);
-      const Eigen::VectorXcd e4 = XBetaBlock(g, length, gravity).eigenvalues();
-      const Eigen::VectorXcd e2 = VerticalBlock(g).eigenvalues();
-      for (int i = 0; i < e4.size(); ++i) {
-        swing.x.push_back(e4[i].real());
-        swing.y.push_back(e4[i].imag());
-      }
-      for (int i = 0; i < e2.size(); ++i) {
-        vertical.x.push_back(e2[i].real());
-        vertical.y.push_back(e2[i].imag());
+      auto sorted = [](Eigen::VectorXcd e) {
+        std::sort(e.data(), e.data() + e.size(), [](const auto& a, const auto& b) {
+          return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag();
+        });
+        return e;
+      };
+      const Eigen::VectorXcd e4 = sorted(XBetaBlock(g, length, gravity).eigenvalues());
+      const Eigen::VectorXcd e2 = sorted(VerticalBlock(g).eigenvalues());
+      for (int i = 0; i < 6; ++i) {
+        const std::complex<double> l = i < 4 ? e4[i] : e2[i - 4];
+        re.series[i].x.push_back(m);
+        re.series[i].y.push_back(l.real());
+        im.series[i].x.push_back(m);
+        im.series[i].y.push_back(std::abs(l.imag()));
       }
       ab.x.push_back(m);
       ab.y.push_back(MaxSpectralAbscissa(schedule, {m}, length, gravity));
     }
-    poles[s].series = {swing, vertical};
     abscissa.series.push_back(ab);
   }
-  PlotSeries bound{"-margin", {masses.front(), masses.back()}, {-config.margin, -config.margin}};
+  PlotSeries bound{"-margin", masses, std::vector<double>(masses.size(), -config.margin)};
   abscissa.series.push_back(bound);
   PngOptions two;
   two.columns = 2;

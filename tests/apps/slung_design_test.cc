@@ -1,0 +1,132 @@
+// Runs `slung design` as a user would: exit codes, messages, outputs, determinism.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "design/stability_certificate.h"
+#include "systems/controllers/gain_schedule_yaml.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct CommandResult {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult Slung(const std::string& args) {
+  const std::string command = std::string(SLUNG_BINARY_DIR) + "/bin/slung " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buffer;
+  while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class SlungDesignTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("slung_design_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // A tiny design: one scenario at two masses, a handful of COBYLA evaluations.
+  std::string Config(const std::string& extra = "", int evaluations = 6) {
+    const std::string scenario =
+        std::string(SLUNG_SOURCE_DIR) + "/examples/scenarios/paper-p2p-0.5kg.yaml";
+    const fs::path path = dir_ / "design.yaml";
+    std::ofstream(path) << "name: tiny\n"
+                        << "objective: {scenarios: [" << scenario << "], masses: [0.4, 1.0]}\n"
+                        << "start: initial\nsmooth_stage: {enabled: false}\n"
+                        << "local_stage: {max_evaluations: " << evaluations << "}\n"
+                        << "report: {scenarios: [" << scenario << "]}\n"
+                        << extra;
+    return path.string();
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(SlungDesignTest, WritesScheduleAndSummariesAndShowsProgress) {
+  const fs::path out = dir_ / "out" / "schedule.yaml";
+  const CommandResult r = Slung("design " + Config() + " --out " + out.string() + " --jobs 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("eval"));
+  EXPECT_THAT(r.output, HasSubstr("best feasible"));
+  EXPECT_THAT(r.output, HasSubstr("summed IAE"));
+  const auto schedule = slung::LoadGainSchedule(out.string());
+  slung::CertificateOptions cert;
+  cert.margin = 0.1;  // the default margin of DESIGN.yaml
+  EXPECT_TRUE(
+      slung::CertifyGainSchedule(*schedule, slung::ParseMassRange("0:1.5:0.01"), cert).pass);
+  const nlohmann::json summary =
+      nlohmann::json::parse(Slurp(dir_ / "out" / "schedule.summary.json"));
+  EXPECT_LE(summary["objective"]["designed"].get<double>(),
+            summary["objective"]["start"].get<double>());
+  EXPECT_EQ(summary["designed"]["cases"].size(), 1u);
+  EXPECT_EQ(summary["paper_table2"]["cases"].size(), 1u);
+  EXPECT_LE(summary["designed"]["max_spectral_abscissa"].get<double>(), -0.1);
+  EXPECT_THAT(Slurp(dir_ / "out" / "schedule.summary.md"), HasSubstr("| designed |"));
+}
+
+TEST_F(SlungDesignTest, ScheduleBytesDoNotDependOnTheThreadCount) {
+  const std::string config = Config();
+  const fs::path a = dir_ / "a.yaml", b = dir_ / "b.yaml";
+  ASSERT_EQ(Slung("design " + config + " -q --out " + a.string() + " --jobs 1").exit_code, 0);
+  ASSERT_EQ(Slung("design " + config + " -q --out " + b.string() + " --jobs 2").exit_code, 0);
+  EXPECT_EQ(Slurp(a), Slurp(b));
+  EXPECT_FALSE(Slurp(a).empty());
+}
+
+TEST_F(SlungDesignTest, BadConfigExitsTwoNamingFileAndKeyAndWritesNothing) {
+  const fs::path out = dir_ / "s.yaml";
+  CommandResult r =
+      Slung("design " + Config("constraints: {margin: -0.5}\n") + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("design.yaml"));
+  EXPECT_THAT(r.output, HasSubstr("constraints.margin"));
+  EXPECT_FALSE(fs::exists(out));
+
+  r = Slung("design " + Config("local_stag: {}\n") + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("did you mean 'local_stage'"));
+
+  r = Slung("design " + (dir_ / "missing.yaml").string() + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("missing.yaml"));
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(SlungDesignTest, InfeasibleProblemExitsFourAndWritesNothing) {
+  const fs::path out = dir_ / "s.yaml";
+  // Below the hover thrust of the lightest case: no schedule can meet it.
+  const CommandResult r =
+      Slung("design " + Config("constraints: {max_thrust: 5}\n", 3) + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("no feasible schedule"));
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
