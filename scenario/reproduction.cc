@@ -674,6 +674,13 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
   r.Paragraph("Cells that reproduce it:");
   r.Bullets(reproduced);
   r.Paragraph(
+      "How the baseline was tuned matters: the SMC here is given exactly the var-param "
+      "controller's linearised closed loop at hover (Table 2 at 0.75 kg), so the differences "
+      "come from what each method adds (mass-scheduled gains; switching term and input shaper). "
+      "Without the shaper the two controllers are nearly indistinguishable, and an SMC about "
+      "1.5× faster, using the same peak tilt as the var-param controller, has the smaller x and "
+      "y IAE in the point-to-point flights (`docs/baseline.md` §7).");
+  r.Paragraph(
       "The magnitudes are not expected to match: the paper does not publish the SMC's gains, "
       "the shaper's parameters, the attitude gains, the initial mass estimate or the horizon, "
       "and its drag law is not implementable as printed. slung chooses each on stated grounds "
