@@ -2,6 +2,8 @@
 // and the SMC scenario keys through `slung simulate`.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "tests/common/cli_runner.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,24 +20,8 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-struct CommandResult {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-CommandResult Run(const std::string& command_line) {
-  const std::string command = command_line + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
-
-CommandResult Slung(const std::string& args, const std::string& env = "") {
-  return Run(env + (env.empty() ? "" : " ") + std::string(SLUNG_BINARY_DIR) + "/bin/slung " + args);
-}
+using ::slung::test::CommandResult;
+using ::slung::test::Slung;
 
 std::string Slurp(const fs::path& path) {
   std::ifstream in(path);

@@ -9,6 +9,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "tests/common/cli_runner.h"
 #include <nlohmann/json.hpp>
 
 namespace {
@@ -16,20 +18,8 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct CommandResult {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-CommandResult Slung(const std::string& args) {
-  const std::string command = std::string(SLUNG_BINARY_DIR) + "/bin/slung " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using ::slung::test::CommandResult;
+using ::slung::test::Slung;
 
 std::string Slurp(const fs::path& path) {
   std::ifstream in(path);
