@@ -4,12 +4,14 @@
 
 #include "scenario/flight_log_channels.h"
 #include "scenario/smc_setup.h"
+#include "systems/actuators/rotor_mixer.h"
 #include "systems/baseline/input_shaper.h"
 #include "systems/baseline/sliding_mode_controller.h"
 #include "systems/controllers/geometric_attitude_controller.h"
 #include "systems/controllers/mass_estimator.h"
 #include "systems/controllers/parameter_adaptive_position_controller.h"
 #include "systems/disturbances/drag_disturbance.h"
+#include "systems/disturbances/wind_model.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/primitives/constant_vector_source.h"
 #include "systems/trajectories/helix_trajectory.h"
@@ -78,6 +80,7 @@ ClosedLoop BuildClosedLoop(const Scenario& s, bool log) {
   MassEstimatorOptions estimator_options;
   estimator_options.initial_estimate = s.initial_mass_estimate;
   estimator_options.max_estimate = s.max_mass_estimate;
+  estimator_options.freeze_input = s.rotors.enabled && s.rotors.freeze_estimator_when_saturated;
   auto* estimator = builder.AddSystem<MassEstimator>(*s.gain_schedule, estimator_options);
 
   GeometricAttitudeControllerOptions attitude_options;
@@ -87,20 +90,61 @@ ClosedLoop BuildClosedLoop(const Scenario& s, bool log) {
       s.vehicle.inertia_diagonal, s.attitude_natural_frequency, s.attitude_damping_ratio);
   auto* attitude = builder.AddSystem<GeometricAttitudeController>(attitude_options);
 
+  // Wind reaches the vehicle (and optionally the payload) through the drag law.
+  const OutputPort* wind = nullptr;
+  if (s.wind.enabled) {
+    DrydenParameters dryden = s.wind.dryden;
+    dryden.seed = s.seed;
+    wind = &builder.AddSystem<WindModel>(s.wind.mean, dryden, s.wind.gusts, "wind")
+                ->GetOutputPort("wind");
+  }
   const OutputPort* quadrotor_force = nullptr;
   if (s.drag_enabled) {
     DragParameters drag;
     drag.linear = s.drag_mu1;
     drag.quadratic = s.drag_mu2;
+    drag.wind_input = wind != nullptr;
     auto* disturbance = builder.AddSystem<DragDisturbance>(drag);
     builder.Connect(plant->state_output(), disturbance->GetInputPort("state"));
+    if (wind) builder.Connect(*wind, disturbance->GetInputPort("wind"));
     quadrotor_force = &disturbance->GetOutputPort("force");
   } else {
     quadrotor_force = &builder.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(3), "no_drag")
                            ->get_output_port();
   }
-  auto* payload_force =
-      builder.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(3), "payload_force");
+  const OutputPort* payload_force = nullptr;
+  if (s.wind.enabled && s.wind.payload_drag) {
+    DragParameters drag;
+    drag.linear = s.wind.payload_mu1;
+    drag.quadratic = s.wind.payload_mu2;
+    drag.wind_input = true;
+    drag.on_payload = true;
+    auto* disturbance = builder.AddSystem<DragDisturbance>(drag, "payload_drag");
+    builder.Connect(plant->payload_output(), disturbance->GetInputPort("payload"));
+    builder.Connect(*wind, disturbance->GetInputPort("wind"));
+    payload_force = &disturbance->GetOutputPort("force");
+  } else {
+    payload_force =
+        &builder.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(3), "payload_force")
+             ->get_output_port();
+  }
+
+  // What reaches the plant: the commanded wrench, or what the rotors make of it.
+  const OutputPort* thrust = &position->GetOutputPort("thrust");
+  const OutputPort* torque = &attitude->GetOutputPort("torque");
+  const OutputPort* saturated = nullptr;
+  if (s.rotors.enabled) {
+    auto* rotors = builder.AddSystem<RotorMixer>(s.rotors.configuration, "rotors");
+    builder.Connect(*thrust, rotors->GetInputPort("thrust"));
+    builder.Connect(*torque, rotors->GetInputPort("torque"));
+    thrust = &rotors->GetOutputPort("thrust");
+    torque = &rotors->GetOutputPort("torque");
+    saturated = &rotors->GetOutputPort("saturated");
+    if (estimator_options.freeze_input) {
+      builder.Connect(*saturated, estimator->GetInputPort("freeze"));
+    }
+    loop.rotors = rotors;
+  }
 
   builder.Connect(plant->state_output(), position->GetInputPort("state"));
   builder.Connect(*reference_for_controller, position->GetInputPort("reference"));
@@ -110,10 +154,10 @@ ClosedLoop BuildClosedLoop(const Scenario& s, bool log) {
   builder.Connect(plant->state_output(), attitude->GetInputPort("state"));
   builder.Connect(position->GetOutputPort("desired_attitude"),
                   attitude->GetInputPort("desired_attitude"));
-  builder.Connect(position->GetOutputPort("thrust"), plant->thrust_input());
-  builder.Connect(attitude->GetOutputPort("torque"), plant->torque_input());
+  builder.Connect(*thrust, plant->thrust_input());
+  builder.Connect(*torque, plant->torque_input());
   builder.Connect(*quadrotor_force, plant->force_quadrotor_input());
-  builder.Connect(payload_force->get_output_port(), plant->force_payload_input());
+  builder.Connect(*payload_force, plant->force_payload_input());
 
   if (log) {
     auto* channels = builder.AddSystem<FlightLogChannels>();
@@ -127,6 +171,21 @@ ClosedLoop BuildClosedLoop(const Scenario& s, bool log) {
     builder.Connect(estimator->GetOutputPort("mass_estimate"),
                     channels->GetInputPort("mass_estimate"));
     builder.Connect(trajectory->get_output_port(), channels->GetInputPort("reference"));
+    builder.Connect(*thrust, channels->GetInputPort("thrust_produced"));
+    const OutputPort* no_saturation = nullptr;
+    if (!saturated) {
+      no_saturation =
+          &builder.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(1), "ideal_actuators")
+               ->get_output_port();
+    }
+    builder.Connect(saturated ? *saturated : *no_saturation,
+                    channels->GetInputPort("rotor_saturated"));
+    const OutputPort* calm = nullptr;
+    if (!wind) {
+      calm = &builder.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(3), "calm_air")
+                  ->get_output_port();
+    }
+    builder.Connect(wind ? *wind : *calm, channels->GetInputPort("wind"));
     const auto& labels = FlightLogChannels::ChannelLabels();
     loop.logger = builder.AddSystem<VectorLogSink>(static_cast<int>(labels.size()), s.log_period,
                                                    labels, "logger");

@@ -15,11 +15,13 @@ struct ClosedLoop {
   const QuadrotorSlungLoadPlant* plant = nullptr;
   const LeafSystem* position_controller = nullptr;
   const LeafSystem* mass_estimator = nullptr;
+  const LeafSystem* rotors = nullptr;     // null with ideal actuators
   const VectorLogSink* logger = nullptr;  // null when built without logging
 };
 
 /// Assembles trajectory → position controller (+ mass estimator) → attitude controller →
-/// plant, with the drag disturbance on the quadrotor, as described by `scenario`
+/// [rotors] → plant, with the drag disturbance on the quadrotor [relative to the wind, and on
+/// the payload], as described by `scenario`
 /// (docs/architecture.md has the block diagram). With `log`, a VectorLogSink records the
 /// trajectory.csv channels every scenario.log_period seconds.
 ClosedLoop BuildClosedLoop(const Scenario& scenario, bool log = true);

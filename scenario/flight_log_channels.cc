@@ -5,12 +5,49 @@
 namespace slung {
 
 const std::vector<std::string>& FlightLogChannels::ChannelLabels() {
-  static const std::vector<std::string> labels = {
-      "x",     "y",     "z",     "vx",    "vy",    "vz",       "alpha",    "beta",
-      "alpha_dot",      "beta_dot",      "qw",    "qx",       "qy",       "qz",
-      "wx",    "wy",    "wz",    "thrust", "tau_x", "tau_y",   "tau_z",    "fe_x",
-      "fe_y",  "fe_z",  "xl",    "yl",    "zl",    "tension",  "m_hat",    "x_d",
-      "y_d",   "z_d",   "vx_d",  "vy_d",  "vz_d",  "vxl",      "vyl",      "vzl"};
+  static const std::vector<std::string> labels = {"x",
+                                                  "y",
+                                                  "z",
+                                                  "vx",
+                                                  "vy",
+                                                  "vz",
+                                                  "alpha",
+                                                  "beta",
+                                                  "alpha_dot",
+                                                  "beta_dot",
+                                                  "qw",
+                                                  "qx",
+                                                  "qy",
+                                                  "qz",
+                                                  "wx",
+                                                  "wy",
+                                                  "wz",
+                                                  "thrust",
+                                                  "tau_x",
+                                                  "tau_y",
+                                                  "tau_z",
+                                                  "fe_x",
+                                                  "fe_y",
+                                                  "fe_z",
+                                                  "xl",
+                                                  "yl",
+                                                  "zl",
+                                                  "tension",
+                                                  "m_hat",
+                                                  "x_d",
+                                                  "y_d",
+                                                  "z_d",
+                                                  "vx_d",
+                                                  "vy_d",
+                                                  "vz_d",
+                                                  "vxl",
+                                                  "vyl",
+                                                  "vzl",
+                                                  "thrust_produced",
+                                                  "rotor_saturated",
+                                                  "wind_x",
+                                                  "wind_y",
+                                                  "wind_z"};
   return labels;
 }
 
@@ -24,6 +61,9 @@ FlightLogChannels::FlightLogChannels() : LeafSystem("flight_log_channels") {
   DeclareVectorInputPort("force_quadrotor", 3);
   DeclareVectorInputPort("mass_estimate", 1);
   DeclareVectorInputPort("reference", 9);
+  DeclareVectorInputPort("thrust_produced", 1);
+  DeclareVectorInputPort("rotor_saturated", 1);
+  DeclareVectorInputPort("wind", 3);
   DeclareVectorOutputPort("channels", static_cast<int>(ChannelLabels().size()),
                           &FlightLogChannels::CalcChannels, true);
 }
@@ -48,6 +88,9 @@ void FlightLogChannels::CalcChannels(const Context& context, Eigen::VectorXd* ou
   y.segment<3>(29) = reference.head<3>();
   y.segment<3>(32) = reference.segment<3>(3);
   y.segment<3>(35) = payload.tail<3>();
+  y[38] = get_input_port(9).Eval(context)[0];
+  y[39] = get_input_port(10).Eval(context)[0];
+  y.segment<3>(40) = get_input_port(11).Eval(context);
 }
 
 }  // namespace slung

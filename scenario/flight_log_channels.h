@@ -11,7 +11,8 @@ namespace slung {
 /// (without the time column), for a VectorLogSink.
 ///
 /// Inputs: "state"(19), "swing"(4), "payload"(6), "tension"(1), "thrust"(1), "torque"(3),
-/// "force_quadrotor"(3), "mass_estimate"(1), "reference"(9). Output "channels" (direct
+/// "force_quadrotor"(3), "mass_estimate"(1), "reference"(9), "thrust_produced"(1: what reaches
+/// the plant), "rotor_saturated"(1: 0/1), "wind"(3, m/s). Output "channels" (direct
 /// feedthrough), labelled by ChannelLabels().
 class FlightLogChannels final : public LeafSystem {
  public:

@@ -1,5 +1,6 @@
 #include "scenario/scenario.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "scenario/config_reader.h"
@@ -139,6 +140,84 @@ void ReadDisturbance(const ConfigReader& r, Scenario* s) {
   s->drag_mu2 = d.GetDouble("mu2", s->drag_mu2, 0.0, kInf, "N s^2/m^2");
 }
 
+void ReadRotors(const ConfigReader& root, Scenario* s) {
+  if (!root.Has("rotors")) return;
+  const ConfigReader r = root.Child("rotors");
+  r.ExpectKeys({"frame", "arm_length", "yaw_coefficient", "min_thrust", "max_thrust",
+                "time_constant", "freeze_estimator_when_saturated"});
+  RotorSpec& spec = s->rotors;
+  spec.enabled = true;
+  RotorConfiguration& c = spec.configuration;
+  c.frame = r.GetChoice("frame", "x", {"x", "plus"}) == "plus" ? RotorConfiguration::Frame::kPlus
+                                                               : RotorConfiguration::Frame::kX;
+  c.arm_length = r.GetPositive("arm_length", c.arm_length, "m");
+  c.yaw_coefficient = r.GetPositive("yaw_coefficient", c.yaw_coefficient, "m");
+  c.max_thrust = r.GetPositive("max_thrust", c.max_thrust, "N per rotor");
+  c.min_thrust =
+      r.GetDouble("min_thrust", c.min_thrust, 0.0, c.max_thrust, "N per rotor (0 to max_thrust)");
+  if (c.min_thrust >= c.max_thrust) r.Fail("min_thrust", "expected min_thrust < max_thrust");
+  c.time_constant = r.GetDouble("time_constant", c.time_constant, 0.0, 1.0, "s (0: no lag)");
+  spec.freeze_estimator_when_saturated =
+      r.GetBool("freeze_estimator_when_saturated", spec.freeze_estimator_when_saturated);
+}
+
+void ReadWind(const ConfigReader& root, Scenario* s) {
+  if (!root.Has("wind")) return;
+  const ConfigReader r = root.Child("wind");
+  r.ExpectKeys({"mean", "turbulence", "gusts", "payload_drag"});
+  WindSpec& w = s->wind;
+  w.enabled = true;
+  w.mean = r.GetVector("mean", w.mean);
+  const ConfigReader t = r.Child("turbulence");
+  t.ExpectKeys({"sigma", "scale_length", "airspeed", "sample_period"});
+  const Eigen::VectorXd sigma = t.GetVector("sigma", w.dryden.sigma);
+  if ((sigma.array() < 0.0).any()) {
+    t.Fail("sigma", "expected 3 intensities [sigma_u, sigma_v, sigma_w] >= 0 (m/s)");
+  }
+  w.dryden.sigma = sigma;
+  const Eigen::VectorXd scale = t.GetVector("scale_length", w.dryden.scale_length);
+  if ((scale.array() <= 0.0).any()) {
+    t.Fail("scale_length", "expected 3 positive scale lengths [L_u, L_v, L_w] (m)");
+  }
+  w.dryden.scale_length = scale;
+  // Default V: the mean wind speed that carries the frozen field, at least 1 m/s
+  // (docs/real-conditions.md).
+  w.dryden.airspeed = t.GetPositive("airspeed", std::max(1.0, w.mean.norm()), "m/s");
+  w.dryden.sample_period =
+      t.GetDouble("sample_period", w.dryden.sample_period, 1e-4, 1.0, "s (1e-4 to 1)");
+  for (const ConfigReader& g : r.Sequence("gusts")) {
+    g.ExpectKeys({"start", "duration", "amplitude", "direction"});
+    Gust gust;
+    gust.start = g.GetDouble("start", gust.start, 0.0, kInf, "s");
+    gust.duration = g.GetPositive("duration", gust.duration, "s");
+    gust.amplitude = g.GetDouble("amplitude", gust.amplitude, -kInf, kInf, "m/s");
+    const Eigen::VectorXd direction = g.GetVector("direction", gust.direction);
+    if (direction.norm() < 1e-9) g.Fail("direction", "expected a non-zero direction");
+    gust.direction = direction.normalized();
+    w.gusts.push_back(gust);
+  }
+  const ConfigReader p = r.Child("payload_drag");
+  p.ExpectKeys({"enabled", "mu1", "mu2"});
+  w.payload_drag = p.GetBool("enabled", w.payload_drag);
+  w.payload_mu1 = p.GetDouble("mu1", w.payload_mu1, 0.0, kInf, "N s/m");
+  w.payload_mu2 = p.GetDouble("mu2", w.payload_mu2, 0.0, kInf, "N s^2/m^2");
+}
+
+uint64_t ReadSeed(const ConfigReader& root) {
+  if (!root.Has("seed")) return 1;
+  const YAML::Node node = root.node()["seed"];
+  const std::string text = node.IsScalar() ? node.as<std::string>() : "";
+  const bool digits = !text.empty() && text.size() <= 20 &&
+                      text.find_first_not_of("0123456789") == std::string::npos;
+  const std::string expected = "expected an integer from 0 to 18446744073709551615";
+  if (!digits) root.Fail("seed", expected + ", got '" + text + "'");
+  try {
+    return std::stoull(text);
+  } catch (const std::exception&) {
+    root.Fail("seed", expected + ", got '" + text + "'");
+  }
+}
+
 void ReadTrajectory(const ConfigReader& r, Scenario* s) {
   TrajectorySpec& t = s->trajectory;
   const std::string type = r.GetChoice("type", "set_point", {"set_point", "helix", "minimum_jerk"});
@@ -192,8 +271,8 @@ void ReadSimulation(const ConfigReader& r, Scenario* s) {
 }
 
 Scenario Read(const ConfigReader& root, const std::string& base) {
-  root.ExpectKeys({"name", "vehicle", "payload", "initial_state", "controller", "disturbance",
-                   "trajectory", "simulation"});
+  root.ExpectKeys({"name", "seed", "vehicle", "payload", "initial_state", "controller",
+                   "disturbance", "rotors", "wind", "trajectory", "simulation"});
   Scenario s;
   s.name = root.GetString("name", std::filesystem::path(root.source()).stem().string());
   ReadVehicle(root.Child("vehicle"), &s);
@@ -215,6 +294,17 @@ Scenario Read(const ConfigReader& root, const std::string& base) {
   ReadInitialState(root.Child("initial_state"), &s);
   ReadController(root.Child("controller"), base, &s);
   ReadDisturbance(root.Child("disturbance"), &s);
+  s.seed = ReadSeed(root);
+  ReadRotors(root, &s);
+  ReadWind(root, &s);
+  if (s.wind.enabled && !s.drag_enabled) {
+    root.Fail("wind", "wind acts through the drag law: needs disturbance.drag.enabled: true");
+  }
+  for (const Gust& g : s.wind.gusts) {
+    if (g.start >= s.duration) {
+      root.Child("wind").Fail("gusts", "expected every gust to start before simulation.duration");
+    }
+  }
   ReadTrajectory(root.Child("trajectory"), &s);
   ReadSimulation(root.Child("simulation"), &s);
   if (!s.payload_changes.empty() && s.payload_changes.back().time >= s.duration) {
@@ -309,6 +399,38 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
   }
   j["disturbance"] = {
       {"drag", {{"enabled", s.drag_enabled}, {"mu1", s.drag_mu1}, {"mu2", s.drag_mu2}}}};
+  j["seed"] = s.seed;
+  if (s.rotors.enabled) {
+    const RotorConfiguration& c = s.rotors.configuration;
+    const double weight = (s.vehicle.quadrotor_mass + s.vehicle.payload_mass) * s.vehicle.gravity;
+    j["rotors"] = {{"frame", c.frame == RotorConfiguration::Frame::kPlus ? "plus" : "x"},
+                   {"arm_length", c.arm_length},
+                   {"yaw_coefficient", c.yaw_coefficient},
+                   {"min_thrust", c.min_thrust},
+                   {"max_thrust", c.max_thrust},
+                   {"time_constant", c.time_constant},
+                   {"freeze_estimator_when_saturated", s.rotors.freeze_estimator_when_saturated},
+                   {"thrust_to_weight", 4.0 * c.max_thrust / weight}};
+  }
+  if (s.wind.enabled) {
+    const WindSpec& w = s.wind;
+    json gusts = json::array();
+    for (const Gust& g : w.gusts) {
+      gusts.push_back({{"start", g.start},
+                       {"duration", g.duration},
+                       {"amplitude", g.amplitude},
+                       {"direction", Vec(g.direction)}});
+    }
+    j["wind"] = {{"mean", Vec(w.mean)},
+                 {"turbulence",
+                  {{"sigma", Vec(w.dryden.sigma)},
+                   {"scale_length", Vec(w.dryden.scale_length)},
+                   {"airspeed", w.dryden.airspeed},
+                   {"sample_period", w.dryden.sample_period}}},
+                 {"gusts", gusts},
+                 {"payload_drag",
+                  {{"enabled", w.payload_drag}, {"mu1", w.payload_mu1}, {"mu2", w.payload_mu2}}}};
+  }
   json t;
   switch (s.trajectory.type) {
     case TrajectorySpec::Type::kSetPoint:

@@ -1,14 +1,17 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "systems/actuators/rotor_mixer.h"
 #include "systems/baseline/sliding_mode_design.h"
 #include "systems/controllers/gain_schedule.h"
+#include "systems/disturbances/wind_model.h"
 #include "systems/plant/slung_load_parameters.h"
 #include "systems/simulation/simulator.h"
 #include "systems/trajectories/helix_trajectory.h"
@@ -39,6 +42,28 @@ struct SmcSpec {
   double shaper_frequency = std::numeric_limits<double>::quiet_NaN();  // rad/s
   double shaper_damping = std::numeric_limits<double>::quiet_NaN();
   double shaper_max_sample_period = 0.01;  // s; SuggestShaperSamplePeriod's upper bound
+};
+
+/// The rotors between the controller and the plant (`rotors:`; absent: ideal actuators, the
+/// paper's case). docs/real-conditions.md.
+struct RotorSpec {
+  bool enabled = false;
+  RotorConfiguration configuration;
+  /// Hold the mass estimate while any rotor command is clipped (no wind-up of m̂).
+  bool freeze_estimator_when_saturated = true;
+};
+
+/// Wind through the drag law (`wind:`; absent: calm air, the paper's case). The turbulence
+/// seed comes from Scenario::seed. docs/real-conditions.md.
+struct WindSpec {
+  bool enabled = false;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();  // m/s, inertial
+  DrydenParameters dryden;                         // sigma zero: no turbulence
+  std::vector<Gust> gusts;
+  /// Drag on the payload too, relative to the air (quadratic, a 0.2-m sphere by default).
+  bool payload_drag = false;
+  double payload_mu1 = 0.0;    // N s/m
+  double payload_mu2 = 0.009;  // N s²/m²: ½ ρ C_d A, ρ 1.225, C_d 0.47, A = π 0.1²
 };
 
 /// Everything one flight needs: vehicle, payload, initial state, controller, disturbance,
@@ -83,6 +108,13 @@ struct Scenario {
   bool drag_enabled = true;
   double drag_mu1 = 0.172;
   double drag_mu2 = 0.0025;
+
+  // Real conditions (docs/real-conditions.md), all off by default.
+  RotorSpec rotors;
+  WindSpec wind;
+  /// Seeds every random part of the flight (wind turbulence, sensor noise): the same seed
+  /// gives the same flight; campaigns set it per flight.
+  uint64_t seed = 1;
 
   TrajectorySpec trajectory;
 

@@ -13,6 +13,9 @@ struct DragParameters {
   double quadratic = 0.0025;  // μ2, N·s²/m²
   /// Adds input "wind" (3, m/s): drag acts on the velocity relative to the air, v − w.
   bool wind_input = false;
+  /// Acts on the payload: reads input "payload" (6: p_l m, v_l m/s, the plant's "payload"
+  /// output) instead of "state", for the plant's "force_payload".
+  bool on_payload = false;
 };
 
 /// Aerodynamic drag on the quadrotor, linear plus quadratic in airspeed (our reading of eq. 94):
@@ -21,8 +24,9 @@ struct DragParameters {
 /// depending on the acceleration it causes is an algebraic loop, not a drag law
 /// (docs/paper-errata.md).
 ///
-/// Input "state" (19, SlungLoadState: uses v_q), optionally "wind" (3). Output "force"
-/// (3, N, inertial; direct feedthrough), for the plant's "force_quadrotor".
+/// Input "state" (19, SlungLoadState: uses v_q) — or "payload" (6, uses v_l) with
+/// `on_payload` — optionally "wind" (3). Output "force" (3, N, inertial; direct feedthrough),
+/// for the plant's "force_quadrotor" (or "force_payload").
 class DragDisturbance final : public LeafSystem {
  public:
   explicit DragDisturbance(const DragParameters& parameters = {}, std::string name = "drag");
@@ -37,6 +41,7 @@ class DragDisturbance final : public LeafSystem {
 
   DragParameters parameters_;
   int state_port_ = -1;
+  int velocity_offset_ = 0;
   int wind_port_ = -1;
 };
 

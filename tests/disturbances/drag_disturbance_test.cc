@@ -66,5 +66,25 @@ TEST(DragDisturbanceTest, BlockReadsVelocityAndWind) {
   EXPECT_THROW(DragDisturbance{bad}, std::invalid_argument);
 }
 
+TEST(DragDisturbanceTest, OnPayloadReadsPayloadVelocityRelativeToAir) {
+  DragParameters p;
+  p.wind_input = true;
+  p.on_payload = true;
+  p.linear = 0.0;
+  p.quadratic = 0.01;
+  DragDisturbance d(p, "payload_drag");
+  EXPECT_THROW(d.GetInputPort("state"), std::exception);
+  auto context = d.CreateDefaultContext();
+  Eigen::VectorXd payload(6);
+  payload << 7, 7, 7, 1.0, 0.0, -2.0;  // position must be ignored
+  d.GetInputPort("payload").FixValue(context.get(), payload);
+  d.GetInputPort("wind").FixValue(context.get(), Eigen::Vector3d(4.0, 0.0, 2.0));
+  // Air-relative velocity (−3, 0, −4), speed 5: F = −μ2·5·(−3, 0, −4).
+  const Eigen::VectorXd f = d.GetOutputPort("force").Eval(*context);
+  EXPECT_NEAR(f[0], 0.15, 1e-15);
+  EXPECT_NEAR(f[1], 0.0, 1e-15);
+  EXPECT_NEAR(f[2], 0.2, 1e-15);
+}
+
 }  // namespace
 }  // namespace slung
