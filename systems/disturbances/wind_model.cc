@@ -4,26 +4,12 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "systems/math/counter_random.h"
+
 namespace slung {
-namespace {
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
-// Uniform in (0, 1), never 0.
-double Uniform(uint64_t bits) { return (static_cast<double>(bits >> 11) + 0.5) * 0x1.0p-53; }
-
-}  // namespace
 
 double WindModel::NormalSample(uint64_t seed, int channel, uint64_t k) {
-  const uint64_t key = SplitMix64(seed ^ SplitMix64(static_cast<uint64_t>(channel) + 1)) + 2 * k;
-  const double u1 = Uniform(SplitMix64(key));
-  const double u2 = Uniform(SplitMix64(key + 1));
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  return CounterNormal(seed, channel, k);
 }
 
 WindModel::WindModel(const Eigen::Vector3d& mean_wind, const DrydenParameters& dryden,

@@ -47,7 +47,8 @@ class WindModel final : public LeafSystem {
   WindModel(const Eigen::Vector3d& mean_wind, const DrydenParameters& dryden,
             std::vector<Gust> gusts = {}, std::string name = "wind");
 
-  /// The standard normal sample k of channel `channel` for `seed` (Box–Muller on splitmix64).
+  /// The standard normal sample k of channel `channel` for `seed`: CounterNormal
+  /// (systems/math/counter_random.h, which holds the map of channels in use).
   static double NormalSample(uint64_t seed, int channel, uint64_t k);
   /// The sum of the gusts at time t.
   Eigen::Vector3d GustVelocity(double t) const;
