@@ -60,6 +60,25 @@ if(SLUNG_APP_SOURCES)
   target_link_libraries(slung_cli PRIVATE slung CLI11::CLI11 slung_options)
 endif()
 
+# Optional MPI (Open MPI from Debian) for `mpirun -n K slung sweep`: only the CLI links it,
+# the library stays MPI-free. Without it, sweeps run on threads in one process.
+option(SLUNG_WITH_MPI "Build slung sweep with MPI support if MPI is found" ON)
+if(SLUNG_WITH_MPI AND TARGET slung_cli)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    target_compile_definitions(slung_cli PRIVATE SLUNG_WITH_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+    target_link_libraries(slung_cli PRIVATE MPI::MPI_CXX)
+    # Ipopt's MUMPS (libdmumps_seq) exports stubs of MPI_Init, MPI_Comm_rank and MPI_Finalize
+    # (its sequential libmpiseq), and the dynamic linker binds each name to the first library
+    # in the executable's DT_NEEDED list: Open MPI's libraries must come first.
+    target_link_options(slung_cli BEFORE PRIVATE LINKER:--push-state,--no-as-needed
+                        ${MPI_CXX_LIBRARIES} LINKER:--pop-state)
+    message(STATUS "slung sweep: MPI support (${MPIEXEC_EXECUTABLE})")
+  else()
+    message(STATUS "slung sweep: MPI not found, threads only")
+  endif()
+endif()
+
 # C++ examples.
 file(GLOB SLUNG_EXAMPLE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/cpp/*.cc)
 foreach(src ${SLUNG_EXAMPLE_SOURCES})

@@ -14,5 +14,6 @@ CommandRunner AddSimulateCommand(CLI::App& app);
 CommandRunner AddReproduceCommand(CLI::App& app);
 CommandRunner AddVerifyCommand(CLI::App& app);
 CommandRunner AddDesignCommand(CLI::App& app);
+CommandRunner AddSweepCommand(CLI::App& app);
 
 }  // namespace slung::cli

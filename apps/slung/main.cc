@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   add(AddReproduceCommand(app));
   add(AddVerifyCommand(app));
   add(AddDesignCommand(app));
+  add(AddSweepCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
