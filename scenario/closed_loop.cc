@@ -1,5 +1,6 @@
 #include "scenario/closed_loop.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "scenario/flight_log_channels.h"
@@ -12,8 +13,11 @@
 #include "systems/controllers/parameter_adaptive_position_controller.h"
 #include "systems/disturbances/drag_disturbance.h"
 #include "systems/disturbances/wind_model.h"
+#include "systems/estimators/swing_kalman_filter.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/primitives/constant_vector_source.h"
+#include "systems/primitives/zero_order_hold.h"
+#include "systems/sensors/state_sensor.h"
 #include "systems/trajectories/helix_trajectory.h"
 #include "systems/trajectories/minimum_jerk_trajectory.h"
 #include "systems/trajectories/set_point_trajectory.h"
@@ -28,6 +32,10 @@ Eigen::VectorXd InitialPlantState(const Scenario& s) {
 }
 
 namespace {
+
+// s: how often the estimator's freeze flag samples the rotors' saturation without sampled
+// measurement (docs/real-conditions.md).
+constexpr double kSaturationCheckPeriod = 0.005;
 
 std::unique_ptr<Trajectory> MakeTrajectory(const TrajectorySpec& spec) {
   switch (spec.type) {
@@ -129,29 +137,83 @@ ClosedLoop BuildClosedLoop(const Scenario& s, bool log) {
              ->get_output_port();
   }
 
-  // What reaches the plant: the commanded wrench, or what the rotors make of it.
+  // What the controllers see: the true state, or a sampled noisy measurement (with the swing
+  // from a Kalman filter); and what they command: continuous, or sampled and held.
+  const OutputPort* measured_state = &plant->state_output();
+  // The attitude loop reads only q and Ω: it takes them straight from the sensor, a period
+  // fresher than the filter's pass-through (docs/measurement.md §4).
+  const OutputPort* attitude_state = &plant->state_output();
   const OutputPort* thrust = &position->GetOutputPort("thrust");
   const OutputPort* torque = &attitude->GetOutputPort("torque");
+  if (s.measurement.enabled) {
+    const MeasurementSpec& m = s.measurement;
+    StateSensorParameters sensor_parameters = m.sensor;
+    sensor_parameters.seed = s.seed;
+    auto* sensor = builder.AddSystem<StateSensor>(sensor_parameters, InitialPlantState(s));
+    builder.Connect(plant->state_output(), sensor->state_input());
+    measured_state = &sensor->measured_state_output();
+    attitude_state = measured_state;
+    if (m.swing_kalman_filter) {
+      SwingKalmanFilterParameters filter;
+      filter.cable_length = s.vehicle.cable_length;
+      filter.gravity = s.vehicle.gravity;
+      filter.sample_period = m.sensor.sample_period;
+      filter.angle_std = m.sensor.swing_angle_std;
+      filter.process_noise = m.process_noise;
+      filter.initial_angle_std = m.initial_angle_std;
+      filter.initial_rate_std = m.initial_rate_std;
+      auto* swing_filter = builder.AddSystem<SwingKalmanFilter>(filter, InitialPlantState(s));
+      builder.Connect(*measured_state, swing_filter->measured_state_input());
+      builder.Connect(plant->acceleration_output(), swing_filter->acceleration_input());
+      measured_state = &swing_filter->state_output();
+    }
+    if (m.hold_controls) {
+      auto* thrust_hold =
+          builder.AddSystem<ZeroOrderHold>(m.sensor.sample_period, 1, "thrust_hold");
+      auto* torque_hold =
+          builder.AddSystem<ZeroOrderHold>(m.sensor.sample_period, 3, "torque_hold");
+      builder.Connect(*thrust, thrust_hold->GetInputPort("u"));
+      builder.Connect(*torque, torque_hold->GetInputPort("u"));
+      thrust = &thrust_hold->GetOutputPort("y");
+      torque = &torque_hold->GetOutputPort("y");
+    }
+  }
+  const OutputPort* commanded_thrust = thrust;
+  const OutputPort* commanded_torque = torque;
+
+  // What reaches the plant: the commanded wrench, or what the rotors make of it.
   const OutputPort* saturated = nullptr;
   if (s.rotors.enabled) {
-    auto* rotors = builder.AddSystem<RotorMixer>(s.rotors.configuration, "rotors");
+    // The lagged rotors start at what the controller asks for at rest: its hover thrust
+    // (m_q + m̂(0)) g shared by four, within the limits.
+    RotorConfiguration configuration = s.rotors.configuration;
+    configuration.initial_thrust =
+        std::clamp((s.vehicle.quadrotor_mass + s.initial_mass_estimate) * s.vehicle.gravity / 4.0,
+                   configuration.min_thrust, configuration.max_thrust);
+    auto* rotors = builder.AddSystem<RotorMixer>(configuration, "rotors");
     builder.Connect(*thrust, rotors->GetInputPort("thrust"));
     builder.Connect(*torque, rotors->GetInputPort("torque"));
     thrust = &rotors->GetOutputPort("thrust");
     torque = &rotors->GetOutputPort("torque");
     saturated = &rotors->GetOutputPort("saturated");
     if (estimator_options.freeze_input) {
-      builder.Connect(*saturated, estimator->GetInputPort("freeze"));
+      // The flight computer checks saturation once per control period: a continuous freeze
+      // switch would chatter on the saturation boundary (Filippov sliding) and stall CVODE.
+      const double period =
+          s.measurement.enabled ? s.measurement.sensor.sample_period : kSaturationCheckPeriod;
+      auto* check = builder.AddSystem<ZeroOrderHold>(period, 1, "saturation_check");
+      builder.Connect(*saturated, check->GetInputPort("u"));
+      builder.Connect(check->GetOutputPort("y"), estimator->GetInputPort("freeze"));
     }
     loop.rotors = rotors;
   }
 
-  builder.Connect(plant->state_output(), position->GetInputPort("state"));
+  builder.Connect(*measured_state, position->GetInputPort("state"));
   builder.Connect(*reference_for_controller, position->GetInputPort("reference"));
   builder.Connect(estimator->GetOutputPort("mass_estimate"),
                   position->GetInputPort("mass_estimate"));
   builder.Connect(position->GetOutputPort("u_q"), estimator->GetInputPort("u_q"));
-  builder.Connect(plant->state_output(), attitude->GetInputPort("state"));
+  builder.Connect(*attitude_state, attitude->GetInputPort("state"));
   builder.Connect(position->GetOutputPort("desired_attitude"),
                   attitude->GetInputPort("desired_attitude"));
   builder.Connect(*thrust, plant->thrust_input());
@@ -165,8 +227,9 @@ ClosedLoop BuildClosedLoop(const Scenario& s, bool log) {
     builder.Connect(plant->swing_output(), channels->GetInputPort("swing"));
     builder.Connect(plant->payload_output(), channels->GetInputPort("payload"));
     builder.Connect(plant->tension_output(), channels->GetInputPort("tension"));
-    builder.Connect(position->GetOutputPort("thrust"), channels->GetInputPort("thrust"));
-    builder.Connect(attitude->GetOutputPort("torque"), channels->GetInputPort("torque"));
+    builder.Connect(*commanded_thrust, channels->GetInputPort("thrust"));
+    builder.Connect(*commanded_torque, channels->GetInputPort("torque"));
+    builder.Connect(*measured_state, channels->GetInputPort("measured_state"));
     builder.Connect(*quadrotor_force, channels->GetInputPort("force_quadrotor"));
     builder.Connect(estimator->GetOutputPort("mass_estimate"),
                     channels->GetInputPort("mass_estimate"));

@@ -1,12 +1,12 @@
 #pragma once
 
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Dense>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
-#include <yaml-cpp/yaml.h>
 
 namespace slung {
 

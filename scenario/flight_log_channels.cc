@@ -1,53 +1,20 @@
 #include "scenario/flight_log_channels.h"
 
+#include "systems/plant/slung_load_dynamics.h"
 #include "systems/plant/slung_load_state.h"
 
 namespace slung {
 
 const std::vector<std::string>& FlightLogChannels::ChannelLabels() {
-  static const std::vector<std::string> labels = {"x",
-                                                  "y",
-                                                  "z",
-                                                  "vx",
-                                                  "vy",
-                                                  "vz",
-                                                  "alpha",
-                                                  "beta",
-                                                  "alpha_dot",
-                                                  "beta_dot",
-                                                  "qw",
-                                                  "qx",
-                                                  "qy",
-                                                  "qz",
-                                                  "wx",
-                                                  "wy",
-                                                  "wz",
-                                                  "thrust",
-                                                  "tau_x",
-                                                  "tau_y",
-                                                  "tau_z",
-                                                  "fe_x",
-                                                  "fe_y",
-                                                  "fe_z",
-                                                  "xl",
-                                                  "yl",
-                                                  "zl",
-                                                  "tension",
-                                                  "m_hat",
-                                                  "x_d",
-                                                  "y_d",
-                                                  "z_d",
-                                                  "vx_d",
-                                                  "vy_d",
-                                                  "vz_d",
-                                                  "vxl",
-                                                  "vyl",
-                                                  "vzl",
-                                                  "thrust_produced",
-                                                  "rotor_saturated",
-                                                  "wind_x",
-                                                  "wind_y",
-                                                  "wind_z"};
+  // clang-format off
+  static const std::vector<std::string> labels = {
+      "x", "y", "z", "vx", "vy", "vz", "alpha", "beta", "alpha_dot", "beta_dot",
+      "qw", "qx", "qy", "qz", "wx", "wy", "wz", "thrust", "tau_x", "tau_y", "tau_z",
+      "fe_x", "fe_y", "fe_z", "xl", "yl", "zl", "tension", "m_hat",
+      "x_d", "y_d", "z_d", "vx_d", "vy_d", "vz_d", "vxl", "vyl", "vzl",
+      "thrust_produced", "rotor_saturated", "wind_x", "wind_y", "wind_z",
+      "alpha_seen", "beta_seen", "alpha_dot_seen", "beta_dot_seen"};
+  // clang-format on
   return labels;
 }
 
@@ -64,6 +31,7 @@ FlightLogChannels::FlightLogChannels() : LeafSystem("flight_log_channels") {
   DeclareVectorInputPort("thrust_produced", 1);
   DeclareVectorInputPort("rotor_saturated", 1);
   DeclareVectorInputPort("wind", 3);
+  DeclareVectorInputPort("measured_state", SlungLoadState::kSize);
   DeclareVectorOutputPort("channels", static_cast<int>(ChannelLabels().size()),
                           &FlightLogChannels::CalcChannels, true);
 }
@@ -91,6 +59,10 @@ void FlightLogChannels::CalcChannels(const Context& context, Eigen::VectorXd* ou
   y[38] = get_input_port(9).Eval(context)[0];
   y[39] = get_input_port(10).Eval(context)[0];
   y.segment<3>(40) = get_input_port(11).Eval(context);
+  // The swing the controllers see, from the cable direction of what they are given.
+  const Eigen::VectorXd& seen = get_input_port(12).Eval(context);
+  y.segment<4>(43) = SlungLoadDynamics::SwingFromCable(seen.segment<3>(S::kCableDirection),
+                                                       seen.segment<3>(S::kCableRate));
 }
 
 }  // namespace slung

@@ -292,6 +292,68 @@ class ReportBuilder {
     html_ += "<figure><img alt=\"" + HtmlEscape(caption) + "\" src=\"data:image/png;base64," +
              Base64(png) + "\"><figcaption>" + InlineHtml(caption) + "</figcaption></figure>\n";
   }
+  // A ReportSection body: verbatim into Markdown, the documented subset into HTML.
+  void Markdown(const std::string& body) {
+    const size_t end = body.find_last_not_of('\n');
+    md_ += (end == std::string::npos ? "" : body.substr(0, end + 1)) + "\n\n";
+    std::vector<std::string> lines;
+    std::istringstream in(body);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    const auto cells = [](const std::string& row) {
+      std::vector<std::string> out;
+      std::string s = row.substr(1);
+      if (!s.empty() && s.back() == '|') s.pop_back();
+      std::istringstream l(s);
+      for (std::string cell; std::getline(l, cell, '|');) {
+        const size_t a = cell.find_first_not_of(' '), b = cell.find_last_not_of(' ');
+        out.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+      }
+      return out;
+    };
+    std::string paragraph;
+    const auto flush = [&]() {
+      if (!paragraph.empty()) html_ += "<p>" + InlineHtml(paragraph) + "</p>\n";
+      paragraph.clear();
+    };
+    for (size_t i = 0; i < lines.size();) {
+      const std::string& line = lines[i];
+      if (line.find_first_not_of(' ') == std::string::npos) {
+        flush();
+        ++i;
+      } else if (line[0] == '#') {
+        flush();
+        const size_t level = line.find_first_not_of('#');
+        const std::string text = level == std::string::npos ? "" : line.substr(level + 1);
+        const std::string h = std::to_string(std::min<size_t>(level, 6));
+        html_ += "<h" + h + ">" + InlineHtml(text) + "</h" + h + ">\n";
+        ++i;
+      } else if (line.rfind("- ", 0) == 0) {
+        flush();
+        html_ += "<ul>\n";
+        for (; i < lines.size() && lines[i].rfind("- ", 0) == 0; ++i) {
+          html_ += "<li>" + InlineHtml(lines[i].substr(2)) + "</li>\n";
+        }
+        html_ += "</ul>\n";
+      } else if (line[0] == '|') {
+        flush();
+        html_ += "<table>\n<tr>";
+        for (const std::string& c : cells(line)) html_ += "<th>" + InlineHtml(c) + "</th>";
+        html_ += "</tr>\n";
+        ++i;
+        if (i < lines.size() && lines[i].find_first_not_of("|:- ") == std::string::npos) ++i;
+        for (; i < lines.size() && !lines[i].empty() && lines[i][0] == '|'; ++i) {
+          html_ += "<tr>";
+          for (const std::string& c : cells(lines[i])) html_ += "<td>" + InlineHtml(c) + "</td>";
+          html_ += "</tr>\n";
+        }
+        html_ += "</table>\n";
+      } else {
+        paragraph += (paragraph.empty() ? "" : " ") + line;
+        ++i;
+      }
+    }
+    flush();
+  }
   void Code(const std::string& summary, const std::string& text) {
     md_ += "<details><summary>" + summary + "</summary>\n\n```json\n" + text +
            "\n```\n\n</details>\n\n";
@@ -767,6 +829,19 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
     for (size_t i = 0; i < jobs.size(); ++i) {
       if (i % 3 == 0) r.Heading(3, cases[jobs[i].case_index].paper.title);
       r.Image("figures/" + jobs[i].file, ReadFile(rendered[i]), jobs[i].caption);
+    }
+  }
+
+  for (const ReportSection& section : options.sections) {
+    r.Heading(2, section.title);
+    r.Markdown(section.markdown);
+    for (const ReportFigure& figure : section.figures) {
+      const std::string file = path(figure.path);
+      if (fs::is_regular_file(file)) {
+        r.Image(figure.path, ReadFile(file), figure.caption);
+      } else {
+        r.Paragraph("*Figure `" + figure.path + "` is missing:* " + figure.caption);
+      }
     }
   }
 

@@ -71,12 +71,33 @@ std::vector<ReproductionCase> RunReproduction(const ReproductionOptions& options
 /// whether they are on the same side of 1. Deterministic text (fixed formatting).
 std::string FormatTable3Csv(const std::vector<ReproductionCase>& cases);
 
+/// A PNG of a ReportSection, already written under the report directory.
+struct ReportFigure {
+  std::string path;     ///< relative to the report directory, e.g. "figures/design-gains.png"
+  std::string caption;  ///< Markdown inline text
+};
+
+/// An extra section appended to the report by code outside scenario/ (e.g. the design
+/// comparison of design/schedule_comparison.h, assembled by `slung reproduce`). It comes after
+/// the paper's figures and before "Parameters", as a level-2 heading `title`, then `markdown`,
+/// then `figures` in order (embedded as base64 in the HTML; a missing file is stated, not
+/// fatal). report.md gets `markdown` verbatim; report.html renders this subset of it: blank-line
+/// separated paragraphs, "###"/"####" headings, "- " bullet lists, pipe tables (header row,
+/// separator row, body rows) and the inline **bold**, *italic*, `code`, [text](url).
+struct ReportSection {
+  std::string title;
+  std::string markdown;
+  std::vector<ReportFigure> figures;
+};
+
 struct ReportOptions {
   /// Render PNG figures with gnuplot (skipped, with a note in the report, if gnuplot is not
   /// available or fails).
   bool figures = true;
   int jobs = 0;  ///< parallel gnuplot renders; 0: hardware concurrency
   std::function<void(const std::string&)> progress;
+  /// Extra sections, in this order (see ReportSection).
+  std::vector<ReportSection> sections;
 };
 
 /// What WriteReproductionReport wrote.

@@ -203,6 +203,44 @@ void ReadWind(const ConfigReader& root, Scenario* s) {
   w.payload_mu2 = p.GetDouble("mu2", w.payload_mu2, 0.0, kInf, "N s^2/m^2");
 }
 
+void ReadMeasurement(const ConfigReader& root, Scenario* s) {
+  if (!root.Has("measurement")) return;
+  const ConfigReader r = root.Child("measurement");
+  r.ExpectKeys({"sample_period", "noise", "swing_estimator", "hold_controls"});
+  MeasurementSpec& m = s->measurement;
+  m.enabled = true;
+  StateSensorParameters& p = m.sensor;
+  p.sample_period = r.GetDouble("sample_period", 0.005, 1e-4, 0.1, "s (1e-4 to 0.1)");
+  const ConfigReader n = r.Child("noise");
+  n.ExpectKeys({"position", "velocity", "attitude", "body_rates", "swing", "swing_rate"});
+  p.position_std = n.GetDouble("position", 0.0, 0.0, 1.0, "m (std dev, 0 to 1)");
+  p.velocity_std = n.GetDouble("velocity", 0.0, 0.0, 1.0, "m/s (std dev, 0 to 1)");
+  p.attitude_std = n.GetDouble("attitude", 0.0, 0.0, 0.2, "rad (std dev, 0 to 0.2)");
+  p.angular_velocity_std = n.GetDouble("body_rates", 0.0, 0.0, 1.0, "rad/s (std dev, 0 to 1)");
+  p.swing_angle_std = n.GetDouble("swing", 0.0, 0.0, 0.2, "rad (std dev, 0 to 0.2)");
+  p.swing_rate_std = n.GetDouble("swing_rate", 0.0, 0.0, 1.0, "rad/s (std dev, 0 to 1)");
+  m.hold_controls = r.GetBool("hold_controls", m.hold_controls);
+  const ConfigReader e = r.Child("swing_estimator");
+  e.ExpectKeys({"type", "process_noise", "initial_angle_std", "initial_rate_std"});
+  m.swing_kalman_filter = e.GetChoice("type", "none", {"none", "kalman"}) == "kalman";
+  if (!m.swing_kalman_filter) {
+    for (const char* key : {"process_noise", "initial_angle_std", "initial_rate_std"}) {
+      if (e.Has(key)) e.Fail(key, "only used with type: kalman");
+    }
+    return;
+  }
+  if (p.swing_angle_std <= 0.0) {
+    n.Fail("swing", "the kalman swing estimator needs a positive angle noise std dev (rad)");
+  }
+  if (n.Has("swing_rate")) {
+    n.Fail("swing_rate", "not used with the kalman swing estimator (it estimates the rates)");
+  }
+  m.process_noise =
+      e.GetDouble("process_noise", m.process_noise, 0.0, 100.0, "rad^2/s^3 (0 to 100)");
+  m.initial_angle_std = e.GetPositive("initial_angle_std", m.initial_angle_std, "rad");
+  m.initial_rate_std = e.GetPositive("initial_rate_std", m.initial_rate_std, "rad/s");
+}
+
 uint64_t ReadSeed(const ConfigReader& root) {
   if (!root.Has("seed")) return 1;
   const YAML::Node node = root.node()["seed"];
@@ -272,7 +310,7 @@ void ReadSimulation(const ConfigReader& r, Scenario* s) {
 
 Scenario Read(const ConfigReader& root, const std::string& base) {
   root.ExpectKeys({"name", "seed", "vehicle", "payload", "initial_state", "controller",
-                   "disturbance", "rotors", "wind", "trajectory", "simulation"});
+                   "disturbance", "rotors", "wind", "measurement", "trajectory", "simulation"});
   Scenario s;
   s.name = root.GetString("name", std::filesystem::path(root.source()).stem().string());
   ReadVehicle(root.Child("vehicle"), &s);
@@ -297,6 +335,7 @@ Scenario Read(const ConfigReader& root, const std::string& base) {
   s.seed = ReadSeed(root);
   ReadRotors(root, &s);
   ReadWind(root, &s);
+  ReadMeasurement(root, &s);
   if (s.wind.enabled && !s.drag_enabled) {
     root.Fail("wind", "wind acts through the drag law: needs disturbance.drag.enabled: true");
   }
@@ -411,6 +450,27 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
                    {"time_constant", c.time_constant},
                    {"freeze_estimator_when_saturated", s.rotors.freeze_estimator_when_saturated},
                    {"thrust_to_weight", 4.0 * c.max_thrust / weight}};
+  }
+  if (s.measurement.enabled) {
+    const MeasurementSpec& m = s.measurement;
+    const StateSensorParameters& p = m.sensor;
+    j["measurement"] = {{"sample_period", p.sample_period},
+                        {"hold_controls", m.hold_controls},
+                        {"noise",
+                         {{"position", p.position_std},
+                          {"velocity", p.velocity_std},
+                          {"attitude", p.attitude_std},
+                          {"body_rates", p.angular_velocity_std},
+                          {"swing", p.swing_angle_std}}}};
+    if (m.swing_kalman_filter) {
+      j["measurement"]["swing_estimator"] = {{"type", "kalman"},
+                                             {"process_noise", m.process_noise},
+                                             {"initial_angle_std", m.initial_angle_std},
+                                             {"initial_rate_std", m.initial_rate_std}};
+    } else {
+      j["measurement"]["noise"]["swing_rate"] = p.swing_rate_std;
+      j["measurement"]["swing_estimator"] = {{"type", "none"}};
+    }
   }
   if (s.wind.enabled) {
     const WindSpec& w = s.wind;

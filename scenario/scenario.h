@@ -12,7 +12,9 @@
 #include "systems/baseline/sliding_mode_design.h"
 #include "systems/controllers/gain_schedule.h"
 #include "systems/disturbances/wind_model.h"
+#include "systems/estimators/swing_kalman_filter.h"
 #include "systems/plant/slung_load_parameters.h"
+#include "systems/sensors/state_sensor.h"
 #include "systems/simulation/simulator.h"
 #include "systems/trajectories/helix_trajectory.h"
 #include "systems/trajectories/minimum_jerk_trajectory.h"
@@ -66,6 +68,24 @@ struct WindSpec {
   double payload_mu2 = 0.009;  // N s²/m²: ½ ρ C_d A, ρ 1.225, C_d 0.47, A = π 0.1²
 };
 
+/// Sampled, noisy measurement and digital control (`measurement:`; absent: the controllers see
+/// the true state continuously, the paper's case). The noise seed comes from Scenario::seed.
+/// docs/measurement.md.
+struct MeasurementSpec {
+  bool enabled = false;
+  /// Sample period, noise standard deviations (zero by default: sample-and-hold only).
+  StateSensorParameters sensor;
+  /// kalman: the swing angles and rates the controllers see come from a SwingKalmanFilter
+  /// on the measured angles (the measured rates are not used); none: the measured ones.
+  bool swing_kalman_filter = false;
+  double process_noise = 0.01;      // q, rad²/s³
+  double initial_angle_std = 0.05;  // rad
+  double initial_rate_std = 0.2;    // rad/s
+  /// The controllers' thrust and torque are sampled and held at the sensor's period (one
+  /// period of computation delay).
+  bool hold_controls = true;
+};
+
 /// Everything one flight needs: vehicle, payload, initial state, controller, disturbance,
 /// trajectory and integration settings. Defaults are the paper's values where it gives one
 /// (docs/scenarios.md lists each key, its default and where the default comes from).
@@ -112,6 +132,7 @@ struct Scenario {
   // Real conditions (docs/real-conditions.md), all off by default.
   RotorSpec rotors;
   WindSpec wind;
+  MeasurementSpec measurement;
   /// Seeds every random part of the flight (wind turbulence, sensor noise): the same seed
   /// gives the same flight; campaigns set it per flight.
   uint64_t seed = 1;

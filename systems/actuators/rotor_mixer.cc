@@ -20,6 +20,9 @@ void RotorConfiguration::Validate() const {
   if (!(time_constant >= 0.0) || !std::isfinite(time_constant)) {
     throw std::invalid_argument("rotors: time_constant must be >= 0 and finite");
   }
+  if (!(initial_thrust >= min_thrust) || !(initial_thrust <= max_thrust)) {
+    throw std::invalid_argument("rotors: initial_thrust must be in [min_thrust, max_thrust]");
+  }
 }
 
 RotorMixer::RotorMixer(const RotorConfiguration& configuration, std::string name)
@@ -47,7 +50,9 @@ RotorMixer::RotorMixer(const RotorConfiguration& configuration, std::string name
 
   DeclareVectorInputPort("thrust", 1);
   DeclareVectorInputPort("torque", 3);
-  if (lagged_) DeclareContinuousState(Eigen::Vector4d::Zero());
+  if (lagged_) {
+    DeclareContinuousState(Eigen::Vector4d::Constant(configuration_.initial_thrust));
+  }
   DeclareVectorOutputPort("thrust", 1, &RotorMixer::CalcThrust, !lagged_);
   DeclareVectorOutputPort("torque", 3, &RotorMixer::CalcTorque, !lagged_);
   DeclareVectorOutputPort("rotor_thrusts", 4, &RotorMixer::CalcRotorThrusts, !lagged_);

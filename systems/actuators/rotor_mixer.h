@@ -16,6 +16,8 @@ struct RotorConfiguration {
   double min_thrust = 0.0;         // N per rotor
   double max_thrust = 6.0;         // N per rotor
   double time_constant = 0.0;      // s, first-order motor lag; 0: instantaneous
+  /// Each rotor's thrust at t = 0 when lagged (the lag's initial state), N; within the limits.
+  double initial_thrust = 0.0;
 
   /// Throws std::invalid_argument naming the field for non-positive or inconsistent values.
   void Validate() const;

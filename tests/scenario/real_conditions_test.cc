@@ -108,20 +108,20 @@ TEST(RealConditionsTest, SaturatedRotorsLimitThrustAndFreezeTheEstimate) {
   EXPECT_LE(r.log.Column("thrust_produced").maxCoeff(), max_total + 1e-9);
   const Eigen::VectorXd saturated = r.log.Column("rotor_saturated");
   ASSERT_GT(saturated.sum(), 5) << "the climb should saturate the rotors";
-  // While saturated the estimate is held: between two consecutive saturated samples m̂ can
-  // only move if saturation lapsed in between, so nearly all such steps are exactly zero.
+  // The same flight with the freeze switched off, for comparison.
+  Scenario unfrozen = s;
+  unfrozen.rotors.freeze_estimator_when_saturated = false;
+  const FlightResult u = RunScenario(unfrozen);
   const Eigen::VectorXd m_hat = r.log.Column("m_hat");
-  int held = 0, pairs = 0;
-  for (int k = 1; k < r.log.size(); ++k) {
-    if (saturated[k - 1] > 0.5 && saturated[k] > 0.5) {
-      ++pairs;
-      if (m_hat[k] == m_hat[k - 1]) ++held;
-    }
-  }
-  ASSERT_GT(pairs, 0);
-  EXPECT_GE(held, 0.9 * pairs);
+  const Eigen::VectorXd m_hat_unfrozen = u.log.Column("m_hat");
+  // Without the freeze the estimate winds up while the climb is thrust-limited (the vertical
+  // error grows, and m̂ integrates k_m u_z as if the payload were heavier); with it, m̂
+  // approaches the true mass from below.
+  const double m_p = s.vehicle.payload_mass;
+  EXPECT_GT(m_hat_unfrozen.maxCoeff(), 1.2 * m_p);
+  EXPECT_LE(m_hat.maxCoeff(), 1.01 * m_p);
   // It still converges to the true mass once the rotors have margin again.
-  EXPECT_NEAR(m_hat[r.log.size() - 1], 1.2, 0.02);
+  EXPECT_NEAR(m_hat[r.log.size() - 1], m_p, 0.01 * m_p);
 }
 
 TEST(RealConditionsTest, SteadyWindDragAndPayloadEquilibrium) {
@@ -160,6 +160,83 @@ TEST(RealConditionsTest, TurbulenceIsReproduciblePerSeed) {
   EXPECT_EQ(a.log.Column("wind_y"), b.log.Column("wind_y"));
   EXPECT_EQ(a.log.Column("x"), b.log.Column("x"));
   EXPECT_GT((a.log.Column("wind_y") - c.log.Column("wind_y")).cwiseAbs().maxCoeff(), 0.1);
+}
+
+TEST(RealConditionsTest, NoiselessSampledControlApproachesContinuousControl) {
+  // With no noise, sampling at h and holding the controls is a perturbation of order h of
+  // the continuous loop: halving h roughly halves the deviation of the flight (first order).
+  const FlightResult continuous = RunScenario(Parse(kShortFlight));
+  auto deviation = [&](double h) {
+    const FlightResult r = RunScenario(Parse(
+        std::string(kShortFlight) + "measurement: {sample_period: " + std::to_string(h) + "}\n"));
+    double worst = 0.0;
+    for (const char* channel : {"x", "y", "z"}) {
+      worst = std::max(
+          worst, (r.log.Column(channel) - continuous.log.Column(channel)).cwiseAbs().maxCoeff());
+    }
+    return worst;
+  };
+  const double coarse = deviation(0.004);
+  const double fine = deviation(0.002);
+  EXPECT_GT(coarse, 1e-5);  // sampling does change the flight
+  EXPECT_LT(coarse, 0.05);
+  EXPECT_NEAR(coarse / fine, 2.0, 0.5);
+}
+
+TEST(RealConditionsTest, NoisySensorsExampleFliesWithTheFilterTrackingTheSwing) {
+  const Scenario s =
+      LoadScenario(std::string(SLUNG_SOURCE_DIR) + "/examples/scenarios/noisy-sensors.yaml");
+  ASSERT_TRUE(s.measurement.enabled);
+  ASSERT_TRUE(s.measurement.swing_kalman_filter);
+  const FlightResult r = RunScenario(s);
+  // The filter's swing (what the controller sees) against the truth, after the start-up
+  // transient: the angle error is below the raw measurement noise (it filters), and the rate,
+  // which is not measured at all, is far better than differencing the noisy angles, whose
+  // error has std σ√2/h.
+  double angle_error = 0.0, rate_error = 0.0;
+  int n = 0;
+  for (int k = 0; k < r.log.size(); ++k) {
+    if (r.log.time(k) < 1.0) continue;
+    const double ea = r.log.value(k, r.log.ColumnIndex("alpha_seen")) -
+                      r.log.value(k, r.log.ColumnIndex("alpha"));
+    const double er = r.log.value(k, r.log.ColumnIndex("alpha_dot_seen")) -
+                      r.log.value(k, r.log.ColumnIndex("alpha_dot"));
+    angle_error += ea * ea;
+    rate_error += er * er;
+    ++n;
+  }
+  angle_error = std::sqrt(angle_error / n);
+  rate_error = std::sqrt(rate_error / n);
+  const double sigma = s.measurement.sensor.swing_angle_std;
+  EXPECT_LT(angle_error, sigma);
+  EXPECT_LT(rate_error, 0.05 * std::sqrt(2.0) * sigma / s.measurement.sensor.sample_period);
+  // And the task is still done: at the set point at the end, with the mass estimated.
+  const int last = r.log.size() - 1;
+  const Eigen::Vector3d e(r.log.value(last, r.log.ColumnIndex("x")) - 1.0,
+                          r.log.value(last, r.log.ColumnIndex("y")) - 1.0,
+                          r.log.value(last, r.log.ColumnIndex("z")) - 1.0);
+  EXPECT_LT(e.norm(), 0.05);
+  EXPECT_NEAR(r.log.value(last, r.log.ColumnIndex("m_hat")), 1.0, 0.05);
+}
+
+TEST(RealConditionsTest, MeasurementKeysAreChecked) {
+  EXPECT_THAT([] { Parse("measurement: {swing_estimator: {type: kalman}}\n"); },
+              ThrowsMessage<ConfigError>(HasSubstr("key 'measurement.noise.swing'")));
+  EXPECT_THAT(
+      [] {
+        Parse(
+            "measurement: {noise: {swing: 0.01, swing_rate: 0.1}, "
+            "swing_estimator: {type: kalman}}\n");
+      },
+      ThrowsMessage<ConfigError>(HasSubstr("key 'measurement.noise.swing_rate'")));
+  EXPECT_THAT([] { Parse("measurement: {sample_period: 0.5}\n"); },
+              ThrowsMessage<ConfigError>(HasSubstr("key 'measurement.sample_period'")));
+  const Scenario s =
+      Parse("measurement: {noise: {swing: 0.01}, swing_estimator: {type: kalman}}\n");
+  nlohmann::json yaml_friendly = ScenarioToJson(s);
+  yaml_friendly["controller"].erase("gain_schedule_description");
+  EXPECT_EQ(ScenarioToJson(ParseScenario(yaml_friendly.dump(), "resolved.json")),
+            ScenarioToJson(s));
 }
 
 }  // namespace
