@@ -28,8 +28,11 @@ find_package(Threads REQUIRED)
 add_library(slung_options INTERFACE)
 target_compile_options(slung_options INTERFACE -Wall -Wextra -Wpedantic -Werror)
 if(SLUNG_SANITIZE)
+  # GCC 12's -Wmaybe-uninitialized misfires on instrumented std::regex and std::function
+  # internals (GCC bug 105562 family); the warning stays on in the normal build.
   target_compile_options(slung_options INTERFACE -fsanitize=address,undefined
-                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+                         -Wno-maybe-uninitialized)
   target_link_options(slung_options INTERFACE -fsanitize=address,undefined)
 endif()
 
