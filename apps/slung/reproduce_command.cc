@@ -2,15 +2,37 @@
 // cases, written as a report.
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
+#include "design/schedule_comparison.h"
 #include "scenario/reproduction.h"
+#include "systems/controllers/gain_schedule_yaml.h"
 
 namespace slung::cli {
+namespace {
+
+constexpr const char* kDefaultDesignedSchedule = "examples/schedules/designed.yaml";
+
+// The default designed schedule: relative to the working directory (`make demo` runs from the
+// source tree), else to the source tree of a build-tree binary (SOURCE/build*/bin/slung).
+std::string FindDefaultDesignedSchedule() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_regular_file(kDefaultDesignedSchedule, ec)) return kDefaultDesignedSchedule;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return "";
+  const fs::path candidate =
+      exe.parent_path().parent_path().parent_path() / kDefaultDesignedSchedule;
+  return fs::is_regular_file(candidate, ec) ? candidate.string() : "";
+}
+
+}  // namespace
 
 CommandRunner AddReproduceCommand(CLI::App& app) {
   struct Options {
@@ -19,6 +41,8 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
     int jobs = 0;
     bool no_figures = false;
     bool quiet = false;
+    std::string designed_schedule;
+    bool no_design = false;
   };
   auto options = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -27,7 +51,9 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
       "helix, 0.5 and 1 kg) with the var-param controller and the SMC + input-shaper baseline, "
       "and write DIR/report.md, DIR/report.html (self-contained), DIR/table3.csv (measured and "
       "published eta for every cell, and whether they are on the same side of 1), "
-      "DIR/figures/*.png (paper Figs. 3-6, rendered by gnuplot) and DIR/runs/*.csv.");
+      "DIR/figures/*.png (paper Figs. 3-6, rendered by gnuplot) and DIR/runs/*.csv. The report "
+      "ends with a section comparing a designed gain schedule with Table 2 (gains, pole "
+      "migration and stability certificate over 0-1.5 kg, IAE of the same cases).");
   cmd->add_option("--out,-o", options->out, "Output directory (created if missing)")
       ->capture_default_str();
   cmd->add_option("--cases", options->cases,
@@ -39,6 +65,13 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_flag("--no-figures", options->no_figures, "Do not render the PNG figures");
+  cmd->add_option("--designed-schedule", options->designed_schedule,
+                  "Gain schedule YAML compared with Table 2 in the report's design section "
+                  "(default: " +
+                      std::string(kDefaultDesignedSchedule) +
+                      " in the working directory or the source tree; the section says it was "
+                      "skipped if there is none)");
+  cmd->add_flag("--no-design", options->no_design, "Leave out the design comparison section");
   cmd->add_flag("--quiet,-q", options->quiet, "Print only errors and the report's path");
   return [options]() {
     for (const std::string& name : options->cases) {
@@ -46,6 +79,27 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
       for (const PaperCase& c : PaperCases()) known = known || c.name == name;
       if (!known) {
         throw BadInput{"unknown case '" + name + "' for --cases (valid: " + PaperCaseNames() + ")"};
+      }
+    }
+    if (options->no_design && !options->designed_schedule.empty()) {
+      throw BadInput{"--designed-schedule and --no-design exclude each other"};
+    }
+    // Load the designed schedule before flying anything: a bad file is bad input (exit 2).
+    std::string schedule_file = options->designed_schedule;
+    std::string skipped;
+    if (schedule_file.empty() && !options->no_design) {
+      schedule_file = FindDefaultDesignedSchedule();
+      if (schedule_file.empty()) {
+        skipped = std::string("no --designed-schedule was given and ") + kDefaultDesignedSchedule +
+                  " was found neither in the working directory nor in the source tree";
+      }
+    }
+    std::shared_ptr<const GainSchedule> designed;
+    if (!schedule_file.empty()) {
+      try {
+        designed = LoadGainSchedule(schedule_file);
+      } catch (const std::runtime_error& e) {
+        throw BadInput{std::string("--designed-schedule: ") + e.what()};
       }
     }
     PrepareOutputDirectory(options->out);
@@ -64,6 +118,37 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
     report.figures = !options->no_figures;
     report.jobs = options->jobs;
     report.progress = progress;
+    if (designed) {
+      progress("design section: flying " + schedule_file + " on " + std::to_string(cases.size()) +
+               " cases");
+      ScheduleComparisonOptions compare;
+      compare.jobs = options->jobs;
+      const ScheduleComparison comparison =
+          CompareSchedules(cases, designed, schedule_file, compare);
+      report.sections.push_back(
+          ScheduleComparisonSection(comparison, options->out, !options->no_figures));
+      if (!options->quiet) {
+        const auto verdict = [](const ScheduleStability& st) {
+          if (st.failed_masses.empty()) return std::string("certified");
+          char text[128];
+          std::snprintf(text, sizeof(text),
+                        "NOT certified (fails at %zu of the masses, first %g kg)",
+                        st.failed_masses.size(), st.failed_masses.front());
+          return std::string(text);
+        };
+        std::printf(
+            "design section: summed IAE %.4f (Table 2) -> %.4f (designed), %.1f %% lower; "
+            "over %g-%g kg designed %s with margin %.4f 1/s, Table 2 %s\n",
+            comparison.reference_total_iae, comparison.designed_total_iae,
+            100.0 * comparison.iae_reduction, compare.mass_min, compare.mass_max,
+            verdict(comparison.designed_stability).c_str(),
+            -comparison.designed_stability.max_abscissa,
+            verdict(comparison.reference_stability).c_str());
+      }
+    } else if (!options->no_design) {
+      report.sections.push_back(SkippedScheduleComparisonSection(skipped));
+      if (!options->quiet) std::printf("design section skipped: %s\n", skipped.c_str());
+    }
     const ReportFiles files = WriteReproductionReport(cases, options->out, report);
     if (files.figures_skipped && !options->no_figures) {
       std::fprintf(stderr, "slung: warning: %s\n", files.figures_note.c_str());

@@ -2,8 +2,6 @@
 // and the SMC scenario keys through `slung simulate`.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include "tests/common/cli_runner.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,6 +11,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+
+#include "tests/common/cli_runner.h"
 
 namespace {
 
@@ -110,12 +110,18 @@ TEST_F(SlungReproduceTest, FullRunIsDeterministic) {
   EXPECT_EQ(Lines(table), 21);
   const std::string html = Slurp(fs::path(Out("a")) / "report.html");
   EXPECT_THAT(html, HasSubstr("of 20 cells of Table 3"));
+  // The design section with the shipped schedule (found relative to the working directory).
+  EXPECT_THAT(html, HasSubstr("<h2>Designed gain schedule against Table 2</h2>"));
+  EXPECT_THAT(html, HasSubstr("Summed IAE of the 4 cases"));
+  EXPECT_THAT(html, HasSubstr("Table 2: NOT certified"));
+  EXPECT_THAT(first.output, HasSubstr("design section: summed IAE"));
   if (!fs::exists(fs::path(Out("a")) / "figures")) {
     EXPECT_THAT(first.output, HasSubstr("warning"));  // no gnuplot on this machine
   } else {
     EXPECT_EQ(std::distance(fs::directory_iterator(fs::path(Out("a")) / "figures"),
                             fs::directory_iterator()),
-              12);
+              15);  // 12 paper figures and 3 of the design section
+    EXPECT_THAT(Slurp(fs::path(Out("a")) / "report.md"), HasSubstr("](figures/design-poles.png)"));
     EXPECT_THAT(html, HasSubstr("src=\"data:image/png;base64,"));
     EXPECT_THAT(Slurp(fs::path(Out("a")) / "report.md"),
                 HasSubstr("](figures/p2p-0.5-a-position-swing.png)"));
@@ -124,6 +130,70 @@ TEST_F(SlungReproduceTest, FullRunIsDeterministic) {
   ASSERT_EQ(second.exit_code, 0) << second.output;
   EXPECT_THAT(second.output, Not(HasSubstr("[1/8]")));
   EXPECT_EQ(Slurp(fs::path(Out("b")) / "table3.csv"), table);
+  // The design section does not depend on the thread count either (figures aside).
+  const auto section = [](const std::string& md) {
+    const size_t a = md.find("## Designed gain schedule against Table 2");
+    return md.substr(a, md.find("## Parameters") - a);
+  };
+  const std::string md_a = Slurp(fs::path(Out("a")) / "report.md");
+  const std::string md_b = Slurp(fs::path(Out("b")) / "report.md");
+  EXPECT_EQ(section(md_a).substr(0, section(md_a).find("![")),
+            section(md_b).substr(0, section(md_b).find("Figures (gains")));
+}
+
+// --designed-schedule: a bad or missing file is bad input (exit 2, file and key named, nothing
+// written); --no-design leaves the section out; a named file is used as given.
+TEST_F(SlungReproduceTest, DesignedScheduleOption) {
+  const fs::path bad = dir_ / "bad.yaml";
+  std::ofstream(bad) << "type: knots\nknots:\n  - {mass: 0, kpq: [1, 1, 6], kdq: [3, 3, 7], "
+                        "kpl: [0, 0], kdl: [0, 0], km: -1}\n";
+  CommandResult run =
+      Slung("reproduce --cases p2p-1 --designed-schedule " + bad.string() + " --out " + Out());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("bad.yaml"));
+  EXPECT_THAT(run.output, HasSubstr("km"));
+  EXPECT_FALSE(fs::exists(Out()));
+  run = Slung("reproduce --cases p2p-1 --designed-schedule " + (dir_ / "none.yaml").string() +
+              " --out " + Out());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("none.yaml"));
+  EXPECT_FALSE(fs::exists(Out()));
+  EXPECT_EQ(Slung("reproduce --no-design --designed-schedule x.yaml --out " + Out()).exit_code, 2);
+
+  run = Slung("reproduce --cases p2p-1 --no-figures --no-design --out " + Out("none"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(Slurp(fs::path(Out("none")) / "report.md"), Not(HasSubstr("Designed gain")));
+
+  // Table 2 as the "designed" schedule: no reduction, and both fail at 0 kg.
+  run = Slung(
+      "reproduce --cases p2p-1 --no-figures --designed-schedule "
+      "examples/schedules/paper-table2.yaml --out " +
+      Out("t2"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string md = Slurp(fs::path(Out("t2")) / "report.md");
+  EXPECT_THAT(md, HasSubstr("`examples/schedules/paper-table2.yaml`"));
+  EXPECT_THAT(md, HasSubstr("**0.0 % lower**"));
+  EXPECT_THAT(md, HasSubstr("**Designed: NOT certified**"));
+}
+
+// Without a schedule in the working directory or the binary's source tree, the section says it
+// was skipped and why, and the run succeeds.
+TEST_F(SlungReproduceTest, DesignSectionSkippedWithoutASchedule) {
+  const fs::path bin = dir_ / "tree" / "build" / "bin";
+  fs::create_directories(bin);
+  fs::copy_file(fs::path(SLUNG_BINARY_DIR) / "bin" / "slung", bin / "slung");
+  const std::string command = "cd " + dir_.string() + " && " + (bin / "slung").string() +
+                              " reproduce --cases p2p-1 --no-figures --out " + Out() + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buffer;
+  while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << output;
+  EXPECT_THAT(output, HasSubstr("design section skipped"));
+  const std::string md = Slurp(fs::path(Out()) / "report.md");
+  EXPECT_THAT(md, HasSubstr("## Designed gain schedule against Table 2\n\n**Skipped:** no "
+                            "--designed-schedule was given"));
 }
 
 // The SMC baseline as a scenario for `slung simulate`: the keys, their resolution in

@@ -210,5 +210,49 @@ TEST_F(ReproductionTest, MissingGnuplotSkipsOnlyTheFigures) {
   EXPECT_FALSE(fs::exists(dir_ / "figures"));
 }
 
+// Extra sections (ReportOptions::sections): placed after the paper's figures and before
+// "Parameters", the body verbatim in Markdown and rendered in HTML, figures embedded, a missing
+// figure stated.
+TEST_F(ReproductionTest, ExtraSectionsAreAppendedInOrder) {
+  ReproductionOptions options;
+  options.cases = {"p2p-1"};
+  const std::vector<ReproductionCase> cases = RunReproduction(options);
+  fs::create_directories(dir_ / "figures");
+  WriteFileAtomically((dir_ / "figures" / "extra.png").string(), "abc");  // base64: YWJj
+  ReportOptions report;
+  report.figures = false;
+  const std::string body =
+      "Intro with **bold** and `code`.\n\n### Sub heading\n\n- first item\n- second item\n\n"
+      "| a | b |\n|---|---:|\n| 1 | 2 |\n| 3 | 4 |\n\nLast paragraph\ncontinued.";
+  report.sections.push_back(
+      {"Extra one", body, {{"figures/extra.png", "the caption"}, {"figures/none.png", "gone"}}});
+  report.sections.push_back({"Extra two", "Second body.", {}});
+  const ReportFiles files = WriteReproductionReport(cases, dir_.string(), report);
+
+  const std::string md = ReadFile(files.markdown);
+  const size_t figures = md.find("## Figures (paper Figs. 3–6)");
+  const size_t one = md.find("## Extra one\n\n" + body + "\n");
+  const size_t two = md.find("## Extra two\n\nSecond body.");
+  const size_t parameters = md.find("## Parameters");
+  ASSERT_NE(one, std::string::npos) << md;
+  ASSERT_NE(two, std::string::npos);
+  EXPECT_LT(figures, one);
+  EXPECT_LT(one, two);
+  EXPECT_LT(two, parameters);
+  EXPECT_NE(md.find("![the caption](figures/extra.png)"), std::string::npos);
+  EXPECT_NE(md.find("`figures/none.png` is missing"), std::string::npos);
+
+  const std::string html = ReadFile(files.html);
+  EXPECT_NE(html.find("<h2>Extra one</h2>\n<p>Intro with <strong>bold</strong> and "
+                      "<code>code</code>.</p>\n<h3>Sub heading</h3>\n<ul>\n<li>first item</li>\n"
+                      "<li>second item</li>\n</ul>\n<table>\n<tr><th>a</th><th>b</th></tr>\n"
+                      "<tr><td>1</td><td>2</td></tr>\n<tr><td>3</td><td>4</td></tr>\n</table>\n"
+                      "<p>Last paragraph continued.</p>\n"),
+            std::string::npos)
+      << html;
+  EXPECT_NE(html.find("src=\"data:image/png;base64,YWJj\""), std::string::npos);
+  EXPECT_NE(html.find("<h2>Extra two</h2>\n<p>Second body.</p>"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace slung
