@@ -1,11 +1,12 @@
 # Monte Carlo robustness campaign on the paper's point-to-point case: unknown payload mass,
 # uncertain cable length, a wrong initial mass estimate and two gain schedules (the paper's
-# Table 2 and the designed one), 200 flights of 20 s.
+# Table 2 and the designed one), 1,000 flights of 20 s. This is the throughput benchmark of
+# docs/sweeps.md (about 10 s on 2 cores).
 #   build/bin/slung sweep examples/sweeps/p2p-monte-carlo.yaml --out out/sweep-mc
 scenario: ../scenarios/paper-p2p-1kg.yaml
 seed: 2024
 mode: monte_carlo
-flights: 200
+flights: 1000
 parameters:
   - key: payload.mass
     uniform: {min: 0.2, max: 1.4}                    # kg

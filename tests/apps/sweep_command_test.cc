@@ -55,7 +55,7 @@ class SweepCommandTest : public ::testing::Test {
     // Short flights in turbulence: each flight's seed changes its result.
     std::ofstream(dir_ / "scenario.yaml")
         << "payload: {mass: 0.5}\nwind: {mean: [1, 0, 0], turbulence: {sigma: [0.6, 0.6, "
-           "0.3]}}\nsimulation: {duration: 3}\n";
+           "0.3]}}\nsimulation: {duration: 2}\n";
     Sweep(24);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -96,10 +96,14 @@ TEST_F(SweepCommandTest, ShippedExamplesRunAsIs) {
     EXPECT_TRUE(fs::exists(Out("grid") + "/plots/histograms.png"));
     EXPECT_TRUE(fs::exists(Out("grid") + "/plots/vs_payload_mass.png"));
   }
-  const CommandResult mc = Slung("sweep " + source + "/examples/sweeps/p2p-monte-carlo.yaml " +
-                                 "--out " + Out("mc") + " --jobs 2 --no-plots --quiet");
-  ASSERT_EQ(mc.exit_code, 0) << mc.output;
-  EXPECT_EQ(Lines(Slurp(Out("mc") + "/flights.csv")).size(), 201u);
+  // The larger examples: valid as shipped and flying (a few flights each, to stay fast).
+  for (const char* example : {"p2p-monte-carlo.yaml", "gusty-wind-intensity.yaml"}) {
+    const CommandResult part = Slung("sweep " + source + "/examples/sweeps/" + example + " --out " +
+                                     Out(example) + " --limit 2 --quiet");
+    ASSERT_EQ(part.exit_code, 0) << example << "\n" << part.output;
+    EXPECT_EQ(Flew(part.output), std::make_pair(2, 0)) << example;
+    EXPECT_EQ(Lines(Slurp(Out(example) + "/journal/rank-0.jsonl")).size(), 2u);
+  }
 }
 
 TEST_F(SweepCommandTest, OutputsAreIdenticalForAnyThreadCount) {

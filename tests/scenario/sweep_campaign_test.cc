@@ -168,7 +168,7 @@ parameters:
   - key: payload.mass
     uniform: {min: 0.3, max: 1.0}
 )");
-  std::vector<int> indices = {8, 0, 3, 5, 1, 2, 7, 6, 4};
+  const std::vector<int> indices = {8, 0, 3, 5, 1, 2, 7, 6, 4};
   int calls = 0;
   const std::vector<SweepFlight> one =
       FlySweepFlights(c, indices, 1, [&](const SweepFlight&) { ++calls; });
@@ -181,9 +181,26 @@ parameters:
     EXPECT_TRUE(one[k] == three[k]) << "flight " << indices[k];
     EXPECT_EQ(one[k].status, "ok") << one[k].reason;
   }
-  // Turbulence is seeded per flight: two flights with different seeds differ even at the
-  // same mass would be hard to arrange; instead the same flight flown alone is identical.
+  // A flight flown alone, outside any pool, gives the same row.
   EXPECT_TRUE(c.Fly(5) == one[3]);
+}
+
+TEST_F(SweepCampaignTest, RepeatsOfAGridPointFlyTheirOwnTurbulence) {
+  const SweepCampaign c = Make(R"(
+mode: grid
+repeats: 3
+overrides: {wind.turbulence.sigma: [1, 1, 0.5]}
+parameters:
+  - key: payload.mass
+    values: [0.5]
+metrics: [position_iae]
+)");
+  const SweepFlight a = c.Fly(0), b = c.Fly(1), d = c.Fly(2);
+  ASSERT_EQ(a.status, "ok") << a.reason;
+  // Same parameters, different seeds: the turbulence, hence the error integral, differs.
+  EXPECT_NE(a.metrics[0], b.metrics[0]);
+  EXPECT_NE(b.metrics[0], d.metrics[0]);
+  EXPECT_TRUE(c.Fly(1) == b);
 }
 
 TEST_F(SweepCampaignTest, StopEndsTheCampaignBetweenFlights) {
