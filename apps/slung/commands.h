@@ -15,5 +15,6 @@ CommandRunner AddReproduceCommand(CLI::App& app);
 CommandRunner AddVerifyCommand(CLI::App& app);
 CommandRunner AddDesignCommand(CLI::App& app);
 CommandRunner AddSweepCommand(CLI::App& app);
+CommandRunner AddCapacityCommand(CLI::App& app);
 
 }  // namespace slung::cli

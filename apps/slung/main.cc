@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   add(AddVerifyCommand(app));
   add(AddDesignCommand(app));
   add(AddSweepCommand(app));
+  add(AddCapacityCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
