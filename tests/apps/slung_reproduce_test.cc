@@ -118,9 +118,15 @@ TEST_F(SlungReproduceTest, FullRunIsDeterministic) {
   if (!fs::exists(fs::path(Out("a")) / "figures")) {
     EXPECT_THAT(first.output, HasSubstr("warning"));  // no gnuplot on this machine
   } else {
-    EXPECT_EQ(std::distance(fs::directory_iterator(fs::path(Out("a")) / "figures"),
-                            fs::directory_iterator()),
-              15);  // 12 paper figures and 3 of the design section
+    // 12 paper figures (3 per case) and 3 of the design section; other sections add their own.
+    int paper = 0, design = 0;
+    for (const auto& entry : fs::directory_iterator(fs::path(Out("a")) / "figures")) {
+      const std::string name = entry.path().filename().string();
+      paper += name.rfind("p2p-", 0) == 0 || name.rfind("helix-", 0) == 0;
+      design += name.rfind("design-", 0) == 0;
+    }
+    EXPECT_EQ(paper, 12);
+    EXPECT_EQ(design, 3);
     EXPECT_THAT(Slurp(fs::path(Out("a")) / "report.md"), HasSubstr("](figures/design-poles.png)"));
     EXPECT_THAT(html, HasSubstr("src=\"data:image/png;base64,"));
     EXPECT_THAT(Slurp(fs::path(Out("a")) / "report.md"),
