@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 
@@ -23,6 +24,16 @@ std::string FormatDouble(const char* format, double v) {
   return buffer;
 }
 
+// The shortest "%.{15,16,17}g" that reads back as `v` (0.4, not 0.40000000000000002).
+std::string RoundTrip(double v) {
+  if (!std::isfinite(v)) return FormatDouble("%g", v);
+  for (const char* format : {"%.15g", "%.16g"}) {
+    const std::string s = FormatDouble(format, v);
+    if (std::strtod(s.c_str(), nullptr) == v) return s;
+  }
+  return FormatDouble("%.17g", v);
+}
+
 // A scalar as a number if it reads as a finite one, else as a word; a list of numbers as a
 // list value.
 SweepValue ScalarValue(const ConfigReader& r, const std::string& key, const YAML::Node& node) {
@@ -33,7 +44,7 @@ SweepValue ScalarValue(const ConfigReader& r, const std::string& key, const YAML
       if (!e.IsScalar() || !YAML::convert<double>::decode(e, v) || !std::isfinite(v)) {
         r.Fail(key, "expected lists of finite numbers as list values");
       }
-      text += (text.size() > 1 ? ", " : "") + FormatDouble("%.17g", v);
+      text += (text.size() > 1 ? ", " : "") + RoundTrip(v);
     }
     SweepValue value = SweepValue::Text(text + "]");
     value.is_list = true;
@@ -269,7 +280,7 @@ std::string SweepValue::ToString() const {
 YAML::Node SweepValue::ToYaml(int broadcast) const {
   if (is_list) return YAML::Load(text);
   if (!is_number) return YAML::Node(text);
-  const std::string scalar = FormatDouble("%.17g", number);
+  const std::string scalar = RoundTrip(number);
   if (broadcast <= 0) return YAML::Node(scalar);
   YAML::Node list(YAML::NodeType::Sequence);
   for (int k = 0; k < broadcast; ++k) list.push_back(scalar);

@@ -23,7 +23,7 @@ struct SweepValue {
   static SweepValue Text(std::string s);
   /// "%.10g" of the number (C locale) or the text, as in flights.csv.
   std::string ToString() const;
-  /// The value as set in the scenario: numbers printed with "%.17g" (round-trip exact); with
+  /// The value as set in the scenario: numbers in the shortest form that reads back exactly; with
   /// `broadcast` > 0 a number becomes a list of that many copies.
   YAML::Node ToYaml(int broadcast = 0) const;
   bool operator==(const SweepValue& other) const = default;
