@@ -11,6 +11,7 @@
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
 #include "design/schedule_comparison.h"
+#include "scenario/real_conditions_report.h"
 #include "scenario/reproduction.h"
 #include "systems/controllers/gain_schedule_yaml.h"
 
@@ -32,6 +33,25 @@ std::string FindDefaultDesignedSchedule() {
   return fs::is_regular_file(candidate, ec) ? candidate.string() : "";
 }
 
+// The real-condition example scenarios: examples/scenarios/ in the working directory, else in
+// the source tree of a build-tree binary; empty if neither has all of them.
+std::vector<std::string> FindRealConditionExamples() {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> roots = {fs::path(".")};
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) roots.push_back(exe.parent_path().parent_path().parent_path());
+  for (const fs::path& root : roots) {
+    std::vector<std::string> files;
+    for (const std::string& name : RealConditionsExampleNames()) {
+      const fs::path file = root / "examples" / "scenarios" / (name + ".yaml");
+      if (fs::is_regular_file(file, ec)) files.push_back(file.lexically_normal().string());
+    }
+    if (files.size() == RealConditionsExampleNames().size()) return files;
+  }
+  return {};
+}
+
 }  // namespace
 
 CommandRunner AddReproduceCommand(CLI::App& app) {
@@ -43,6 +63,8 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
     bool quiet = false;
     std::string designed_schedule;
     bool no_design = false;
+    std::vector<std::string> conditions;
+    bool no_conditions = false;
   };
   auto options = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -72,6 +94,13 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
                       " in the working directory or the source tree; the section says it was "
                       "skipped if there is none)");
   cmd->add_flag("--no-design", options->no_design, "Leave out the design comparison section");
+  cmd->add_option("--conditions", options->conditions,
+                  "Scenario files flown in the report's real-flight-conditions section (default: "
+                  "examples/scenarios/{gusty-wind,payload-pickup-release,"
+                  "thrust-limited-heavy-payload,noisy-sensors}.yaml in the working directory or "
+                  "the source tree)");
+  cmd->add_flag("--no-conditions", options->no_conditions,
+                "Leave out the real-flight-conditions section");
   cmd->add_flag("--quiet,-q", options->quiet, "Print only errors and the report's path");
   return [options]() {
     for (const std::string& name : options->cases) {
@@ -102,6 +131,15 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
         throw BadInput{std::string("--designed-schedule: ") + e.what()};
       }
     }
+    if (options->no_conditions && !options->conditions.empty()) {
+      throw BadInput{"--conditions and --no-conditions exclude each other"};
+    }
+    std::vector<std::string> condition_files = options->conditions;
+    if (condition_files.empty() && !options->no_conditions) {
+      condition_files = FindRealConditionExamples();
+    }
+    // Read the scenarios before flying anything: a bad file is bad input (exit 2).
+    for (const std::string& file : condition_files) LoadScenario(file);
     PrepareOutputDirectory(options->out);
     const auto start = std::chrono::steady_clock::now();
     auto progress = [options](const std::string& message) {
@@ -148,6 +186,18 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
     } else if (!options->no_design) {
       report.sections.push_back(SkippedScheduleComparisonSection(skipped));
       if (!options->quiet) std::printf("design section skipped: %s\n", skipped.c_str());
+    }
+    if (!condition_files.empty()) {
+      const std::vector<RealConditionsFlight> flights =
+          RunRealConditions(condition_files, options->jobs, progress);
+      report.sections.push_back(RealConditionsSection(flights, options->out, !options->no_figures));
+    } else if (!options->no_conditions) {
+      const std::string why =
+          "the example scenarios (examples/scenarios/) were found neither in the working "
+          "directory nor in the source tree; pass them with --conditions FILE...";
+      report.sections.push_back(
+          {"Beyond the paper: real flight conditions", "Skipped: " + why + ".\n", {}});
+      if (!options->quiet) std::printf("real-conditions section skipped: %s\n", why.c_str());
     }
     const ReportFiles files = WriteReproductionReport(cases, options->out, report);
     if (files.figures_skipped && !options->no_figures) {
