@@ -153,7 +153,12 @@ void PrepareSweepDirectory(const std::string& directory, const SweepConfig& conf
   const std::string path = (fs::path(directory) / "campaign.json").string();
   std::error_code ec;
   if (restart) {
+    // The old outputs go too: they would otherwise sit beside an unfinished new campaign.
     fs::remove_all(SweepJournalDirectory(directory), ec);
+    fs::remove_all(fs::path(directory) / "plots", ec);
+    for (const char* f : {"flights.csv", "summary.json", "summary.md"}) {
+      fs::remove(fs::path(directory) / f, ec);
+    }
   } else if (fs::exists(path, ec)) {
     const nlohmann::json j = nlohmann::json::parse(ReadFile(path), nullptr, false);
     const std::string hash = j.is_object() && j.contains("hash") && j["hash"].is_string()

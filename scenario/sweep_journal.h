@@ -50,7 +50,8 @@ std::vector<SweepFlight> ReadSweepJournal(const std::string& directory, const Sw
 
 /// Starts or resumes the campaign in `directory`: if DIR/campaign.json exists its hash must
 /// equal config.hash, else ConfigError explains (another sweep or scenario file) and suggests
-/// --restart; with `restart` the journal is deleted first. Writes DIR/campaign.json atomically.
+/// --restart; with `restart` the journal and the outputs of the old campaign are deleted first.
+/// Writes DIR/campaign.json atomically.
 void PrepareSweepDirectory(const std::string& directory, const SweepConfig& config, bool restart);
 
 }  // namespace slung

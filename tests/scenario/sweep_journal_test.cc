@@ -134,8 +134,10 @@ TEST_F(SweepJournalTest, ADirectoryOfAnotherCampaignIsRefusedUnlessRestarted) {
                                     "from a different sweep or scenario file"));
     EXPECT_THAT(e.what(), HasSubstr("--restart"));
   }
+  std::ofstream(fs::path(out) / "flights.csv") << "old\n";
   PrepareSweepDirectory(out, Config(11), true);
   EXPECT_TRUE(ReadSweepJournal(out, Config(11)).empty());
+  EXPECT_FALSE(fs::exists(fs::path(out) / "flights.csv"));  // no stale outputs beside it
   PrepareSweepDirectory(out, Config(11), false);
 }
 
