@@ -1,5 +1,6 @@
 // `slung sweep SWEEP.yaml --out DIR`: Monte Carlo and grid campaigns of flights, on threads and
 // (when launched by mpirun) MPI ranks, resumable from a journal (docs/sweeps.md).
+#include <malloc.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -267,6 +268,11 @@ CommandRunner AddSweepCommand(CLI::App& app) {
     if (options->limit > 0 && static_cast<int>(todo.size()) > options->limit) {
       todo.resize(static_cast<size_t>(options->limit));
     }
+    // Every flight allocates and frees a few MB of log buffers. By default glibc returns them
+    // to the kernel (mmap threshold, heap trimming) and the next flight faults them in again:
+    // measured here, a quarter of the CPU time of a campaign went to those page faults.
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    mallopt(M_TRIM_THRESHOLD, 512 << 20);
     int jobs = options->jobs;
     if (jobs == 0) {
       jobs = HardwareJobs();
