@@ -31,7 +31,7 @@ class ScheduleParametrization {
   std::vector<std::string> Names() const;
 
  private:
-  const DesignConfig& config_;
+  DesignConfig config_;
   std::vector<int> free_gains_;  // KnotGain indices that are designed
   bool km_free_ = false;
   Eigen::VectorXd lower_, upper_;

@@ -179,8 +179,11 @@ LinearModel ExpressInCoordinates(const LinearModel& model, const Eigen::MatrixXd
   LinearModel out = model;
   const Eigen::MatrixXd a_phi = model.a * basis;
   out.a = qr.solve(a_phi);
-  out.b = qr.solve(model.b);
-  out.c = model.c * basis;
+  // Eigen's triangular solve binds a reference to the null data of a zero-column right-hand
+  // side (UBSan reports it), so models without inputs or outputs skip the products.
+  out.b =
+      model.b.cols() > 0 ? Eigen::MatrixXd(qr.solve(model.b)) : Eigen::MatrixXd(basis.cols(), 0);
+  out.c = model.c.rows() > 0 ? Eigen::MatrixXd(model.c * basis) : Eigen::MatrixXd(0, basis.cols());
   out.xdot0 = qr.solve(model.xdot0);
   if (invariance_residual != nullptr) {
     *invariance_residual = (a_phi - basis * out.a).norm() / std::max(1.0, a_phi.norm());
