@@ -36,24 +36,56 @@ if(SLUNG_SANITIZE)
   target_link_options(slung_options INTERFACE -fsanitize=address,undefined)
 endif()
 
-# The library: every .cc under systems/, analysis/ and design/.
-file(GLOB_RECURSE SLUNG_SOURCES CONFIGURE_DEPENDS
-     ${PROJECT_SOURCE_DIR}/systems/*.cc
-     ${PROJECT_SOURCE_DIR}/analysis/*.cc
-     ${PROJECT_SOURCE_DIR}/design/*.cc
-     ${PROJECT_SOURCE_DIR}/scenario/*.cc)
-add_library(slung ${SLUNG_SOURCES})
-add_library(slung::slung ALIAS slung)
-target_include_directories(slung PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:include/slung>)
-target_link_libraries(slung
+# The library, one static target per layer (docs/architecture.md). A layer links the layers it
+# may use PUBLIC (its headers include theirs) and external libraries PRIVATE unless its headers
+# need them, so that, e.g., systems/ cannot reach yaml-cpp or the optimisers.
+# slung_add_layer(NAME LAYERS <lower layers> PUBLIC <libs> PRIVATE <libs> HEADERS <families>)
+# HEADERS names the guarded external header families the layer may include (yaml-cpp, nlopt,
+# ipopt, cli11, mpi); tests/layering_test.cc checks every #include against these declarations.
+set(SLUNG_LAYER_NAMES "")
+function(slung_add_layer name)
+  cmake_parse_arguments(PARSE_ARGV 1 L "" "" "LAYERS;PUBLIC;PRIVATE;HEADERS")
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${name}/*.cc)
+  add_library(slung_${name} STATIC ${sources})
+  add_library(slung::${name} ALIAS slung_${name})
+  target_include_directories(slung_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:include/slung>)
+  list(TRANSFORM L_LAYERS PREPEND slung_ OUTPUT_VARIABLE layer_targets)
+  target_link_libraries(slung_${name} PUBLIC ${layer_targets} ${L_PUBLIC}
+                        PRIVATE ${L_PRIVATE} $<BUILD_INTERFACE:slung_options>)
+  target_compile_features(slung_${name} PUBLIC cxx_std_20)
+  set_target_properties(slung_${name} PROPERTIES EXPORT_NAME ${name}
+                        POSITION_INDEPENDENT_CODE ON)
+  string(REPLACE ";" "," layers "${L_LAYERS}")
+  string(REPLACE ";" "," headers "${L_HEADERS}")
+  set_property(GLOBAL APPEND PROPERTY SLUNG_LAYERS "${name}:${layers}:${headers}")
+  set(SLUNG_LAYER_NAMES ${SLUNG_LAYER_NAMES} ${name} PARENT_SCOPE)
+endfunction()
+
+slung_add_layer(common PUBLIC nlohmann_json::nlohmann_json PRIVATE Threads::Threads)
+slung_add_layer(systems LAYERS common
   PUBLIC Eigen3::Eigen SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
-         SUNDIALS::sunlinsoldense SUNDIALS::sunnonlinsolfixedpoint yaml-cpp NLopt::nlopt
-         PkgConfig::IPOPT nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE $<BUILD_INTERFACE:slung_options>)
-target_compile_features(slung PUBLIC cxx_std_20)
-set_target_properties(slung PROPERTIES EXPORT_NAME slung POSITION_INDEPENDENT_CODE ON)
+         SUNDIALS::sunlinsoldense SUNDIALS::sunnonlinsolfixedpoint)
+slung_add_layer(analysis LAYERS systems common)
+slung_add_layer(config LAYERS systems common PRIVATE yaml-cpp HEADERS yaml-cpp)
+slung_add_layer(closed_loop LAYERS config analysis systems common)
+slung_add_layer(stability LAYERS systems common)
+slung_add_layer(design LAYERS stability closed_loop config analysis systems common
+  PRIVATE NLopt::nlopt PkgConfig::IPOPT HEADERS nlopt ipopt)
+slung_add_layer(campaigns LAYERS closed_loop config analysis systems common
+  PRIVATE yaml-cpp Threads::Threads HEADERS yaml-cpp)
+slung_add_layer(reports LAYERS design campaigns stability closed_loop config analysis systems
+  common PRIVATE Threads::Threads)
+set_property(GLOBAL APPEND PROPERTY SLUNG_LAYERS
+  "apps:reports,design,campaigns,stability,closed_loop,config,analysis,systems,common:cli11,mpi")
+
+# slung::slung: every layer.
+add_library(slung INTERFACE)
+add_library(slung::slung ALIAS slung)
+list(TRANSFORM SLUNG_LAYER_NAMES PREPEND slung_ OUTPUT_VARIABLE SLUNG_LAYER_TARGETS)
+target_link_libraries(slung INTERFACE ${SLUNG_LAYER_TARGETS})
+set_target_properties(slung PROPERTIES EXPORT_NAME slung)
 
 # The command-line tool.
 file(GLOB SLUNG_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/slung/*.cc)
@@ -102,11 +134,11 @@ endif()
 # Installation: headers, library and a CMake package (find_package(slung) -> slung::slung).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-foreach(dir systems analysis design scenario)
+foreach(dir ${SLUNG_LAYER_NAMES})
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION include/slung/${dir}
           FILES_MATCHING PATTERN "*.h")
 endforeach()
-install(TARGETS slung EXPORT slungTargets
+install(TARGETS slung ${SLUNG_LAYER_TARGETS} EXPORT slungTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 if(TARGET slung_cli)

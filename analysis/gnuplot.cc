@@ -10,7 +10,7 @@
 #include <string>
 #include <system_error>
 
-#include "analysis/atomic_file.h"
+#include "common/atomic_file.h"
 
 namespace slung {
 namespace {

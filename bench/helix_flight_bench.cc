@@ -8,8 +8,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "scenario/closed_loop.h"
-#include "scenario/scenario.h"
+#include "closed_loop/closed_loop.h"
+#include "config/scenario.h"
 #include "systems/controllers/geometric_attitude_controller.h"
 #include "systems/controllers/parameter_adaptive_control_law.h"
 #include "systems/disturbances/drag_disturbance.h"

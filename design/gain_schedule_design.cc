@@ -11,10 +11,10 @@
 #include <thread>
 
 #include "analysis/metrics.h"
-#include "design/closed_loop_matrix.h"
-#include "design/lyapunov.h"
-#include "scenario/closed_loop.h"
-#include "systems/controllers/gain_schedule_yaml.h"
+#include "stability/closed_loop_matrix.h"
+#include "stability/lyapunov.h"
+#include "closed_loop/closed_loop.h"
+#include "config/gain_schedule_yaml.h"
 #include "systems/simulation/simulation_error.h"
 #include "systems/simulation/simulator.h"
 

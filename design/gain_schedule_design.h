@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "design/design_config.h"
+#include "config/design_config.h"
 #include "systems/controllers/knot_gain_schedule.h"
 
 namespace slung {

@@ -1,6 +1,6 @@
 find_package(GTest REQUIRED)
 
-# One executable per *_test.cc, named after its path (tests/framework/diagram_test.cc ->
+# One executable per *_test.cc, named after its path (tests/systems/framework/diagram_test.cc ->
 # framework_diagram_test), run with the source tree's root as working directory.
 file(GLOB_RECURSE SLUNG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 foreach(src ${SLUNG_TEST_SOURCES})
@@ -11,8 +11,14 @@ foreach(src ${SLUNG_TEST_SOURCES})
   target_link_libraries(${name} PRIVATE slung GTest::gtest_main GTest::gmock slung_options)
   target_compile_definitions(${name} PRIVATE SLUNG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              SLUNG_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+
+# The layer table declared by slung_add_layer, for the layering test.
+get_property(SLUNG_LAYERS GLOBAL PROPERTY SLUNG_LAYERS)
+string(REPLACE ";" "|" SLUNG_LAYERS "${SLUNG_LAYERS}")
+target_compile_definitions(layering_test PRIVATE "SLUNG_LAYERS=\"${SLUNG_LAYERS}\"")
 
 # Extra test registrations (CLI and installation tests) live beside their sources.
 file(GLOB_RECURSE SLUNG_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/tests.cmake)

@@ -1,5 +1,5 @@
 // `slung capacity SCENARIO.yaml [--out DIR]`: the largest payload mass each controller still
-// carries through the scenario, by bisection (design/payload_capacity.h, docs/capacity.md).
+// carries through the scenario, by bisection (campaigns/payload_capacity.h, docs/capacity.md).
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "analysis/atomic_file.h"
+#include "common/atomic_file.h"
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
-#include "design/payload_capacity.h"
-#include "scenario/scenario.h"
+#include "campaigns/payload_capacity.h"
+#include "config/scenario.h"
 
 namespace slung::cli {
 

@@ -10,14 +10,14 @@
 #include <memory>
 #include <sstream>
 
-#include "analysis/atomic_file.h"
+#include "common/atomic_file.h"
 #include "analysis/gnuplot.h"
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
-#include "design/closed_loop_matrix.h"
-#include "design/design_config.h"
+#include "stability/closed_loop_matrix.h"
+#include "config/design_config.h"
 #include "design/gain_schedule_design.h"
-#include "systems/controllers/gain_schedule_yaml.h"
+#include "config/gain_schedule_yaml.h"
 #include "systems/controllers/paper_gain_schedule.h"
 
 namespace slung::cli {

@@ -5,10 +5,10 @@
 
 #include <CLI/CLI.hpp>
 
-#include "analysis/atomic_file.h"
+#include "common/atomic_file.h"
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
-#include "scenario/config_reader.h"
+#include "config/config_reader.h"
 #include "systems/simulation/simulation_error.h"
 
 int main(int argc, char** argv) {

@@ -10,10 +10,10 @@
 
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
-#include "design/schedule_comparison.h"
-#include "scenario/real_conditions_report.h"
-#include "scenario/reproduction.h"
-#include "systems/controllers/gain_schedule_yaml.h"
+#include "reports/schedule_comparison.h"
+#include "reports/real_conditions_report.h"
+#include "reports/reproduction.h"
+#include "config/gain_schedule_yaml.h"
 
 namespace slung::cli {
 namespace {

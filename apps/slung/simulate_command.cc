@@ -3,11 +3,12 @@
 #include <cstdio>
 #include <memory>
 
-#include "analysis/atomic_file.h"
+#include "analysis/time_series_csv.h"
+#include "common/atomic_file.h"
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
-#include "scenario/scenario.h"
-#include "scenario/scenario_runner.h"
+#include "config/scenario.h"
+#include "closed_loop/scenario_runner.h"
 
 namespace slung::cli {
 

@@ -17,13 +17,13 @@
 #include <mpi.h>
 #endif
 
-#include "analysis/atomic_file.h"
+#include "common/atomic_file.h"
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
-#include "scenario/sweep_campaign.h"
-#include "scenario/sweep_config.h"
-#include "scenario/sweep_journal.h"
-#include "scenario/sweep_report.h"
+#include "campaigns/sweep_campaign.h"
+#include "config/sweep_config.h"
+#include "campaigns/sweep_journal.h"
+#include "reports/sweep_report.h"
 
 namespace slung::cli {
 namespace {

@@ -1,5 +1,5 @@
 // `slung verify SCHEDULE.yaml [--masses a:b:step] [--margin σ] [--out FILE.json]`: the
-// stability certificate of a gain schedule (design/stability_certificate.h) over payload mass.
+// stability certificate of a gain schedule (stability/stability_certificate.h) over payload mass.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "analysis/atomic_file.h"
+#include "common/atomic_file.h"
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
-#include "design/stability_certificate.h"
-#include "systems/controllers/gain_schedule_yaml.h"
+#include "stability/stability_certificate.h"
+#include "config/gain_schedule_yaml.h"
 
 namespace slung::cli {
 

@@ -8,9 +8,9 @@
 #include <exception>
 #include <string>
 
-#include "systems/controllers/gain_schedule_yaml.h"
+#include "config/gain_schedule_yaml.h"
 #include "systems/controllers/geometric_attitude_controller.h"
-#include "systems/controllers/mass_estimator.h"
+#include "systems/estimators/mass_estimator.h"
 #include "systems/controllers/parameter_adaptive_position_controller.h"
 #include "systems/disturbances/drag_disturbance.h"
 #include "systems/framework/diagram_builder.h"

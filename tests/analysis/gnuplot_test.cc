@@ -10,7 +10,7 @@
 #include <fstream>
 #include <string>
 
-#include "analysis/atomic_file.h"
+#include "common/atomic_file.h"
 
 namespace slung {
 namespace {

@@ -13,8 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "design/stability_certificate.h"
-#include "systems/controllers/gain_schedule_yaml.h"
+#include "stability/stability_certificate.h"
+#include "config/gain_schedule_yaml.h"
 
 namespace {
 

@@ -12,8 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "design/closed_loop_matrix.h"
-#include "systems/controllers/gain_schedule_yaml.h"
+#include "stability/closed_loop_matrix.h"
+#include "config/gain_schedule_yaml.h"
 #include "systems/controllers/paper_gain_schedule.h"
 
 namespace slung {

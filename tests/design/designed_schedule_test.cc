@@ -3,10 +3,10 @@
 // the paper's four cases.
 #include <gtest/gtest.h>
 
-#include "design/design_config.h"
+#include "config/design_config.h"
 #include "design/gain_schedule_design.h"
-#include "design/stability_certificate.h"
-#include "systems/controllers/gain_schedule_yaml.h"
+#include "stability/stability_certificate.h"
+#include "config/gain_schedule_yaml.h"
 #include "systems/controllers/paper_gain_schedule.h"
 
 namespace slung {

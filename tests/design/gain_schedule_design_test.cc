@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "design/closed_loop_matrix.h"
-#include "design/design_config.h"
-#include "design/stability_certificate.h"
-#include "systems/controllers/gain_schedule_yaml.h"
+#include "stability/closed_loop_matrix.h"
+#include "config/design_config.h"
+#include "stability/stability_certificate.h"
+#include "config/gain_schedule_yaml.h"
 #include "systems/controllers/paper_gain_schedule.h"
 
 namespace slung {

@@ -1,0 +1,27 @@
+#pragma once
+
+#include <string>
+
+#include "common/atomic_file.h"
+#include "systems/framework/time_series.h"
+
+namespace slung {
+
+/// CSV text of `series`: a header row "t,<labels...>" (columns without labels are named
+/// c0, c1, ...) and one row per sample, every number printed with printf "%.<digits>g" in the
+/// C locale, so the same inputs always give the same bytes. NaN and infinities print as
+/// nan, inf, -inf. Lines end in '\n'.
+std::string FormatCsv(const TimeSeries& series, int significant_digits = 10);
+
+/// FormatCsv written atomically to `path`.
+void WriteCsv(const std::string& path, const TimeSeries& series, int significant_digits = 10,
+              const AtomicWriteOptions& options = {});
+
+/// Parses CSV text as written by FormatCsv (first column is time; header gives the labels).
+/// Throws std::invalid_argument naming `source` and the line on malformed input.
+TimeSeries ParseCsv(const std::string& text, const std::string& source = "<csv>");
+
+/// Reads and parses a CSV file; FileError if it cannot be read.
+TimeSeries ReadCsv(const std::string& path);
+
+}  // namespace slung

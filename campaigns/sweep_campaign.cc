@@ -1,0 +1,338 @@
+#include "campaigns/sweep_campaign.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <filesystem>
+#include <limits>
+#include <mutex>
+#include <new>
+#include <optional>
+#include <thread>
+
+#include "analysis/metrics.h"
+#include "config/config_reader.h"
+#include "closed_loop/scenario_runner.h"
+
+namespace slung {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kPi = 3.14159265358979323846;
+
+std::vector<std::string> SplitKey(const std::string& key) {
+  std::vector<std::string> parts;
+  size_t start = 0;
+  while (true) {
+    const size_t dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) return parts;
+    start = dot + 1;
+  }
+}
+
+// Sets root[a][b]...[leaf] = value, creating the intermediate mappings. yaml-cpp's Node `=`
+// assigns through the reference, so walking the tree must rebind with reset().
+void SetDotted(YAML::Node root, const std::string& key, const YAML::Node& value,
+               const std::string& source) {
+  const std::vector<std::string> parts = SplitKey(key);
+  YAML::Node node;
+  node.reset(root);
+  std::string path;
+  for (size_t k = 0; k + 1 < parts.size(); ++k) {
+    path += (path.empty() ? "" : ".") + parts[k];
+    YAML::Node child = node[parts[k]];
+    if (!child.IsDefined() || child.IsNull()) {
+      node[parts[k]] = YAML::Node(YAML::NodeType::Map);
+      child.reset(node[parts[k]]);
+    } else if (!child.IsMap()) {
+      throw ConfigError(source + ": key '" + key + "': '" + path +
+                        "' is a value in the scenario, not a section with keys");
+    }
+    node.reset(child);
+  }
+  const YAML::Node existing = node[parts.back()];
+  if (existing.IsDefined() && existing.IsMap()) {
+    throw ConfigError(source + ": key '" + key +
+                      "': is a section of the scenario; sweep one of its keys");
+  }
+  node[parts.back()] = value;
+}
+
+double Metric(const std::string& name, const RunMetrics& m, const FlightResult& result) {
+  if (name == "position_iae") return m.position_iae;
+  if (name == "iae_x") return m.x.iae;
+  if (name == "iae_y") return m.y.iae;
+  if (name == "iae_z") return m.z.iae;
+  if (name == "iae_alpha") return m.alpha.iae;
+  if (name == "iae_beta") return m.beta.iae;
+  if (name == "final_position_error") {
+    return std::sqrt(m.x.final_error * m.x.final_error + m.y.final_error * m.y.final_error +
+                     m.z.final_error * m.z.final_error);
+  }
+  if (name == "steady_state_position_error") return m.steady_state_position_error;
+  if (name == "settling_time") {
+    return m.settled ? m.settling_time : std::numeric_limits<double>::infinity();
+  }
+  if (name == "overshoot_percent") return m.overshoot_percent;
+  if (name == "peak_swing") return m.peak_swing;
+  if (name == "residual_swing") return m.residual_swing;
+  if (name == "thrust_effort") return m.thrust_effort;
+  if (name == "final_mass_estimate") return m.final_mass_estimate;
+  if (name == "relative_mass_error") return m.relative_mass_error;
+  if (name == "solver_steps") return static_cast<double>(result.statistics.steps);
+  throw std::logic_error("SweepCampaign: unknown metric " + name);
+}
+
+std::string OneLine(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  std::replace(s.begin(), s.end(), '\r', ' ');
+  return s;
+}
+
+}  // namespace
+
+bool SweepFlight::operator==(const SweepFlight& other) const {
+  if (index != other.index || seed != other.seed || status != other.status ||
+      reason != other.reason || metrics.size() != other.metrics.size()) {
+    return false;
+  }
+  for (size_t k = 0; k < metrics.size(); ++k) {
+    const bool both_nan = std::isnan(metrics[k]) && std::isnan(other.metrics[k]);
+    if (!both_nan && metrics[k] != other.metrics[k]) return false;
+  }
+  return true;
+}
+
+SweepCampaign::SweepCampaign(SweepConfig config) : config_(std::move(config)) {
+  base_directory_ = std::filesystem::path(config_.scenario_path).parent_path().string();
+  if (base_directory_.empty()) base_directory_ = ".";
+  YAML::Node root;
+  try {
+    root = YAML::Load(config_.scenario_text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(config_.scenario_path + ": malformed YAML at line " +
+                      std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) {
+    throw ConfigError(config_.scenario_path + ": expected a YAML mapping at the top level");
+  }
+  const std::string overrides_source = config_.source + " (overrides)";
+  for (const auto& [key, value] : config_.overrides) {
+    SetDotted(root, key, value, overrides_source);
+  }
+  YAML::Emitter out;
+  out << root;
+  base_text_ = out.c_str();
+  // The scenario with the overrides alone, then each swept key with its representative values.
+  try {
+    ParseScenario(ApplyAndEmit({}, SweepFlightSeed(config_.seed, 0)),
+                  config_.scenario_path + " with the overrides of " + config_.source,
+                  base_directory_);
+  } catch (const ConfigError& e) {
+    throw ConfigError(config_.source + ": key 'scenario' (with the overrides): " + e.what());
+  }
+  for (size_t j = 0; j < config_.parameters.size(); ++j) {
+    const SweepParameter& p = config_.parameters[j];
+    std::vector<SweepValue> representatives = p.values;
+    switch (p.distribution) {
+      case SweepParameter::Distribution::kUniform:
+      case SweepParameter::Distribution::kLogUniform:
+        representatives = {SweepValue::Number(p.a), SweepValue::Number(p.b)};
+        break;
+      case SweepParameter::Distribution::kNormal:
+        representatives = {SweepValue::Number(p.a)};
+        break;
+      default:
+        break;
+    }
+    for (const SweepValue& v : representatives) {
+      const std::string where = "parameters[" + std::to_string(j) + "].key";
+      try {
+        ParseScenario(
+            ApplyAndEmit({{p.key, v.ToYaml(p.broadcast)}}, SweepFlightSeed(config_.seed, 0)),
+            config_.scenario_path, base_directory_);
+      } catch (const ConfigError& e) {
+        throw ConfigError(config_.source + ": key '" + where + "' (" + p.key + " = " +
+                          v.ToString() + "): the scenario rejects it: " + e.what());
+      }
+    }
+  }
+}
+
+std::string SweepCampaign::ApplyAndEmit(
+    const std::vector<std::pair<std::string, YAML::Node>>& values, std::uint64_t seed) const {
+  YAML::Node root = YAML::Load(base_text_);
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  for (const auto& [key, value] : values) SetDotted(root, key, value, config_.source);
+  root["seed"] = std::to_string(seed);
+  YAML::Emitter out;
+  out << root;
+  return out.c_str();
+}
+
+std::vector<SweepValue> SweepCampaign::ParameterValues(int flight) const {
+  if (flight < 0 || flight >= config_.flights) {
+    throw std::out_of_range("SweepCampaign: flight " + std::to_string(flight) + " outside [0, " +
+                            std::to_string(config_.flights) + ")");
+  }
+  const int n = static_cast<int>(config_.parameters.size());
+  std::vector<SweepValue> values(n);
+  if (config_.mode == SweepConfig::Mode::kGrid) {
+    int point = flight / config_.repeats;
+    for (int j = n - 1; j >= 0; --j) {  // the last parameter varies fastest
+      const int size = static_cast<int>(config_.parameters[j].values.size());
+      values[j] = config_.parameters[j].values[point % size];
+      point /= size;
+    }
+    return values;
+  }
+  for (int j = 0; j < n; ++j) {
+    const SweepParameter& p = config_.parameters[j];
+    const double u = SweepUniform(config_.seed, flight, j, 0);
+    switch (p.distribution) {
+      case SweepParameter::Distribution::kUniform:
+        values[j] = SweepValue::Number(p.a + (p.b - p.a) * u);
+        break;
+      case SweepParameter::Distribution::kLogUniform:
+        values[j] =
+            SweepValue::Number(std::exp(std::log(p.a) + (std::log(p.b) - std::log(p.a)) * u));
+        break;
+      case SweepParameter::Distribution::kNormal: {
+        // Box-Muller on two independent draws; u in (0, 1) so the log is finite.
+        const double u2 = SweepUniform(config_.seed, flight, j, 1);
+        values[j] =
+            SweepValue::Number(p.a + p.b * std::sqrt(-2.0 * std::log(u)) * std::cos(2 * kPi * u2));
+        break;
+      }
+      case SweepParameter::Distribution::kChoice:
+      case SweepParameter::Distribution::kGrid: {
+        const size_t size = p.values.size();
+        values[j] =
+            p.values[std::min(size - 1, static_cast<size_t>(u * static_cast<double>(size)))];
+        break;
+      }
+    }
+  }
+  return values;
+}
+
+std::string SweepCampaign::ScenarioText(int flight) const {
+  const std::vector<SweepValue> values = ParameterValues(flight);
+  std::vector<std::pair<std::string, YAML::Node>> scalars;
+  for (size_t j = 0; j < values.size(); ++j) {
+    scalars.emplace_back(config_.parameters[j].key,
+                         values[j].ToYaml(config_.parameters[j].broadcast));
+  }
+  return ApplyAndEmit(scalars, SweepFlightSeed(config_.seed, flight));
+}
+
+std::string SweepCampaign::FlightSource(int flight) const {
+  return config_.scenario_path + " (flight " + std::to_string(flight) + " of " + config_.source +
+         ")";
+}
+
+Scenario SweepCampaign::FlightScenario(int flight) const {
+  return ParseScenario(ScenarioText(flight), FlightSource(flight), base_directory_);
+}
+
+SweepFlight SweepCampaign::Fly(int flight) const {
+  SweepFlight row;
+  row.index = flight;
+  row.seed = SweepFlightSeed(config_.seed, flight);
+  row.metrics.assign(config_.metrics.size(), kNaN);
+  Scenario scenario;
+  try {
+    scenario = FlightScenario(flight);
+  } catch (const ConfigError& e) {
+    row.status = "invalid";
+    row.reason = OneLine(e.what());
+    return row;
+  }
+  try {
+    const FlightResult result = RunScenario(scenario);
+    MetricsOptions options;
+    options.payload_mass = scenario.final_payload_mass();
+    const RunMetrics m = ComputeRunMetrics(result.log, options);
+    for (size_t k = 0; k < config_.metrics.size(); ++k) {
+      row.metrics[k] = Metric(config_.metrics[k], m, result);
+    }
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    row.status = "failed";
+    row.reason = OneLine(e.what());
+    return row;
+  }
+  row.status = "ok";
+  for (const auto& [name, limit] : config_.failure_limits) {
+    const size_t k = static_cast<size_t>(
+        std::find(config_.metrics.begin(), config_.metrics.end(), name) - config_.metrics.begin());
+    const double v = row.metrics[k];
+    if (!(v <= limit)) {  // NaN fails too: an undefined metric cannot show success
+      row.status = "threshold";
+      char buffer[160];
+      std::snprintf(buffer, sizeof(buffer), "%s = %.6g exceeds the failure limit %.6g",
+                    name.c_str(), v, limit);
+      row.reason += (row.reason.empty() ? "" : "; ") + std::string(buffer);
+    }
+  }
+  return row;
+}
+
+int HardwareJobs() {
+  const unsigned hw = std::thread::hardware_concurrency();
+  return hw == 0 ? 1 : static_cast<int>(hw);
+}
+
+std::vector<SweepFlight> FlySweepFlights(const SweepCampaign& campaign,
+                                         const std::vector<int>& indices, int jobs,
+                                         const std::function<void(const SweepFlight&)>& done,
+                                         const std::function<bool()>& stop) {
+  const int n = static_cast<int>(indices.size());
+  std::vector<std::optional<SweepFlight>> slots(n);
+  std::vector<std::exception_ptr> errors(n);
+  std::atomic<int> next{0};
+  std::atomic<bool> stopped{false};
+  std::mutex mutex;
+  auto worker = [&]() {
+    while (true) {
+      if (stopped.load()) return;
+      if (stop) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (stop()) {
+          stopped = true;
+          return;
+        }
+      }
+      const int i = next++;
+      if (i >= n) return;
+      try {
+        SweepFlight flight = campaign.Fly(indices[i]);
+        std::lock_guard<std::mutex> lock(mutex);
+        if (done) done(flight);
+        slots[i] = std::move(flight);
+      } catch (...) {
+        errors[i] = std::current_exception();
+        stopped = true;
+      }
+    }
+  };
+  const int threads = std::max(1, std::min(jobs > 0 ? jobs : HardwareJobs(), n));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  std::vector<SweepFlight> flights;
+  for (std::optional<SweepFlight>& s : slots) {
+    if (s) flights.push_back(std::move(*s));
+  }
+  return flights;
+}
+
+}  // namespace slung

@@ -1,0 +1,32 @@
+#pragma once
+
+#include <memory>
+
+#include "config/scenario.h"
+#include "systems/framework/diagram.h"
+#include "systems/plant/quadrotor_slung_load_plant.h"
+#include "systems/primitives/vector_log_sink.h"
+
+namespace slung {
+
+/// The closed-loop diagram of a scenario, with handles to the blocks callers look into.
+struct ClosedLoop {
+  std::unique_ptr<Diagram> diagram;
+  const QuadrotorSlungLoadPlant* plant = nullptr;
+  const LeafSystem* position_controller = nullptr;
+  const LeafSystem* mass_estimator = nullptr;
+  const LeafSystem* rotors = nullptr;     // null with ideal actuators
+  const VectorLogSink* logger = nullptr;  // null when built without logging
+};
+
+/// Assembles trajectory → position controller (+ mass estimator) → attitude controller →
+/// [rotors] → plant, with the drag disturbance on the quadrotor [relative to the wind, and on
+/// the payload], as described by `scenario`
+/// (docs/architecture.md has the block diagram). With `log`, a VectorLogSink records the
+/// trajectory.csv channels every scenario.log_period seconds.
+ClosedLoop BuildClosedLoop(const Scenario& scenario, bool log = true);
+
+/// The plant's initial 19-vector for `scenario`.
+Eigen::VectorXd InitialPlantState(const Scenario& scenario);
+
+}  // namespace slung

@@ -1,0 +1,65 @@
+#include "closed_loop/scenario_runner.h"
+
+#include <chrono>
+
+#include "analysis/metrics.h"
+#include "closed_loop/closed_loop.h"
+#include "systems/simulation/simulator.h"
+
+namespace slung {
+
+FlightResult RunScenario(const Scenario& scenario) {
+  const auto start = std::chrono::steady_clock::now();
+  ClosedLoop loop = BuildClosedLoop(scenario, /*log=*/true);
+  Simulator simulator(*loop.diagram, nullptr, scenario.integrator);
+  for (const Scenario::PayloadChange& change : scenario.payload_changes) {
+    simulator.AdvanceTo(change.time);
+    // The simulator notices the changed parameter and restarts the integrator from it.
+    loop.plant->SetPayloadMass(
+        &loop.diagram->GetMutableSubsystemContext(*loop.plant, &simulator.get_mutable_context()),
+        change.mass);
+  }
+  simulator.AdvanceTo(scenario.duration);
+  FlightResult result;
+  result.log = loop.logger->FindLog(simulator.get_context());
+  result.statistics = simulator.statistics();
+  result.integrator = simulator.integrator().description();
+  result.simulated_time = simulator.get_context().get_time();
+  result.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+nlohmann::json MakeSummary(const Scenario& scenario, const FlightResult& result) {
+  MetricsOptions options;
+  options.payload_mass = scenario.final_payload_mass();
+  const RunMetrics m = ComputeRunMetrics(result.log, options);
+  nlohmann::json j;
+  j["scenario_name"] = scenario.name;
+  j["iae"] = {
+      {"x", m.x.iae}, {"y", m.y.iae}, {"z", m.z.iae}, {"alpha", m.alpha.iae}, {"beta", m.beta.iae}};
+  j["final_position_error"] = {
+      {"x", m.x.final_error},
+      {"y", m.y.final_error},
+      {"z", m.z.final_error},
+      {"norm", std::sqrt(m.x.final_error * m.x.final_error + m.y.final_error * m.y.final_error +
+                         m.z.final_error * m.z.final_error)}};
+  j["steady_state_position_error"] = m.steady_state_position_error;
+  j["settling_time"] = m.settled ? nlohmann::json(m.settling_time) : nlohmann::json(nullptr);
+  j["settling_band"] = m.settling_band;
+  j["peak_swing"] = m.peak_swing;
+  j["residual_swing"] = m.residual_swing;
+  j["final_mass_estimate"] = m.final_mass_estimate;
+  j["relative_mass_error"] = m.relative_mass_error;
+  j["metrics"] = m;
+  j["solver"] = {{"integrator", result.integrator},
+                 {"steps", result.statistics.steps},
+                 {"rhs_evaluations", result.statistics.rhs_evaluations},
+                 {"error_test_failures", result.statistics.error_test_failures}};
+  j["simulated_time"] = result.simulated_time;
+  j["wall_time"] = result.wall_time;
+  j["scenario"] = ScenarioToJson(scenario);
+  return j;
+}
+
+}  // namespace slung

@@ -1,0 +1,28 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "config/scenario.h"
+#include "systems/framework/time_series.h"
+#include "systems/simulation/integrator.h"
+
+namespace slung {
+
+/// What one simulated flight produced.
+struct FlightResult {
+  TimeSeries log;  // trajectory.csv channels, with the time column separate
+  IntegratorStatistics statistics;
+  std::string integrator;     // description of the integrator used
+  double simulated_time = 0;  // s
+  double wall_time = 0;       // s (not part of any deterministic output)
+};
+
+/// Builds the scenario's closed loop and flies it for scenario.duration. Throws
+/// SimulationError (with the simulated time) on a numerical or physical failure.
+FlightResult RunScenario(const Scenario& scenario);
+
+/// summary.json: IAE per channel, final position error, settling time, peak swing, final mass
+/// estimate, solver statistics, simulated and wall time, and the resolved scenario.
+nlohmann::json MakeSummary(const Scenario& scenario, const FlightResult& result);
+
+}  // namespace slung

@@ -1,0 +1,226 @@
+#include "config/config_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace slung {
+
+int EditDistance(const std::string& a, const std::string& b) {
+  std::vector<int> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
+  for (size_t i = 1; i <= a.size(); ++i) {
+    int diagonal = row[0];
+    row[0] = static_cast<int>(i);
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const int up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string NearestMatch(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  int best_distance = std::numeric_limits<int>::max();
+  for (const auto& c : candidates) {
+    const int d = EditDistance(word, c);
+    if (d < best_distance) {
+      best_distance = d;
+      best = c;
+    }
+  }
+  const int limit = std::max(2, static_cast<int>(word.size()) / 2);
+  return best_distance <= limit ? best : "";
+}
+
+ConfigReader ConfigReader::Load(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open the file (missing or unreadable)");
+  std::stringstream text;
+  text << in.rdbuf();
+  return Parse(text.str(), path);
+}
+
+ConfigReader ConfigReader::Parse(const std::string& text, const std::string& source) {
+  YAML::Node node;
+  try {
+    node = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source + ": malformed YAML at line " + std::to_string(e.mark.line + 1) +
+                      ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
+  if (!node.IsMap()) throw ConfigError(source + ": expected a YAML mapping at the top level");
+  return ConfigReader(node, source, "");
+}
+
+ConfigReader::ConfigReader(YAML::Node node, std::string source, std::string prefix)
+    : node_(std::move(node)), source_(std::move(source)), prefix_(std::move(prefix)) {}
+
+std::string ConfigReader::KeyPath(const std::string& key) const {
+  return prefix_.empty() ? key : prefix_ + "." + key;
+}
+
+void ConfigReader::Fail(const std::string& key, const std::string& message) const {
+  throw ConfigError(source_ + ": key '" + KeyPath(key) + "': " + message);
+}
+
+void ConfigReader::ExpectKeys(const std::vector<std::string>& allowed) const {
+  for (const auto& entry : node_) {
+    const std::string key = entry.first.as<std::string>();
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    std::string message = "unknown key";
+    const std::string nearest = NearestMatch(key, allowed);
+    if (!nearest.empty()) message += "; did you mean '" + KeyPath(nearest) + "'?";
+    std::string valid;
+    for (const auto& a : allowed) valid += (valid.empty() ? "" : ", ") + a;
+    message += " (valid keys here: " + valid + ")";
+    Fail(key, message);
+  }
+}
+
+bool ConfigReader::Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+
+YAML::Node ConfigReader::Get(const std::string& key) const { return node_[key]; }
+
+namespace {
+
+std::string Describe(const YAML::Node& n) {
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+std::string Range(double min, double max, const std::string& unit) {
+  std::ostringstream s;
+  const std::string u = unit.empty() ? "" : " " + unit;
+  if (std::isinf(min) && std::isinf(max)) {
+    s << "a finite number" << (unit.empty() ? "" : " (" + unit + ")");
+  } else if (std::isinf(max)) {
+    s << "a finite number >= " << min << u;
+  } else if (std::isinf(min)) {
+    s << "a finite number <= " << max << u;
+  } else {
+    s << "a number in [" << min << ", " << max << "]" << u;
+  }
+  return s.str();
+}
+
+}  // namespace
+
+double ConfigReader::GetDouble(const std::string& key, double fallback, double min, double max,
+                               const std::string& unit) const {
+  const YAML::Node n = Get(key);
+  if (!n) return fallback;
+  double value = 0.0;
+  if (!n.IsScalar() || !YAML::convert<double>::decode(n, value)) {
+    Fail(key, "expected " + Range(min, max, unit) + ", got " + Describe(n));
+  }
+  if (!std::isfinite(value) || value < min || value > max) {
+    Fail(key, "expected " + Range(min, max, unit) + ", got " + n.Scalar());
+  }
+  return value;
+}
+
+double ConfigReader::GetPositive(const std::string& key, double fallback,
+                                 const std::string& unit) const {
+  const YAML::Node n = Get(key);
+  if (!n) return fallback;
+  double value = 0.0;
+  const bool parsed = n.IsScalar() && YAML::convert<double>::decode(n, value);
+  if (!parsed || !std::isfinite(value) || !(value > 0.0)) {
+    Fail(key, "expected a positive finite number" + (unit.empty() ? "" : " (" + unit + ")") +
+                  ", got " + Describe(n));
+  }
+  return value;
+}
+
+int ConfigReader::GetInt(const std::string& key, int fallback, int min, int max) const {
+  const YAML::Node n = Get(key);
+  if (!n) return fallback;
+  int value = 0;
+  if (!n.IsScalar() || !YAML::convert<int>::decode(n, value) || value < min || value > max) {
+    Fail(key, "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) +
+                  "], got " + Describe(n));
+  }
+  return value;
+}
+
+bool ConfigReader::GetBool(const std::string& key, bool fallback) const {
+  const YAML::Node n = Get(key);
+  if (!n) return fallback;
+  bool value = false;
+  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, value)) {
+    Fail(key, "expected true or false, got " + Describe(n));
+  }
+  return value;
+}
+
+std::string ConfigReader::GetString(const std::string& key, const std::string& fallback) const {
+  const YAML::Node n = Get(key);
+  if (!n) return fallback;
+  if (!n.IsScalar()) Fail(key, "expected a string, got " + Describe(n));
+  return n.Scalar();
+}
+
+std::string ConfigReader::GetChoice(const std::string& key, const std::string& fallback,
+                                    const std::vector<std::string>& choices) const {
+  const std::string value = GetString(key, fallback);
+  if (std::find(choices.begin(), choices.end(), value) != choices.end()) return value;
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+  std::string message = "expected one of " + list + ", got '" + value + "'";
+  const std::string nearest = NearestMatch(value, choices);
+  if (!nearest.empty()) message += "; did you mean '" + nearest + "'?";
+  Fail(key, message);
+}
+
+Eigen::VectorXd ConfigReader::GetVector(const std::string& key,
+                                        const Eigen::VectorXd& fallback) const {
+  const YAML::Node n = Get(key);
+  if (!n) return fallback;
+  const std::string expected =
+      "expected a list of " + std::to_string(fallback.size()) + " finite numbers";
+  if (!n.IsSequence() || static_cast<int>(n.size()) != fallback.size()) {
+    Fail(key, expected + ", got " + Describe(n) +
+                  (n.IsSequence() ? " of " + std::to_string(n.size()) : ""));
+  }
+  Eigen::VectorXd v(fallback.size());
+  for (int i = 0; i < v.size(); ++i) {
+    double x = 0.0;
+    if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], x) || !std::isfinite(x)) {
+      Fail(key, expected + ", entry " + std::to_string(i) + " is " + Describe(n[i]));
+    }
+    v[i] = x;
+  }
+  return v;
+}
+
+ConfigReader ConfigReader::Child(const std::string& key) const {
+  YAML::Node n = Get(key);
+  if (!n || n.IsNull()) return ConfigReader(YAML::Node(YAML::NodeType::Map), source_, KeyPath(key));
+  if (!n.IsMap()) Fail(key, "expected a mapping, got " + Describe(n));
+  return ConfigReader(n, source_, KeyPath(key));
+}
+
+std::vector<ConfigReader> ConfigReader::Sequence(const std::string& key) const {
+  YAML::Node n = Get(key);
+  std::vector<ConfigReader> items;
+  if (!n) return items;
+  if (!n.IsSequence()) Fail(key, "expected a list, got " + Describe(n));
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string path = KeyPath(key) + "[" + std::to_string(i) + "]";
+    if (!n[i].IsMap()) {
+      throw ConfigError(source_ + ": key '" + path + "': expected a mapping, got " +
+                        Describe(n[i]));
+    }
+    items.emplace_back(n[i], source_, path);
+  }
+  return items;
+}
+
+}  // namespace slung

@@ -1,0 +1,86 @@
+#pragma once
+
+#include <Eigen/Dense>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "config/scenario.h"
+#include "systems/controllers/knot_gain_schedule.h"
+
+namespace slung {
+
+/// The gains a design tabulates at every mass knot (x and y share their gains by symmetry).
+enum class KnotGain : int { kKpqXy = 0, kKpqZ, kKdqXy, kKdqZ, kKpl, kKdl };
+inline constexpr int kNumKnotGains = 6;
+/// YAML names of the knot gains, in KnotGain order.
+inline constexpr std::array<const char*, kNumKnotGains> kKnotGainNames = {
+    "kpq_xy", "kpq_z", "kdq_xy", "kdq_z", "kpl", "kdl"};
+
+/// Range and start value of one designed gain (the same range at every knot). A fixed gain is
+/// held at `initial` and is not a decision variable. Units: 1/s² (kpq, kpl), 1/s (kdq, kdl),
+/// kg·s/m for k_m (eq. 69 corrected: dm̂/dt = k_m u_q,z).
+struct GainRange {
+  double min = 0.0;
+  double max = 0.0;
+  double initial = 0.0;
+  bool fixed = false;
+};
+
+/// A gain-schedule design problem (DESIGN.yaml; docs/design.md gives the schema and defaults).
+struct DesignConfig {
+  std::string source;  ///< file the config came from (messages)
+  std::string name = "design";
+
+  // Parametrisation.
+  std::vector<double> knots = {0.0, 0.4, 0.8, 1.2};  ///< payload-mass knots, kg
+  KnotGainSchedule::Interpolation interpolation = KnotGainSchedule::Interpolation::kMonotoneCubic;
+  std::array<GainRange, kNumKnotGains> gains;  ///< per-knot gains, KnotGain order
+  GainRange km;                                ///< the estimator gain (one for all masses)
+
+  // Objective: Σ over scenarios × masses of Σ_channel weight · IAE (x, y, z, α, β).
+  std::vector<std::string> scenario_files;
+  std::vector<Scenario> scenarios;  ///< loaded; payload mass and schedule are replaced
+  std::vector<double> masses = {0.1, 0.4, 0.7, 1.0, 1.2};  ///< true payload masses, kg
+  Eigen::Matrix<double, 5, 1> weights = Eigen::Matrix<double, 5, 1>::Ones();
+  double log_period = 0.01;  ///< s, sampling of the flights for IAE and peak thrust
+
+  // Constraints.
+  double margin = 0.1;  ///< σ, 1/s: max Re λ(A2(m)) ≤ −σ on the stability grid
+  double stability_mass_min = 0.0;
+  double stability_mass_max = 1.5;
+  double stability_mass_step = 0.01;  ///< kg
+  double max_thrust = 30.0;           ///< N, over every simulated flight
+
+  // Start point: "smooth" (the Ipopt H2 stage from `initial`), "initial" (the config's
+  // initial gains), or a schedule file sampled at the knots.
+  std::string start = "smooth";
+  std::string start_file;  ///< resolved path when `start` is a file
+
+  // Stages.
+  bool smooth_enabled = true;
+  int smooth_max_iterations = 60;
+  double smooth_mass_step = 0.1;  ///< kg, grid of the H2 cost
+  bool global_enabled = false;
+  int global_max_evaluations = 200;
+  int seed = 1;
+  int local_max_evaluations = 600;
+  double local_initial_step = 0.3;  ///< COBYLA's initial step in log-gain space
+  double local_xtol_rel = 1e-4;
+
+  // Comparison cases for the summary (e.g. the paper's four scenarios, flown as written).
+  std::vector<std::string> report_files;
+  std::vector<Scenario> report_scenarios;
+
+  /// The dense grid stability_mass_min : step : max (max included).
+  std::vector<double> StabilityMasses() const;
+};
+
+/// Loads DESIGN.yaml. Throws ConfigError naming the file, key and expected value or range.
+/// Relative file names inside resolve against the config file's directory.
+DesignConfig LoadDesignConfig(const std::string& path);
+/// Same from text; `base_directory` resolves relative file names.
+DesignConfig ParseDesignConfig(const std::string& yaml_text, const std::string& source,
+                               const std::string& base_directory = ".");
+
+}  // namespace slung

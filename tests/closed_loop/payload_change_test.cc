@@ -1,0 +1,47 @@
+// Payload pick-up and release in flight: the true mass steps, the estimator follows.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "analysis/time_series_math.h"
+#include "config/config_reader.h"
+#include "config/scenario.h"
+#include "closed_loop/scenario_runner.h"
+
+namespace slung {
+namespace {
+
+TEST(PayloadChangeTest, EstimatorConvergesToEachNewMass) {
+  const Scenario s = LoadScenario(std::string(SLUNG_SOURCE_DIR) +
+                                  "/examples/scenarios/payload-pickup-release.yaml");
+  ASSERT_EQ(s.payload_changes.size(), 2u);
+  const FlightResult r = RunScenario(s);
+  const int m_hat = r.log.ColumnIndex("m_hat");
+  const int tension = r.log.ColumnIndex("tension");
+  const double g = s.vehicle.gravity;
+  // Just before each change the estimate has converged to the mass then carried; at rest the
+  // cable carries exactly m_p g.
+  EXPECT_NEAR(Interpolate(r.log, m_hat, 9.99), 0.2, 2e-3);
+  EXPECT_NEAR(Interpolate(r.log, tension, 9.99), 0.2 * g, 1e-3);
+  EXPECT_NEAR(Interpolate(r.log, m_hat, 24.99), 1.0, 1e-2);
+  EXPECT_NEAR(Interpolate(r.log, tension, 24.99), 1.0 * g, 1e-2);
+  EXPECT_NEAR(Interpolate(r.log, m_hat, 40.0), 0.2, 2e-3);
+  // Right after the pick-up the estimate still lags the truth.
+  EXPECT_LT(Interpolate(r.log, m_hat, 10.2), 0.9);
+}
+
+TEST(PayloadChangeTest, ChangesAreValidated) {
+  EXPECT_THAT(
+      [] {
+        ParseScenario("payload: {changes: [{time: 5, mass: 1}, {time: 4, mass: 2}]}\n", "c.yaml");
+      },
+      ::testing::ThrowsMessage<ConfigError>(
+          ::testing::HasSubstr("key 'payload.changes[1].time': expected change times")));
+  EXPECT_THROW(ParseScenario("payload: {changes: [{time: 30, mass: 1}]}\n", "c.yaml"),
+               ConfigError);  // after the 20-s default duration
+  EXPECT_THROW(ParseScenario("payload: {changes: [{time: 3, mass: 0}]}\n", "c.yaml"), ConfigError);
+}
+
+}  // namespace
+}  // namespace slung

@@ -1,0 +1,115 @@
+#include "config/design_config.h"
+
+#include <gtest/gtest.h>
+
+#include "config/config_reader.h"
+
+namespace slung {
+namespace {
+
+const std::string kScenario =
+    std::string(SLUNG_SOURCE_DIR) + "/examples/scenarios/paper-p2p-0.5kg.yaml";
+const std::string kMinimal = "objective: {scenarios: [" + kScenario + "]}\n";
+
+// The message of the ConfigError `yaml` raises ("" if none).
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    ParseDesignConfig(yaml, "bad.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(DesignConfigTest, ShippedDefaultLoadsWithItsDocumentedValues) {
+  const DesignConfig c =
+      LoadDesignConfig(std::string(SLUNG_SOURCE_DIR) + "/examples/designs/default.yaml");
+  EXPECT_EQ(c.knots, (std::vector<double>{0.0, 0.4, 0.8, 1.2}));
+  EXPECT_EQ(c.interpolation, KnotGainSchedule::Interpolation::kMonotoneCubic);
+  EXPECT_EQ(c.scenarios.size(), 2u);
+  EXPECT_EQ(c.report_scenarios.size(), 4u);
+  EXPECT_TRUE(c.km.fixed);
+  EXPECT_DOUBLE_EQ(c.km.initial, 1.0 / 3.0);
+  EXPECT_EQ(c.margin, 0.1);
+  EXPECT_EQ(c.max_thrust, 30.0);
+  const std::vector<double> grid = c.StabilityMasses();
+  ASSERT_EQ(grid.size(), 151u);
+  EXPECT_EQ(grid.front(), 0.0);
+  EXPECT_NEAR(grid.back(), 1.5, 1e-12);
+}
+
+TEST(DesignConfigTest, MinimalConfigTakesDefaults) {
+  const DesignConfig c = ParseDesignConfig(kMinimal, "min.yaml");
+  EXPECT_EQ(c.masses, (std::vector<double>{0.1, 0.4, 0.7, 1.0, 1.2}));
+  EXPECT_EQ(c.start, "smooth");
+  for (const GainRange& g : c.gains) {
+    EXPECT_LT(g.min, g.max);
+    EXPECT_GE(g.initial, g.min);
+    EXPECT_LE(g.initial, g.max);
+  }
+  EXPECT_TRUE(c.report_scenarios.empty());
+}
+
+TEST(DesignConfigTest, StabilityGridIncludesAnUnalignedEnd) {
+  DesignConfig c = ParseDesignConfig(
+      kMinimal + "constraints: {stability_masses: {min: 0, max: 1.05, step: 0.1}}\n", "x");
+  const std::vector<double> grid = c.StabilityMasses();
+  ASSERT_EQ(grid.size(), 12u);
+  EXPECT_EQ(grid.back(), 1.05);
+}
+
+TEST(DesignConfigTest, ErrorsNameFileKeyAndRange) {
+  std::string e = ErrorOf(kMinimal + "constraint: {margin: 0.1}\n");
+  EXPECT_NE(e.find("bad.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("'constraint'"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'constraints'"), std::string::npos) << e;
+
+  e = ErrorOf(kMinimal + "constraints: {margin: -1}\n");
+  EXPECT_NE(e.find("constraints.margin"), std::string::npos) << e;
+  EXPECT_NE(e.find("[0, 100]"), std::string::npos) << e;
+
+  e = ErrorOf(kMinimal + "parametrisation: {knots: [0, 0.5, 0.5]}\n");
+  EXPECT_NE(e.find("parametrisation.knots"), std::string::npos) << e;
+  EXPECT_NE(e.find("strictly increasing"), std::string::npos) << e;
+
+  e = ErrorOf(kMinimal + "parametrisation: {gains: {kpl: {min: 2, max: 1}}}\n");
+  EXPECT_NE(e.find("parametrisation.gains.kpl.max"), std::string::npos) << e;
+
+  e = ErrorOf(kMinimal + "parametrisation: {gains: {kpl: {min: 0}}}\n");
+  EXPECT_NE(e.find("parametrisation.gains.kpl.min"), std::string::npos) << e;
+  EXPECT_NE(e.find("positive"), std::string::npos) << e;
+
+  e = ErrorOf(kMinimal + "parametrisation: {gains: {kdl: {min: 1, max: 2, initial: 3}}}\n");
+  EXPECT_NE(e.find("parametrisation.gains.kdl.initial"), std::string::npos) << e;
+
+  e = ErrorOf(kMinimal + "parametrisation: {gains: {km: {fixed: 0.3, min: 0.1}}}\n");
+  EXPECT_NE(e.find("parametrisation.gains.km.fixed"), std::string::npos) << e;
+
+  e = ErrorOf(kMinimal + "parametrisation: {interpolation: cubic}\n");
+  EXPECT_NE(e.find("monotone_cubic"), std::string::npos) << e;
+
+  e = ErrorOf("objective: {masses: [0.5]}\n");
+  EXPECT_NE(e.find("objective.scenarios"), std::string::npos) << e;
+
+  e = ErrorOf("objective: {scenarios: [no-such-file.yaml]}\n");
+  EXPECT_NE(e.find("objective.scenarios"), std::string::npos) << e;
+  EXPECT_NE(e.find("no-such-file.yaml"), std::string::npos) << e;
+
+  e = ErrorOf("objective: {scenarios: [" + kScenario + "], masses: [0.5, -1]}\n");
+  EXPECT_NE(e.find("objective.masses"), std::string::npos) << e;
+
+  e = ErrorOf(kMinimal + "start: missing-schedule.yaml\n");
+  EXPECT_NE(e.find("'start'"), std::string::npos) << e;
+
+  e = ErrorOf(kMinimal + "start: smooth\nsmooth_stage: {enabled: false}\n");
+  EXPECT_NE(e.find("'start'"), std::string::npos) << e;
+
+  e = ErrorOf(kMinimal + "local_stage: {max_evaluations: 1.5}\n");
+  EXPECT_NE(e.find("local_stage.max_evaluations"), std::string::npos) << e;
+
+  e = ErrorOf(kMinimal + "constraints: {stability_masses: {min: 1, max: 0.5}}\n");
+  EXPECT_NE(e.find("constraints.stability_masses.max"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace slung

@@ -1,0 +1,64 @@
+#include "config/scenario.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "config/config_reader.h"
+
+namespace slung {
+namespace {
+
+TEST(ScenarioTest, DefaultsAreThePapersValues) {
+  const Scenario s = ParseScenario("", "empty.yaml");
+  EXPECT_EQ(s.vehicle.quadrotor_mass, 1.008);
+  EXPECT_EQ(s.vehicle.cable_length, 1.0);
+  EXPECT_EQ(s.vehicle.inertia_diagonal, Eigen::Vector3d(11.9e-3, 11.9e-3, 20.8e-3));
+  EXPECT_EQ(s.drag_mu1, 0.172);
+  EXPECT_EQ(s.drag_mu2, 0.0025);
+  EXPECT_EQ(s.trajectory.set_point, Eigen::Vector3d(1, 1, 1));
+  EXPECT_EQ(s.heading, Eigen::Vector3d(1, 0, 0));
+  EXPECT_EQ(s.initial_mass_estimate, 0.0);
+  ASSERT_TRUE(s.gain_schedule);
+  EXPECT_DOUBLE_EQ(s.gain_schedule->Evaluate(1.0).km, 1.0 / 3.0);
+}
+
+TEST(ScenarioTest, ResolvedScenarioReadsBackToItself) {
+  const Scenario s = ParseScenario(R"(
+name: round-trip
+payload: {mass: 0.7}
+trajectory:
+  type: minimum_jerk
+  waypoints: [{time: 0, position: [0, 0, 0]}, {time: 4, position: [1, 2, 1]}]
+simulation: {integrator: cvode_bdf, relative_tolerance: 1e-7}
+)",
+                                   "x.yaml");
+  const nlohmann::json resolved = ScenarioToJson(s);
+  nlohmann::json yaml_friendly = resolved;
+  yaml_friendly["controller"].erase("gain_schedule_description");
+  const Scenario again = ParseScenario(yaml_friendly.dump(), "resolved.json");
+  EXPECT_EQ(ScenarioToJson(again), resolved);
+  EXPECT_EQ(again.trajectory.waypoints.size(), 2u);
+}
+
+TEST(ScenarioTest, WaypointErrorsNameTheElement) {
+  try {
+    ParseScenario(R"(
+trajectory:
+  type: minimum_jerk
+  waypoints: [{time: 1, position: [0, 0, 0]}, {time: 1, position: [1, 1, 1]}]
+)",
+                  "w.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("w.yaml: key 'trajectory.waypoints[1].time'"));
+  }
+}
+
+TEST(ConfigReaderTest, NearestMatch) {
+  EXPECT_EQ(EditDistance("kitten", "sitting"), 3);
+  EXPECT_EQ(NearestMatch("duraton", {"duration", "log_period"}), "duration");
+  EXPECT_EQ(NearestMatch("zzzzzzzz", {"duration", "log_period"}), "");
+}
+
+}  // namespace
+}  // namespace slung

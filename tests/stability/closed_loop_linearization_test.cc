@@ -1,0 +1,405 @@
+// The test that ties the linear analysis (design/closed_loop_matrix, A2 of eq. 70) to the
+// simulated system: the full nonlinear closed loop of a scenario (plant, var-param position
+// controller, geometric attitude controller, mass estimator), linearised numerically at hover,
+// has position–swing modes equal to the eigenvalues of A2 up to the finite bandwidth of the
+// attitude loop. Prints the tables quoted in docs/stability.md ("Linearisation").
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "stability/augmented_closed_loop.h"
+#include "stability/closed_loop_matrix.h"
+#include "stability/linearization.h"
+#include "closed_loop/closed_loop.h"
+#include "config/scenario.h"
+#include "systems/controllers/geometric_attitude_controller.h"
+#include "systems/controllers/paper_gain_schedule.h"
+#include "systems/plant/slung_load_state.h"
+#include "tests/stability/design_test_util.h"
+
+namespace slung {
+namespace {
+
+// Local coordinates of the closed loop at hover: the 10 of A2 (eq. 70), then the attitude
+// (rotation vector δθ, R = R_d Exp(δθ)) and body rates, then (optionally) m̂ − m_p.
+constexpr int kNumSlow = ClosedLoopState::kSize;  // e_p, ė_p, (α, β), (α̇, β̇)
+constexpr int kAttitude = 10;
+constexpr int kRates = 13;
+constexpr int kNumLocal = 16;
+
+// The paper's p_d (Sec. IV-A) as the hover point.
+const Eigen::Vector3d kHoverPoint(1.0, 1.0, 1.0);
+
+Scenario HoverScenario(double payload_mass, double attitude_frequency) {
+  Scenario s;
+  s.name = "hover";
+  s.vehicle.payload_mass = payload_mass;
+  s.gain_schedule = std::make_shared<PaperGainSchedule>();
+  s.initial_mass_estimate = payload_mass;
+  s.drag_enabled = false;  // drag vanishes at rest anyway; off so nothing else enters
+  s.trajectory.type = TrajectorySpec::Type::kSetPoint;
+  s.trajectory.set_point = kHoverPoint;
+  s.initial_position = kHoverPoint;
+  s.attitude_natural_frequency = attitude_frequency;
+  return s;
+}
+
+struct HoverModel {
+  Eigen::MatrixXd a;                 // in the local coordinates (16, or 17 with m̂ free)
+  double invariance_residual = 0.0;  // of the chart (ExpressInCoordinates)
+  double max_abs_xdot0 = 0.0;        // |f| at the operating point
+  int num_states = 0;                // of the whole diagram
+};
+
+// Linearises BuildClosedLoop(scenario) at its initial state. With `estimator_free` the mass
+// estimate is a coordinate (last); otherwise it is held at its initial value.
+HoverModel LinearizeHover(const Scenario& scenario, bool estimator_free) {
+  const ClosedLoop loop = BuildClosedLoop(scenario, /*log=*/false);
+  const Diagram& d = *loop.diagram;
+  auto context = d.CreateDefaultContext();
+  const int plant = d.continuous_state_offset(d.GetSubsystemIndex(*loop.plant));
+  const int estimator = d.continuous_state_offset(d.GetSubsystemIndex(*loop.mass_estimator));
+  HoverModel out;
+  out.num_states = d.num_continuous_states();
+
+  LinearizationOptions options;
+  options.inputs = false;  // the closed loop has no exported inputs
+  std::vector<int> held;
+  for (int i = 0; i < out.num_states; ++i) {
+    const bool is_plant = i >= plant && i < plant + SlungLoadState::kSize;
+    if (!is_plant && !(estimator_free && i == estimator)) held.push_back(i);
+  }
+  options.state_indices = StateIndicesExcept(out.num_states, held);
+  const LinearModel full = Linearize(d, *context, options);
+  out.max_abs_xdot0 = full.xdot0.cwiseAbs().maxCoeff();
+
+  // Row of `state_indices` holding diagram state i.
+  auto row = [&](int i) {
+    return static_cast<int>(std::find(full.state_indices.begin(), full.state_indices.end(), i) -
+                            full.state_indices.begin());
+  };
+  const int nz = kNumLocal + (estimator_free ? 1 : 0);
+  // ∂x/∂z at hover (γ = 0, γ̇ = 0, R = I): n = [sβ, −cβ sα, −cβ cα] gives ∂n/∂α = −e_y,
+  // ∂n/∂β = e_x and ṅ = (∂n/∂γ) γ̇; q = (cos(|δθ|/2), sin(|δθ|/2) δθ/|δθ|) gives ∂q_xyz/∂δθ = I/2.
+  Eigen::MatrixXd phi = Eigen::MatrixXd::Zero(static_cast<int>(full.state_indices.size()), nz);
+  using S = SlungLoadState;
+  using Q = ClosedLoopState;
+  for (int k = 0; k < 3; ++k) {
+    phi(row(plant + S::kPosition + k), Q::kPositionError + k) = 1.0;
+    phi(row(plant + S::kVelocity + k), Q::kVelocityError + k) = 1.0;
+    phi(row(plant + S::kQuaternion + 1 + k), kAttitude + k) = 0.5;
+    phi(row(plant + S::kAngularVelocity + k), kRates + k) = 1.0;
+  }
+  phi(row(plant + S::kCableDirection + 1), Q::kSwingAngle + 0) = -1.0;  // α
+  phi(row(plant + S::kCableDirection + 0), Q::kSwingAngle + 1) = 1.0;   // β
+  phi(row(plant + S::kCableRate + 1), Q::kSwingRate + 0) = -1.0;        // α̇
+  phi(row(plant + S::kCableRate + 0), Q::kSwingRate + 1) = 1.0;         // β̇
+  if (estimator_free) phi(row(estimator), kNumLocal) = 1.0;
+  const LinearModel local = ExpressInCoordinates(full, phi, &out.invariance_residual);
+  out.a = local.a;
+  return out;
+}
+
+// Indices of the `count` eigenvalues of smallest modulus, and the ratio between the next
+// modulus and the largest selected one (the spectral gap that makes the selection unambiguous).
+std::vector<int> SlowestModes(const Eigen::VectorXcd& ev, int count, double* gap) {
+  std::vector<int> order(ev.size());
+  for (int i = 0; i < ev.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](int i, int j) { return std::abs(ev(i)) < std::abs(ev(j)); });
+  *gap = std::abs(ev(order[count])) / std::abs(ev(order[count - 1]));
+  order.resize(count);
+  return order;
+}
+
+struct SlowSubsystem {
+  Eigen::VectorXcd eigenvalues;  // the kNumSlow slowest of the linearisation
+  Eigen::MatrixXd matrix;        // the flow on their invariant subspace, in (e_p, ė_p, γ, γ̇)
+  double gap = 0.0;
+  double imaginary_residue = 0.0;
+};
+
+// The slow invariant subspace V (eigenvectors of the kNumSlow slowest modes) is a graph over
+// the first kNumSlow coordinates; in those coordinates the flow on it is T Λ T⁻¹, T = V's top
+// rows. As the attitude loop gets faster this tends to A2 itself (not just its spectrum), which
+// fixes the signs of the coupling blocks (the printed (71) is only similar to A2).
+SlowSubsystem SlowPart(const Eigen::MatrixXd& a) {
+  const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> solver(a.cast<std::complex<double>>());
+  SlowSubsystem out;
+  const std::vector<int> slow = SlowestModes(solver.eigenvalues(), kNumSlow, &out.gap);
+  Eigen::MatrixXcd t(kNumSlow, kNumSlow);
+  out.eigenvalues.resize(kNumSlow);
+  for (int k = 0; k < kNumSlow; ++k) {
+    out.eigenvalues(k) = solver.eigenvalues()(slow[k]);
+    t.col(k) = solver.eigenvectors().col(slow[k]).head(kNumSlow);
+  }
+  const Eigen::MatrixXcd m = t * out.eigenvalues.asDiagonal() * t.inverse();
+  out.matrix = m.real();
+  out.imaginary_residue = m.imag().cwiseAbs().maxCoeff();
+  return out;
+}
+
+Eigen::VectorXcd A2Eigenvalues(double payload_mass, const Scenario& s) {
+  return ClosedLoopMatrix(PaperGainSchedule().Evaluate(payload_mass), s.vehicle.cable_length,
+                          s.vehicle.gravity)
+      .eigenvalues();
+}
+
+// The hover closed loop with the attitude loop kept, derived by hand in the local coordinates
+// z = (q2, δθ, Ω), as a second formulation of what LinearizeHover computes numerically.
+// Perfect attitude gives A2; the finite-bandwidth attitude loop enters through the tilt:
+//   * the controller's desired force F_d = (m_q I + m_p n nᵀ)(g e3 + u_q + L E u_L) (eq. 50–51
+//     at hover, m̂ = m_p) has the horizontal part F_dh = m_q a_h − m_p g n_h, with a = u_q +
+//     L E u_L the commanded acceleration (the rows ë_p of A2) and n_h = (β, −α) (eq. 2);
+//   * R_d e3 = F_d/f with f = (m_q + m_p) g gives the desired tilt δθ_d = (−F_dy, F_dx, 0)/f;
+//   * the thrust acts along R e3 = e3 + δθ × e3, i.e. F_h = f (δθ_y, −δθ_x); the horizontal
+//     response to the force error is g_q (F_h − F_dh) = (F_h − F_dh)/m_q on the quadrotor and,
+//     through the pendulum γ̈ = −(g/L) γ + (1/L) Eᵀ p̈_q, (1/L) Eᵀ of that on the swing;
+//   * J δθ̈ = K_R (δθ_d − δθ) − K_Ω δθ̇ (eq. 24 with Ω_d = 0, e_R ≈ δθ_d − δθ).
+// The vertical channel is A2's: tilt enters ë_z only at second order.
+Eigen::MatrixXd HandDerivedHoverMatrix(const Scenario& s) {
+  using Q = ClosedLoopState;
+  const double mq = s.vehicle.quadrotor_mass, mp = s.vehicle.payload_mass;
+  const double l = s.vehicle.cable_length, g = s.vehicle.gravity;
+  const double f = (mq + mp) * g;
+  const PositionGains k = s.gain_schedule->Evaluate(mp);
+  const Matrix10d a2 = ClosedLoopMatrix(k, l, g);
+  const AttitudeGains att = AttitudeGains::FromBandwidth(
+      s.vehicle.inertia_diagonal, s.attitude_natural_frequency, s.attitude_damping_ratio);
+
+  // Horizontal desired force as a row map on z (2×16).
+  Eigen::MatrixXd fdh = Eigen::MatrixXd::Zero(2, kNumLocal);
+  fdh.leftCols(kNumSlow) = mq * a2.block(Q::kVelocityError, 0, 2, kNumSlow);
+  fdh(0, Q::kSwingAngle + 1) -= mp * g;  // −m_p g n_x, n_x = β
+  fdh(1, Q::kSwingAngle + 0) += mp * g;  // −m_p g n_y, n_y = −α
+  // Horizontal quadrotor acceleration error (F_h − F_dh)/m_q.
+  Eigen::MatrixXd dacc = -fdh / mq;
+  dacc(0, kAttitude + 1) += f / mq;
+  dacc(1, kAttitude + 0) -= f / mq;
+
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(kNumLocal, kNumLocal);
+  a.topLeftCorner(kNumSlow, kNumSlow) = a2;
+  a.middleRows(Q::kVelocityError, 2) += dacc;
+  // (1/L) Eᵀ Δp̈ with E = [e2 e3], e2 = e_y, e3 = −e_x: α̈ += Δp̈_y / L, β̈ −= Δp̈_x / L.
+  a.row(Q::kSwingRate + 0) += dacc.row(1) / l;
+  a.row(Q::kSwingRate + 1) -= dacc.row(0) / l;
+  // Attitude.
+  Eigen::MatrixXd theta_d = Eigen::MatrixXd::Zero(3, kNumLocal);
+  theta_d.row(0) = -fdh.row(1) / f;
+  theta_d.row(1) = fdh.row(0) / f;
+  const Eigen::Vector3d& j = s.vehicle.inertia_diagonal;
+  for (int i = 0; i < 3; ++i) {
+    a(kAttitude + i, kRates + i) = 1.0;
+    a.row(kRates + i) += att.kr(i) / j(i) * theta_d.row(i);
+    a(kRates + i, kAttitude + i) -= att.kr(i) / j(i);
+    a(kRates + i, kRates + i) -= att.komega(i) / j(i);
+  }
+  return a;
+}
+
+TEST(ClosedLoopLinearizationTest, HoverIsAnExactEquilibriumAndTheChartIsInvariant) {
+  for (double mp : {0.5, 1.0}) {
+    const HoverModel h = LinearizeHover(HoverScenario(mp, 30.0), false);
+    // Plant (19) + mass estimator (1); the set-point trajectory has no state.
+    EXPECT_EQ(h.num_states, SlungLoadState::kSize + 1);
+    // f(x*) = 0 up to round-off of the thrust against gravity ((m_q + m_p) g ≈ 15 N).
+    EXPECT_LT(h.max_abs_xdot0, 1e-12) << mp;
+    // The motion stays on |n| = 1, n·ṅ = 0, |q| = 1: the 16 local coordinates are exact.
+    EXPECT_LT(h.invariance_residual, 1e-8) << mp;
+  }
+}
+
+TEST(ClosedLoopLinearizationTest, LinearizationEqualsTheHandDerivedModelWithAttitudeLoop) {
+  // Exact agreement (up to finite-difference error) at every attitude bandwidth: the numerical
+  // linearisation of the diagram and the derivation above are two formulations of one model.
+  for (double mp : {0.5, 1.0}) {
+    for (double w : {30.0, 100.0, 300.0, 1000.0}) {
+      const Scenario s = HoverScenario(mp, w);
+      const HoverModel h = LinearizeHover(s, false);
+      const Eigen::MatrixXd hand = HandDerivedHoverMatrix(s);
+      const double scale = hand.cwiseAbs().maxCoeff();  // k_R/J ~ ω², up to 1e6
+      const double diff = (h.a - hand).cwiseAbs().maxCoeff();
+      std::printf("m_p = %.1f kg, w_att = %4.0f: max |A_lin - A_hand| = %.2e (max |A| = %.3g)\n",
+                  mp, w, diff, scale);
+      EXPECT_LT(diff, 1e-10 * scale) << mp << " " << w;
+      EXPECT_LT(testing::EigenvalueSetDistance(h.a.eigenvalues(), hand.eigenvalues()),
+                1e-6 * std::sqrt(scale))
+          << mp << " " << w;
+    }
+  }
+}
+
+TEST(ClosedLoopLinearizationTest, SlowModesApproachA2AsTheAttitudeLoopGetsFaster) {
+  const std::vector<double> frequencies = {30.0, 100.0, 300.0, 1000.0};
+  for (double mp : {0.5, 1.0}) {
+    const Scenario base = HoverScenario(mp, 30.0);
+    const Eigen::VectorXcd a2_eigenvalues = A2Eigenvalues(mp, base);
+    const Matrix10d a2 = ClosedLoopMatrix(PaperGainSchedule().Evaluate(mp),
+                                          base.vehicle.cable_length, base.vehicle.gravity);
+    const Matrix10d printed = PrintedClosedLoopMatrix(
+        PaperGainSchedule().Evaluate(mp), base.vehicle.cable_length, base.vehicle.gravity);
+    const double r = a2_eigenvalues.cwiseAbs().maxCoeff();
+    std::printf("m_p = %.1f kg: A2 eigenvalues", mp);
+    for (int i = 0; i < kNumSlow; ++i) {
+      std::printf(" %.4f%+.4fi", a2_eigenvalues(i).real(), a2_eigenvalues(i).imag());
+    }
+    std::printf(", max Re %.4f\n%8s %11s %10s %11s %11s %11s %7s\n",
+                a2_eigenvalues.real().maxCoeff(), "w_att", "eig error", "err*w_att", "|As-A2|max",
+                "|As-A71|max", "max Re lin", "gap");
+    std::vector<double> errors;
+    for (double w : frequencies) {
+      const HoverModel h = LinearizeHover(HoverScenario(mp, w), false);
+      const SlowSubsystem slow = SlowPart(h.a);
+      const double error = testing::EigenvalueSetDistance(slow.eigenvalues, a2_eigenvalues);
+      if (w == frequencies.front()) {
+        std::printf("  slow modes of the linearisation at w_att = %.0f:", w);
+        for (int i = 0; i < kNumSlow; ++i) {
+          std::printf(" %.4f%+.4fi", slow.eigenvalues(i).real(), slow.eigenvalues(i).imag());
+        }
+        std::printf("\n");
+      }
+      const double matrix_error = (slow.matrix - a2).cwiseAbs().maxCoeff();
+      const double printed_error = (slow.matrix - printed).cwiseAbs().maxCoeff();
+      std::printf("%8.0f %11.3e %10.3f %11.3e %11.3e %11.4f %7.1f\n", w, error, error * w,
+                  matrix_error, printed_error, h.a.eigenvalues().real().maxCoeff(), slow.gap);
+      // The 10 slowest modes are well separated from the 6 attitude modes (modulus ~ ω_att).
+      EXPECT_GT(slow.gap, 3.0) << w;
+      EXPECT_LT(slow.imaginary_residue, 1e-6);
+      errors.push_back(error);
+      // The roll/pitch loop is a lag ω²/(s² + 2ζωs + ω²) = 1 − εs + O((εs)²), ε = 2ζ/ω, on
+      // the horizontal force, so a slow mode λ moves by O(ε|λ|²) ≤ ε r², r = max |λ(A2)|, once
+      // ε r ≪ 1. At ω = 30, ε r = 0.36 and the expansion is not yet accurate (the hand-derived
+      // model above covers that case exactly); from ω = 100 (ε r = 0.11) on, it bounds the error.
+      const double eps = 2.0 * base.attitude_damping_ratio / w;
+      if (eps * r > 0.15) continue;
+      EXPECT_LT(error, eps * r * r) << mp << " " << w;
+      EXPECT_LT(matrix_error, 2.0 * eps * r * r) << mp << " " << w;
+      // Entry by entry the flow on the slow subspace is A2, not the printed (71), which
+      // differs from A2 by 2 K_pq/L, 2 L K_pL, ... on the coupling blocks.
+      EXPECT_LT(matrix_error, 0.25 * (a2 - printed).cwiseAbs().maxCoeff()) << mp << " " << w;
+      EXPECT_GT(printed_error, 0.75 * (a2 - printed).cwiseAbs().maxCoeff()) << mp << " " << w;
+    }
+    // In that regime the error is first order in 1/ω: it falls by about the frequency ratio.
+    for (size_t i = 2; i < errors.size(); ++i) {
+      const double ratio = errors[i - 1] / errors[i];
+      const double expected = frequencies[i] / frequencies[i - 1];
+      EXPECT_GT(ratio, 0.8 * expected) << mp << " step " << i;
+      EXPECT_LT(ratio, 1.25 * expected) << mp << " step " << i;
+    }
+  }
+}
+
+TEST(ClosedLoopLinearizationTest, VerticalAndYawModesAreExactAtAnyAttitudeBandwidth) {
+  for (double mp : {0.5, 1.0}) {
+    const HoverModel h = LinearizeHover(HoverScenario(mp, 30.0), false);
+    const Eigen::VectorXcd ev = h.a.eigenvalues();
+    // At hover the thrust magnitude acts at once and tilt enters ë_z only to second order, so
+    // the z block λ² + k_dz λ + k_pz (eq. 70) is exact: for Table 2, (λ + 1)(λ + 6).
+    const PositionGains k = PaperGainSchedule().Evaluate(mp);
+    // Yaw decouples too: J_z λ² + K_Ω,z λ + k_R = 0 (GeometricAttitudeController, eq. 24).
+    const Scenario s = HoverScenario(mp, 30.0);
+    const AttitudeGains att = AttitudeGains::FromBandwidth(
+        s.vehicle.inertia_diagonal, s.attitude_natural_frequency, s.attitude_damping_ratio);
+    auto roots = [](double a, double b, double c) {
+      const std::complex<double> disc = std::sqrt(std::complex<double>(b * b - 4 * a * c));
+      return std::pair{(-b + disc) / (2 * a), (-b - disc) / (2 * a)};
+    };
+    const auto [z1, z2] = roots(1.0, k.kdq(2), k.kpq(2));
+    const auto [y1, y2] = roots(s.vehicle.inertia_diagonal(2), att.komega(2), att.kr(2));
+    for (const std::complex<double> target : {z1, z2, y1, y2}) {
+      double nearest = 1e300;
+      for (int i = 0; i < ev.size(); ++i) nearest = std::min(nearest, std::abs(ev(i) - target));
+      EXPECT_LT(nearest, 1e-6 * std::max(1.0, std::abs(target))) << mp << " " << target;
+    }
+  }
+}
+
+TEST(ClosedLoopLinearizationTest, FreeMassEstimateMatchesTheAugmentedLoop) {
+  // With m̂ a state, the linearisation is the 11×11 AugmentedClosedLoopMatrix (A2 bordered by
+  // the estimator row +k_m u_qz and the thrust column g/M), again up to the attitude lag.
+  for (double mp : {0.5, 1.0}) {
+    const Scenario s = HoverScenario(mp, 1000.0);
+    LinearModelParameters model;
+    model.quadrotor_mass = s.vehicle.quadrotor_mass;
+    model.cable_length = s.vehicle.cable_length;
+    model.gravity = s.vehicle.gravity;
+    const Matrix11d aug = AugmentedClosedLoopMatrix(PaperGainSchedule().Evaluate(mp), mp, model,
+                                                    EstimatorSign::kCorrected);
+    const HoverModel h = LinearizeHover(s, true);
+    ASSERT_EQ(h.a.rows(), kNumLocal + 1);
+    // The vertical-estimator part is exact (no tilt involved): compare the (e_z, ė_z, m̂) rows.
+    const int z = ClosedLoopState::kPositionError + 2, vz = ClosedLoopState::kVelocityError + 2;
+    const int m_lin = kNumLocal, m_aug = 10;
+    const int lin_idx[3] = {z, vz, m_lin};
+    const int aug_idx[3] = {z, vz, m_aug};
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        EXPECT_NEAR(h.a(lin_idx[i], lin_idx[j]), aug(aug_idx[i], aug_idx[j]), 1e-6)
+            << mp << " " << i << " " << j;
+      }
+    }
+    // All 11 slow eigenvalues.
+    const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> solver(h.a.cast<std::complex<double>>());
+    double gap = 0;
+    const std::vector<int> slow = SlowestModes(solver.eigenvalues(), 11, &gap);
+    Eigen::VectorXcd lin(11);
+    for (int k = 0; k < 11; ++k) lin(k) = solver.eigenvalues()(slow[k]);
+    const Eigen::VectorXcd expected = aug.eigenvalues();
+    // The same first-order bound as for A2 (the estimator adds a slow vertical mode only).
+    const double lag = 2.0 * s.attitude_damping_ratio / s.attitude_natural_frequency;
+    const double r = A2Eigenvalues(mp, s).cwiseAbs().maxCoeff();
+    EXPECT_LT(testing::EigenvalueSetDistance(lin, expected), lag * r * r) << mp;
+    // The printed sign −k_m u_qz would put a real eigenvalue in the right half plane; the
+    // simulated estimator has none.
+    EXPECT_LT(lin.real().maxCoeff(), 0.0) << mp;
+  }
+}
+
+TEST(ClosedLoopLinearizationTest, FrozenWrongEstimateMatchesTheMassErrorLoop) {
+  // A frozen estimate m̂ ≠ m_p: the equilibrium sits at e_z* = MassErrorVerticalOffset and
+  // the linearisation there is MassErrorClosedLoopMatrix (gains K(m̂), swing stiffness a/L).
+  const double mp = 0.5;
+  LinearModelParameters model;
+  for (double estimate : {0.25, 1.0}) {
+    Scenario s = HoverScenario(mp, 1000.0);
+    s.initial_mass_estimate = estimate;
+    const PositionGains k = PaperGainSchedule().Evaluate(estimate);
+    const double ez = MassErrorVerticalOffset(k, mp, estimate, model);
+    s.initial_position = kHoverPoint + Eigen::Vector3d(0, 0, ez);
+    const HoverModel h = LinearizeHover(s, false);
+    // The predicted offset is an equilibrium of the full nonlinear loop.
+    EXPECT_LT(h.max_abs_xdot0, 1e-10) << estimate;
+    const SlowSubsystem slow = SlowPart(h.a);
+    const Matrix10d expected = MassErrorClosedLoopMatrix(k, mp, estimate, model);
+    const double lag = 2.0 * s.attitude_damping_ratio / s.attitude_natural_frequency;
+    const double r = expected.eigenvalues().cwiseAbs().maxCoeff();
+    EXPECT_LT(testing::EigenvalueSetDistance(slow.eigenvalues, expected.eigenvalues()), lag * r * r)
+        << estimate;
+    EXPECT_LT((slow.matrix - expected).cwiseAbs().maxCoeff(), 4.0 * lag * r * r) << estimate;
+  }
+}
+
+TEST(ClosedLoopLinearizationTest, HoverStabilityOverMassAtTheDefaultAttitudeBandwidth) {
+  // The certificate judges A2 (perfect attitude); the hover loop with the scenario's default
+  // attitude loop (ω = 30 rad/s, ζ = 0.9) has its own spectral abscissa. Both over the range.
+  std::printf("%8s %14s %14s %14s\n", "m_p", "max Re A2", "max Re lin", "max Re hand");
+  for (int i = 1; i <= 30; ++i) {
+    const double mp = 0.05 * i;
+    const Scenario s = HoverScenario(mp, 30.0);
+    const double a2 = A2Eigenvalues(mp, s).real().maxCoeff();
+    const double lin = LinearizeHover(s, false).a.eigenvalues().real().maxCoeff();
+    const double hand = HandDerivedHoverMatrix(s).eigenvalues().real().maxCoeff();
+    if (i % 2 == 0 || i == 1) std::printf("%8.2f %14.5f %14.5f %14.5f\n", mp, a2, lin, hand);
+    EXPECT_NEAR(lin, hand, 1e-7) << mp;
+    // Table 2 is Hurwitz for every m_p > 0 (docs/stability.md), and so is the hover loop.
+    EXPECT_LT(a2, 0.0) << mp;
+    EXPECT_LT(lin, 0.0) << mp;
+  }
+}
+
+}  // namespace
+}  // namespace slung

@@ -1,0 +1,203 @@
+// The paper's closed loop: plant + geometric attitude controller + parameter-adaptive position
+// controller + mass estimator (+ drag), built from the library's blocks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "systems/controllers/geometric_attitude_controller.h"
+#include "systems/estimators/mass_estimator.h"
+#include "systems/controllers/paper_gain_schedule.h"
+#include "systems/controllers/parameter_adaptive_position_controller.h"
+#include "systems/disturbances/drag_disturbance.h"
+#include "systems/framework/diagram_builder.h"
+#include "systems/plant/quadrotor_slung_load_plant.h"
+#include "systems/primitives/constant_vector_source.h"
+#include "systems/simulation/simulator.h"
+#include "systems/trajectories/helix_trajectory.h"
+#include "systems/trajectories/set_point_trajectory.h"
+
+namespace slung {
+namespace {
+
+struct ClosedLoop {
+  std::unique_ptr<Diagram> diagram;
+  const QuadrotorSlungLoadPlant* plant = nullptr;
+  const MassEstimator* estimator = nullptr;
+  const Trajectory* trajectory = nullptr;
+};
+
+ClosedLoop Build(double payload_mass, const Eigen::VectorXd& x0,
+                 std::unique_ptr<Trajectory> trajectory, double initial_estimate, bool drag) {
+  SlungLoadParameters params;
+  params.payload_mass = payload_mass;
+  DiagramBuilder b;
+  ClosedLoop loop;
+  auto* plant = b.AddSystem<QuadrotorSlungLoadPlant>(params, x0);
+  auto* att = b.AddSystem<GeometricAttitudeController>();
+  auto* pos =
+      b.AddSystem<ParameterAdaptivePositionController>(ControllerModel{}, PaperGainSchedule());
+  MassEstimatorOptions eo;
+  eo.initial_estimate = initial_estimate;
+  auto* est = b.AddSystem<MassEstimator>(PaperGainSchedule(), eo);
+  auto* traj = b.AddSystem(std::move(trajectory));
+  auto* zero_payload_force =
+      b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(3), "zero_payload_force");
+  b.Connect(plant->GetOutputPort("state"), att->GetInputPort("state"));
+  b.Connect(plant->GetOutputPort("state"), pos->GetInputPort("state"));
+  b.Connect(traj->GetOutputPort("reference"), pos->GetInputPort("reference"));
+  b.Connect(est->GetOutputPort("mass_estimate"), pos->GetInputPort("mass_estimate"));
+  b.Connect(pos->GetOutputPort("u_q"), est->GetInputPort("u_q"));
+  b.Connect(pos->GetOutputPort("desired_attitude"), att->GetInputPort("desired_attitude"));
+  b.Connect(pos->GetOutputPort("thrust"), plant->GetInputPort("thrust"));
+  b.Connect(att->GetOutputPort("torque"), plant->GetInputPort("torque"));
+  b.Connect(zero_payload_force->get_output_port(), plant->GetInputPort("force_payload"));
+  if (drag) {
+    auto* d = b.AddSystem<DragDisturbance>();
+    b.Connect(plant->GetOutputPort("state"), d->GetInputPort("state"));
+    b.Connect(d->GetOutputPort("force"), plant->GetInputPort("force_quadrotor"));
+  } else {
+    auto* zero = b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(3), "zero_drag");
+    b.Connect(zero->get_output_port(), plant->GetInputPort("force_quadrotor"));
+  }
+  loop.plant = plant;
+  loop.estimator = est;
+  loop.trajectory = traj;
+  loop.diagram = b.Build();
+  return loop;
+}
+
+double Estimate(const ClosedLoop& loop, const Context& root) {
+  return loop.diagram->GetSubsystemContext(*loop.estimator, root).get_continuous_state()(0);
+}
+Eigen::VectorXd PlantState(const ClosedLoop& loop, const Context& root) {
+  return loop.diagram->GetSubsystemContext(*loop.plant, root).get_continuous_state();
+}
+
+TEST(ClosedLoopTest, HoverWithCorrectEstimateIsAnEquilibrium) {
+  for (double mp : {0.5, 1.0}) {
+    const Eigen::Vector3d p(1, -2, 3);
+    ClosedLoop loop = Build(mp, QuadrotorSlungLoadPlant::MakeState(p),
+                            std::make_unique<SetPointTrajectory>(p), mp, /*drag=*/true);
+    auto context = loop.diagram->CreateDefaultContext();
+    Eigen::VectorXd xdot(loop.diagram->num_continuous_states());
+    loop.diagram->CalcTimeDerivatives(*context, xdot);
+    EXPECT_LT(xdot.lpNorm<Eigen::Infinity>(), 1e-12) << xdot.transpose();
+  }
+}
+
+// The vertical loop with the estimator, linearised at hover by finite differences of the real
+// closed loop, is the 3×3 system of docs/controllers.md:
+//   d/dt [e_z, ė_z, m̃] = [[0, 1, 0], [−k_p, −k_d, g/M], [−k_m k_p, −k_m k_d, 0]] [..],
+// Hurwitz for Table 2 (the printed −k_m sign flips the last row and is not).
+TEST(ClosedLoopTest, VerticalLoopLinearisationAndEstimatorSign) {
+  const double mp = 0.5;
+  const Eigen::Vector3d p(0, 0, 1);
+  ClosedLoop loop = Build(mp, QuadrotorSlungLoadPlant::MakeState(p),
+                          std::make_unique<SetPointTrajectory>(p), mp, /*drag=*/false);
+  auto context = loop.diagram->CreateDefaultContext();
+  const int plant_offset =
+      loop.diagram->continuous_state_offset(loop.diagram->GetSubsystemIndex(*loop.plant));
+  const int est_offset =
+      loop.diagram->continuous_state_offset(loop.diagram->GetSubsystemIndex(*loop.estimator));
+  const int idx[3] = {plant_offset + SlungLoadState::kPosition + 2,
+                      plant_offset + SlungLoadState::kVelocity + 2, est_offset};
+  const Eigen::VectorXd x0 = context->get_continuous_state();
+  Eigen::Matrix3d jac;
+  const double h = 1e-6;
+  Eigen::VectorXd fp(x0.size()), fm(x0.size());
+  for (int j = 0; j < 3; ++j) {
+    Eigen::VectorXd x = x0;
+    x(idx[j]) += h;
+    context->SetContinuousState(x);
+    loop.diagram->CalcTimeDerivatives(*context, fp);
+    x(idx[j]) -= 2 * h;
+    context->SetContinuousState(x);
+    loop.diagram->CalcTimeDerivatives(*context, fm);
+    for (int i = 0; i < 3; ++i) jac(i, j) = (fp(idx[i]) - fm(idx[i])) / (2 * h);
+  }
+  const PositionGains k = PaperGainSchedule().Evaluate(mp);
+  const double M = 1.008 + mp;
+  const double g = 9.81;
+  Eigen::Matrix3d expected;
+  expected << 0, 1, 0, -k.kpq.z(), -k.kdq.z(), g / M, k.km * -k.kpq.z(), k.km * -k.kdq.z(), 0;
+  EXPECT_LT((jac - expected).norm(), 1e-6) << jac;
+  EXPECT_LT(jac.eigenvalues().real().maxCoeff(), -0.1);
+  Eigen::Matrix3d printed_sign = expected;
+  printed_sign.row(2) *= -1.0;
+  EXPECT_GT(printed_sign.eigenvalues().real().maxCoeff(), 0.1);
+  // Routh–Hurwitz of λ³ + a2λ² + a1λ + a0 with a2 = k_d, a1 = k_p + c k_m k_d, a0 = c k_m k_p.
+  const double c = g / M;
+  const double a2 = k.kdq.z(), a1 = k.kpq.z() + c * k.km * k.kdq.z(), a0 = c * k.km * k.kpq.z();
+  EXPECT_GT(a2 * a1 - a0, 0.0);
+  EXPECT_NEAR(-jac.trace(), a2, 1e-6);
+  EXPECT_NEAR(-jac.determinant(), a0, 1e-5);
+}
+
+SimulatorConfig TightConfig() {
+  SimulatorConfig c;
+  c.relative_tolerance = 1e-8;
+  c.absolute_tolerance = 1e-10;
+  return c;
+}
+
+// Eq. (69) with the corrected sign: from m̂ = 0 in a hover with a constant unknown payload, the
+// estimate converges to the true mass.
+TEST(ClosedLoopTest, EstimatorConvergesToTrueMassInHover) {
+  for (double mp : {0.5, 1.0}) {
+    const Eigen::Vector3d p(0, 0, 2);
+    ClosedLoop loop = Build(mp, QuadrotorSlungLoadPlant::MakeState(p),
+                            std::make_unique<SetPointTrajectory>(p), 0.0, /*drag=*/true);
+    Simulator sim(*loop.diagram, nullptr, TightConfig());
+    sim.Initialize();
+    sim.AdvanceTo(15.0);
+    EXPECT_LT(std::abs(Estimate(loop, sim.get_context()) - mp), 0.01 * mp) << mp;
+    sim.AdvanceTo(25.0);
+    EXPECT_LT(std::abs(Estimate(loop, sim.get_context()) - mp), 1e-4 * mp) << mp;
+    const Eigen::VectorXd x = PlantState(loop, sim.get_context());
+    EXPECT_LT((x.segment<3>(0) - p).norm(), 1e-4);
+    // Pure vertical motion never excites the swing.
+    EXPECT_LT(x.segment<2>(SlungLoadState::kCableDirection).norm(), 1e-9);
+  }
+}
+
+// The paper's trajectory 1 (Sec. IV-A): from the origin to [1, 1, 1] m with drag, unknown
+// payload, m̂(0) = 0. Everything settles: position, swing, and the estimate.
+TEST(ClosedLoopTest, PaperTrajectory1SettlesAndEstimatesMass) {
+  for (double mp : {0.5, 1.0}) {
+    ClosedLoop loop = Build(mp, QuadrotorSlungLoadPlant::MakeState(Eigen::Vector3d::Zero()),
+                            std::make_unique<SetPointTrajectory>(Eigen::Vector3d(1, 1, 1)), 0.0,
+                            /*drag=*/true);
+    Simulator sim(*loop.diagram, nullptr, TightConfig());
+    sim.Initialize();
+    sim.AdvanceTo(40.0);
+    const Eigen::VectorXd x = PlantState(loop, sim.get_context());
+    EXPECT_LT((x.segment<3>(0) - Eigen::Vector3d(1, 1, 1)).norm(), 1e-2) << mp;
+    EXPECT_LT(x.segment<2>(SlungLoadState::kCableDirection).norm(), 1e-2) << mp;
+    EXPECT_LT(std::abs(Estimate(loop, sim.get_context()) - mp), 0.01 * mp) << mp;
+  }
+}
+
+// The paper's trajectory 2 (Sec. IV-B): the helix with drag stays tracked (no integral action
+// in x, y, so drag leaves a small lag; z drag biases m̂ by about F_z/g).
+TEST(ClosedLoopTest, PaperHelixIsTrackedWithDrag) {
+  for (double mp : {0.5, 1.0}) {
+    ClosedLoop loop = Build(mp, QuadrotorSlungLoadPlant::MakeState(Eigen::Vector3d(1, 0, 0)),
+                            std::make_unique<HelixTrajectory>(), 0.0, /*drag=*/true);
+    Simulator sim(*loop.diagram, nullptr, TightConfig());
+    double max_late_error = 0.0;
+    sim.set_monitor([&](const Context& root) {
+      if (root.get_time() < 20.0) return;
+      const Eigen::VectorXd x = PlantState(loop, root);
+      const Eigen::Vector3d pd = loop.trajectory->Evaluate(root.get_time()).position;
+      max_late_error = std::max(max_late_error, (x.segment<3>(0) - pd).norm());
+    });
+    sim.Initialize();
+    sim.AdvanceTo(40.0);
+    EXPECT_LT(max_late_error, 0.15) << mp;
+    EXPECT_LT(std::abs(Estimate(loop, sim.get_context()) - mp), 0.05 * mp) << mp;
+  }
+}
+
+}  // namespace
+}  // namespace slung
