@@ -40,7 +40,10 @@ std::vector<std::string> Split(const std::string& text, char separator) {
 std::map<std::string, Layer> DeclaredLayers() {
   std::map<std::string, Layer> layers;
   for (const std::string& entry : Split(SLUNG_LAYERS, '|')) {
-    std::vector<std::string> fields = Split(entry + ": : ", ':');
+    std::vector<std::string> fields;  // name, layers, headers; empty fields kept
+    std::stringstream stream(entry);
+    for (std::string f; std::getline(stream, f, ':');) fields.push_back(f);
+    fields.resize(3);
     Layer layer;
     for (const std::string& l : Split(fields[1], ',')) layer.layers.insert(l);
     for (const std::string& h : Split(fields[2], ',')) layer.headers.insert(h);

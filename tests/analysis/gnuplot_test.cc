@@ -11,26 +11,19 @@
 #include <string>
 
 #include "common/atomic_file.h"
+#include "tests/common/scratch_directory.h"
 
 namespace slung {
 namespace {
 
 namespace fs = std::filesystem;
 
-class GnuplotTest : public ::testing::Test {
+class GnuplotTest : public slung::test::ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("slung_gnuplot_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
   void TearDown() override {
     // Keep the PNGs for a look when SLUNG_KEEP_TEST_PLOTS is set.
-    if (std::getenv("SLUNG_KEEP_TEST_PLOTS") == nullptr) fs::remove_all(dir_);
+    if (std::getenv("SLUNG_KEEP_TEST_PLOTS") == nullptr) ScratchDirectoryTest::TearDown();
   }
-  fs::path dir_;
 };
 
 Figure DampedSine(const std::string& title, double decay) {

@@ -14,7 +14,7 @@ namespace slung {
 namespace {
 
 namespace fs = std::filesystem;
-using TimeSeriesCsvTest = test::ScratchDirectoryTest;
+using TimeSeriesCsvTest = slung::test::ScratchDirectoryTest;
 
 TimeSeries Example() {
   TimeSeries s(2, {"x", "y"});

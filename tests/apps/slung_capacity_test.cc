@@ -10,37 +10,23 @@
 #include <sstream>
 
 #include "tests/common/cli_runner.h"
+#include "tests/common/scratch_directory.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using ::slung::test::CommandResult;
 using ::slung::test::Slung;
+using ::slung::test::Slurp;
 using ::testing::HasSubstr;
 
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class SlungCapacityTest : public ::testing::Test {
+class SlungCapacityTest : public slung::test::ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("slung_capacity_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Write(const std::string& name, const std::string& text) {
     std::ofstream(dir_ / name) << text;
     return (dir_ / name).string();
   }
   std::string Out() const { return (dir_ / "out").string(); }
-  fs::path dir_;
 };
 
 TEST_F(SlungCapacityTest, ScenarioWithoutRotorsIsBadInput) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/common/cli_runner.h"
+#include "tests/common/scratch_directory.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,24 +24,10 @@ using ::testing::HasSubstr;
 
 using ::slung::test::CommandResult;
 using ::slung::test::Slung;
+using ::slung::test::Slurp;
 
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class SlungDesignTest : public ::testing::Test {
+class SlungDesignTest : public slung::test::ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("slung_design_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // A tiny design: one scenario at two masses, a handful of COBYLA evaluations.
   std::string Config(const std::string& extra = "", int evaluations = 6) {
@@ -55,8 +42,6 @@ class SlungDesignTest : public ::testing::Test {
                         << extra;
     return path.string();
   }
-
-  fs::path dir_;
 };
 
 TEST_F(SlungDesignTest, WritesScheduleAndSummariesAndShowsProgress) {

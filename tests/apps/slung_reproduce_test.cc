@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "tests/common/cli_runner.h"
+#include "tests/common/scratch_directory.h"
 
 namespace {
 
@@ -22,13 +23,7 @@ using ::testing::Not;
 
 using ::slung::test::CommandResult;
 using ::slung::test::Slung;
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using ::slung::test::Slurp;
 
 int Lines(const std::string& text) {
   int n = 0;
@@ -36,18 +31,9 @@ int Lines(const std::string& text) {
   return n;
 }
 
-class SlungReproduceTest : public ::testing::Test {
+class SlungReproduceTest : public slung::test::ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("slung_reproduce_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Out(const std::string& name = "out") const { return (dir_ / name).string(); }
-  fs::path dir_;
 };
 
 TEST_F(SlungReproduceTest, HelpListsTheCasesAndOutputs) {

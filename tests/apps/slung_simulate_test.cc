@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/common/cli_runner.h"
+#include "tests/common/scratch_directory.h"
 #include <nlohmann/json.hpp>
 
 namespace {
@@ -20,24 +21,10 @@ using ::testing::HasSubstr;
 
 using ::slung::test::CommandResult;
 using ::slung::test::Slung;
+using ::slung::test::Slurp;
 
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class SlungSimulateTest : public ::testing::Test {
+class SlungSimulateTest : public slung::test::ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("slung_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // Writes a scenario file and returns its path.
   std::string Scenario(const std::string& yaml) {
@@ -55,8 +42,6 @@ class SlungSimulateTest : public ::testing::Test {
     EXPECT_THAT(run.output, HasSubstr("scenario.yaml"));
     return run.output;
   }
-
-  fs::path dir_;
 };
 
 TEST_F(SlungSimulateTest, HelpDescribesTheCommand) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/common/cli_runner.h"
+#include "tests/common/scratch_directory.h"
 #include <sys/wait.h>
 
 #include <array>
@@ -39,16 +40,8 @@ double Abscissa(const GainSchedule& schedule, double mass) {
   return ClosedLoopMatrix(schedule.Evaluate(mass), 1.0, 9.81).eigenvalues().real().maxCoeff();
 }
 
-class SlungVerifyTest : public ::testing::Test {
+class SlungVerifyTest : public slung::test::ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("slung_verify_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
 
   std::string Json() const { return (dir_ / "cert.json").string(); }
   // Runs verify with `args` and checks it was rejected as bad input without writing a file.
@@ -58,8 +51,6 @@ class SlungVerifyTest : public ::testing::Test {
     EXPECT_FALSE(fs::exists(Json())) << "certificate written despite bad input";
     return run.output;
   }
-
-  fs::path dir_;
 };
 
 TEST_F(SlungVerifyTest, HelpDescribesTheCommand) {

@@ -10,20 +10,15 @@
 #include <vector>
 
 #include "tests/common/cli_runner.h"
+#include "tests/common/scratch_directory.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using ::slung::test::CommandResult;
 using ::slung::test::Slung;
+using ::slung::test::Slurp;
 using ::testing::HasSubstr;
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -44,21 +39,16 @@ std::pair<int, int> Flew(const std::string& output) {
 
 const char* const kOutputs[] = {"flights.csv", "summary.json", "summary.md"};
 
-class SweepCommandTest : public ::testing::Test {
+class SweepCommandTest : public slung::test::ScratchDirectoryTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("slung_sweep_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    ScratchDirectoryTest::SetUp();
     // Short flights in turbulence: each flight's seed changes its result.
     std::ofstream(dir_ / "scenario.yaml")
         << "payload: {mass: 0.5}\nwind: {mean: [1, 0, 0], turbulence: {sigma: [0.6, 0.6, "
            "0.3]}}\nsimulation: {duration: 2}\n";
     Sweep(24);
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   void Sweep(int flights) {
     std::ofstream(dir_ / "sweep.yaml") << "scenario: scenario.yaml\nseed: 9\nflights: " << flights
@@ -76,8 +66,6 @@ class SweepCommandTest : public ::testing::Test {
       EXPECT_EQ(x, y) << f << " differs between " << a << " and " << b;
     }
   }
-
-  fs::path dir_;
 };
 
 TEST_F(SweepCommandTest, ShippedExamplesRunAsIs) {

@@ -13,6 +13,7 @@
 
 #include "systems/controllers/knot_gain_schedule.h"
 #include "systems/controllers/paper_gain_schedule.h"
+#include "tests/common/table2.h"
 
 namespace slung {
 namespace {
@@ -20,12 +21,7 @@ namespace {
 using Interp = KnotGainSchedule::Interpolation;
 using ::testing::HasSubstr;
 
-// Table 2 written out independently of PaperGainSchedule.
-PositionGainVector Table2(double m) {
-  PositionGainVector v;
-  v << 1, 1, 6, 0.6 * (5 - m), 0.6 * (5 - m), 7, 16 * m / 5, 16 * m / 5, 2 * m, 2 * m, 1.0 / 3;
-  return v;
-}
+using test::Table2;
 
 std::string TempPath(const std::string& name) {
   return (std::filesystem::temp_directory_path() /

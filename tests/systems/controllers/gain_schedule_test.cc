@@ -7,6 +7,7 @@
 
 #include "systems/controllers/knot_gain_schedule.h"
 #include "systems/controllers/paper_gain_schedule.h"
+#include "tests/common/table2.h"
 
 namespace slung {
 namespace {
@@ -14,12 +15,7 @@ namespace {
 using Interp = KnotGainSchedule::Interpolation;
 using ::testing::HasSubstr;
 
-// Table 2 written out independently of PaperGainSchedule.
-PositionGainVector Table2(double m) {
-  PositionGainVector v;
-  v << 1, 1, 6, 0.6 * (5 - m), 0.6 * (5 - m), 7, 16 * m / 5, 16 * m / 5, 2 * m, 2 * m, 1.0 / 3;
-  return v;
-}
+using test::Table2;
 
 TEST(PaperGainScheduleTest, MatchesTable2) {
   PaperGainSchedule s;
