@@ -1,16 +1,14 @@
 #include "campaigns/payload_capacity.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "closed_loop/scenario_runner.h"
+#include "common/parallel_for.h"
 #include "systems/simulation/simulation_error.h"
 
 namespace slung {
@@ -79,30 +77,6 @@ void Judge(const TimeSeries& log, const CapacityCriteria& criteria, CapacityFlig
     f->failure_time = log.time(n - 1);
   } else {
     f->completes = true;
-  }
-}
-
-// Runs task(i) for i in [0, n) on up to `jobs` threads; rethrows the lowest failed index.
-void ParallelFor(int n, int jobs, const std::function<void(int)>& task) {
-  std::vector<std::exception_ptr> errors(n);
-  std::atomic<int> next{0};
-  auto worker = [&]() {
-    for (int i = next++; i < n; i = next++) {
-      try {
-        task(i);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  };
-  if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = std::max(1, std::min(jobs, n));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-  for (const std::exception_ptr& e : errors) {
-    if (e) std::rethrow_exception(e);
   }
 }
 

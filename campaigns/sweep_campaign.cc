@@ -1,19 +1,16 @@
 #include "campaigns/sweep_campaign.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <filesystem>
 #include <limits>
-#include <mutex>
 #include <new>
 #include <optional>
-#include <thread>
 
 #include "analysis/metrics.h"
-#include "config/config_reader.h"
 #include "closed_loop/scenario_runner.h"
+#include "common/parallel_for.h"
+#include "config/config_reader.h"
 
 namespace slung {
 namespace {
@@ -282,52 +279,18 @@ SweepFlight SweepCampaign::Fly(int flight) const {
   return row;
 }
 
-int HardwareJobs() {
-  const unsigned hw = std::thread::hardware_concurrency();
-  return hw == 0 ? 1 : static_cast<int>(hw);
-}
-
 std::vector<SweepFlight> FlySweepFlights(const SweepCampaign& campaign,
                                          const std::vector<int>& indices, int jobs,
                                          const std::function<void(const SweepFlight&)>& done,
                                          const std::function<bool()>& stop) {
-  const int n = static_cast<int>(indices.size());
-  std::vector<std::optional<SweepFlight>> slots(n);
-  std::vector<std::exception_ptr> errors(n);
-  std::atomic<int> next{0};
-  std::atomic<bool> stopped{false};
-  std::mutex mutex;
-  auto worker = [&]() {
-    while (true) {
-      if (stopped.load()) return;
-      if (stop) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (stop()) {
-          stopped = true;
-          return;
-        }
-      }
-      const int i = next++;
-      if (i >= n) return;
-      try {
-        SweepFlight flight = campaign.Fly(indices[i]);
-        std::lock_guard<std::mutex> lock(mutex);
-        if (done) done(flight);
-        slots[i] = std::move(flight);
-      } catch (...) {
-        errors[i] = std::current_exception();
-        stopped = true;
-      }
-    }
-  };
-  const int threads = std::max(1, std::min(jobs > 0 ? jobs : HardwareJobs(), n));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-  for (const std::exception_ptr& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
+  std::vector<std::optional<SweepFlight>> slots(indices.size());
+  ParallelForOptions options;
+  options.jobs = jobs;
+  options.stop_on_error = true;
+  options.cancel = stop;
+  if (done) options.progress = [&](int i) { done(*slots[i]); };
+  ParallelFor(static_cast<int>(indices.size()), options,
+              [&](int i) { slots[i] = campaign.Fly(indices[i]); });
   std::vector<SweepFlight> flights;
   for (std::optional<SweepFlight>& s : slots) {
     if (s) flights.push_back(std::move(*s));

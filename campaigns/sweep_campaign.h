@@ -68,7 +68,4 @@ std::vector<SweepFlight> FlySweepFlights(const SweepCampaign& campaign,
                                          const std::function<void(const SweepFlight&)>& done,
                                          const std::function<bool()>& stop = nullptr);
 
-/// std::thread::hardware_concurrency(), at least 1.
-int HardwareJobs();
-
 }  // namespace slung

@@ -3,18 +3,16 @@
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <nlopt.hpp>
 #include <stdexcept>
-#include <thread>
 
 #include "analysis/metrics.h"
+#include "closed_loop/closed_loop.h"
+#include "common/parallel_for.h"
+#include "config/gain_schedule_yaml.h"
 #include "stability/closed_loop_matrix.h"
 #include "stability/lyapunov.h"
-#include "closed_loop/closed_loop.h"
-#include "config/gain_schedule_yaml.h"
 #include "systems/simulation/simulation_error.h"
 #include "systems/simulation/simulator.h"
 
@@ -459,29 +457,9 @@ std::vector<FlightCaseResult> FlyCases(const GainSchedule& schedule,
     }
   }
   std::vector<FlightCaseResult> results(cases.size());
-  std::vector<std::exception_ptr> errors(cases.size());
-  std::atomic<size_t> next{0};
-  auto worker = [&]() {
-    for (size_t i = next++; i < cases.size(); i = next++) {
-      try {
-        results[i] = FlyOne(schedule, *cases[i].scenario, cases[i].mass, log_period);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  };
-  if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = std::min<int>(jobs, static_cast<int>(cases.size()));
-  if (threads <= 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-  }
-  for (const auto& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
+  ParallelFor(static_cast<int>(cases.size()), jobs, [&](int i) {
+    results[i] = FlyOne(schedule, *cases[i].scenario, cases[i].mass, log_period);
+  });
   return results;
 }
 
@@ -528,9 +506,7 @@ double SmoothStageCost(const GainSchedule& schedule, const std::vector<double>& 
 
 DesignResult DesignGainSchedule(const DesignConfig& config, const DesignOptions& options) {
   const ScheduleParametrization param(config);
-  const int jobs = options.jobs > 0
-                       ? options.jobs
-                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = ResolveJobs(options.jobs);
   Evaluator evaluator(config, param, jobs, options);
   DesignResult result;
   result.smooth_cost_start = result.smooth_cost = std::numeric_limits<double>::quiet_NaN();

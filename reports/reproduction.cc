@@ -1,22 +1,19 @@
 #include "reports/reproduction.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <filesystem>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "analysis/time_series_csv.h"
 #include "common/atomic_file.h"
+#include "common/parallel_for.h"
 #include "analysis/gnuplot.h"
 #include "analysis/time_series_math.h"
 #include "closed_loop/closed_loop.h"
@@ -68,36 +65,6 @@ std::string Format(const char* format, double value) {
   char buffer[64];
   std::snprintf(buffer, sizeof(buffer), format, value);
   return buffer;
-}
-
-int ResolveJobs(int jobs) {
-  if (jobs > 0) return jobs;
-  const unsigned hw = std::thread::hardware_concurrency();
-  return hw == 0 ? 1 : static_cast<int>(hw);
-}
-
-// Runs task(i) for i in [0, n) on `jobs` threads; rethrows the exception of the lowest i that
-// failed, so the error reported does not depend on scheduling.
-void ParallelFor(int n, int jobs, const std::function<void(int)>& task) {
-  std::vector<std::exception_ptr> errors(n);
-  std::atomic<int> next{0};
-  auto worker = [&]() {
-    for (int i = next++; i < n; i = next++) {
-      try {
-        task(i);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  };
-  const int threads = std::max(1, std::min(jobs, n));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-  for (const std::exception_ptr& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
 }
 
 // One flight, sampled at the logger's instants for the channels the log does not carry.
@@ -600,22 +567,26 @@ std::vector<ReproductionCase> RunReproduction(const ReproductionOptions& options
   std::vector<ReproductionCase> cases(selected.size());
   for (size_t i = 0; i < selected.size(); ++i) cases[i].paper = selected[i];
   const int flights = static_cast<int>(2 * cases.size());
-  std::mutex mutex;
+  std::vector<std::string> messages(flights);
   int done = 0;
-  ParallelFor(flights, ResolveJobs(options.jobs), [&](int i) {
+  ParallelForOptions parallel;
+  parallel.jobs = options.jobs;
+  if (options.progress) {
+    parallel.progress = [&](int i) {
+      ++done;
+      options.progress("[" + std::to_string(done) + "/" + std::to_string(flights) + "] " +
+                       messages[i]);
+    };
+  }
+  ParallelFor(flights, parallel, [&](int i) {
     ReproductionCase& rc = cases[i / 2];
     const std::string controller = i % 2 == 0 ? "var_param" : "smc";
     ReproductionFlight flight = Fly(MakePaperScenario(rc.paper, controller));
-    const std::string message = rc.paper.name + " " + controller + ": " +
-                                Format("%.1f", flight.result.simulated_time) + " s simulated in " +
-                                Format("%.2f", flight.result.wall_time) + " s wall (" +
-                                std::to_string(flight.result.statistics.steps) + " steps)";
+    messages[i] = rc.paper.name + " " + controller + ": " +
+                  Format("%.1f", flight.result.simulated_time) + " s simulated in " +
+                  Format("%.2f", flight.result.wall_time) + " s wall (" +
+                  std::to_string(flight.result.statistics.steps) + " steps)";
     (i % 2 == 0 ? rc.var_param : rc.smc) = std::move(flight);
-    std::lock_guard<std::mutex> lock(mutex);
-    ++done;
-    if (options.progress) {
-      options.progress("[" + std::to_string(done) + "/" + std::to_string(flights) + "] " + message);
-    }
   });
   for (ReproductionCase& rc : cases) {
     rc.eta = ComputeIaeRatios(rc.var_param.result.log, rc.smc.result.log);
@@ -682,7 +653,7 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
     if (ec) throw FileError(path("figures"), ec.message());
     progress("rendering " + std::to_string(jobs.size()) + " figures with gnuplot");
     try {
-      ParallelFor(static_cast<int>(jobs.size()), ResolveJobs(options.jobs), [&](int i) {
+      ParallelFor(static_cast<int>(jobs.size()), options.jobs, [&](int i) {
         const std::string file = path("figures/" + jobs[i].file);
         RenderPng(jobs[i].panels, file, jobs[i].options);
         rendered[i] = file;

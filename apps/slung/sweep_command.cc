@@ -18,6 +18,7 @@
 #endif
 
 #include "common/atomic_file.h"
+#include "common/parallel_for.h"
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
 #include "campaigns/sweep_campaign.h"
@@ -275,7 +276,7 @@ CommandRunner AddSweepCommand(CLI::App& app) {
     mallopt(M_TRIM_THRESHOLD, 512 << 20);
     int jobs = options->jobs;
     if (jobs == 0) {
-      jobs = HardwareJobs();
+      jobs = ResolveJobs(0);
       if (const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE"); world.mpi() && local) {
         jobs = std::max(1, jobs / std::max(1, std::atoi(local)));
       }
