@@ -9,19 +9,13 @@
 
 #include "closed_loop/scenario_runner.h"
 #include "common/parallel_for.h"
+#include "common/string_format.h"
 #include "systems/simulation/simulation_error.h"
 
 namespace slung {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string Fmt(const char* format, double x) {
-  if (!std::isfinite(x)) return "n/a";
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, x);
-  return buffer;
-}
 
 nlohmann::json Number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nullptr; }
 
@@ -65,12 +59,13 @@ void Judge(const TimeSeries& log, const CapacityCriteria& criteria, CapacityFlig
     f->saturated_fraction = (log.Column(saturated).array() > 0.5).cast<double>().mean();
   }
   if (std::isfinite(exceeded_at)) {
-    f->reason = "position error " + Fmt("%.3g", f->max_position_error) + " m exceeds ‖e_p(0)‖ + " +
-                Fmt("%g", criteria.max_error_growth) + " = " + Fmt("%.3g", bound) + " m";
+    f->reason = "position error " + FormatFinite("%.3g", f->max_position_error) +
+                " m exceeds ‖e_p(0)‖ + " + FormatFinite("%g", criteria.max_error_growth) + " = " +
+                FormatFinite("%.3g", bound) + " m";
     f->failure_time = exceeded_at;
   } else if (!(f->final_position_error <= criteria.max_final_error)) {
-    f->reason = "final position error " + Fmt("%.3g", f->final_position_error) + " m > " +
-                Fmt("%g", criteria.max_final_error) + " m";
+    f->reason = "final position error " + FormatFinite("%.3g", f->final_position_error) + " m > " +
+                FormatFinite("%g", criteria.max_final_error) + " m";
     f->failure_time = log.time(n - 1);
   } else if (!std::isfinite(f->final_mass_estimate)) {
     f->reason = "non-finite final mass estimate";
@@ -81,7 +76,7 @@ void Judge(const TimeSeries& log, const CapacityCriteria& criteria, CapacityFlig
 }
 
 std::string FlightLine(const std::string& controller, const CapacityFlight& f) {
-  return controller + " m_p = " + Fmt("%.4f", f.payload_mass) +
+  return controller + " m_p = " + FormatFinite("%.4f", f.payload_mass) +
          " kg: " + (f.completes ? std::string("completes") : "fails (" + f.reason + ")");
 }
 
@@ -98,7 +93,7 @@ ControllerCapacity Search(const Scenario& scenario, const std::string& controlle
   };
   CapacityFlight low = fly(o.mass_min);
   if (!low.completes) {
-    r.note = "the lightest mass of the bracket (" + Fmt("%g", o.mass_min) +
+    r.note = "the lightest mass of the bracket (" + FormatFinite("%g", o.mass_min) +
              " kg) already fails: capacity below --min";
     r.above = low;
     r.first_failing_mass = low.payload_mass;
@@ -106,7 +101,7 @@ ControllerCapacity Search(const Scenario& scenario, const std::string& controlle
   }
   CapacityFlight high = fly(o.mass_max);
   if (high.completes) {
-    r.note = "the heaviest mass of the bracket (" + Fmt("%g", o.mass_max) +
+    r.note = "the heaviest mass of the bracket (" + FormatFinite("%g", o.mass_max) +
              " kg) still completes: the capacity is at least that";
     r.capacity = high.payload_mass;
     r.at_capacity = high;
@@ -130,11 +125,12 @@ ControllerCapacity Search(const Scenario& scenario, const std::string& controlle
     const CapacityFlight f = fly(m);
     if (!f.completes) {
       r.monotone = false;
-      broken += (broken.empty() ? "" : "; ") + Fmt("%.4f", m) + " kg fails (" + f.reason + ")";
+      broken +=
+          (broken.empty() ? "" : "; ") + FormatFinite("%.4f", m) + " kg fails (" + f.reason + ")";
     }
   }
   if (!r.monotone) {
-    r.note = "not monotone in mass: " + broken + " although " + Fmt("%.4f", r.capacity) +
+    r.note = "not monotone in mass: " + broken + " although " + FormatFinite("%.4f", r.capacity) +
              " kg completes; the capacity is the bisection's, not the largest mass below which "
              "every flight completes";
   }
@@ -189,21 +185,24 @@ CapacityOptions ResolveCapacityOptions(const Scenario& scenario, const CapacityO
   const double bound = total / scenario.vehicle.gravity - scenario.vehicle.quadrotor_mass;
   if (!(bound > 0.0)) {
     throw std::invalid_argument(
-        "rotors.max_thrust: 4 f_max = " + Fmt("%g", total) + " N cannot lift the empty vehicle (" +
-        Fmt("%g", scenario.vehicle.quadrotor_mass * scenario.vehicle.gravity) + " N)");
+        "rotors.max_thrust: 4 f_max = " + FormatFinite("%g", total) +
+        " N cannot lift the empty vehicle (" +
+        FormatFinite("%g", scenario.vehicle.quadrotor_mass * scenario.vehicle.gravity) + " N)");
   }
   CapacityOptions o = options;
   if (std::isnan(o.mass_max)) o.mass_max = bound;
   if (!(o.mass_min > 0.0) || !std::isfinite(o.mass_min)) {
     throw std::invalid_argument("--min: expected a payload mass > 0 kg, got " +
-                                Fmt("%g", o.mass_min));
+                                FormatFinite("%g", o.mass_min));
   }
   if (!(o.mass_max > o.mass_min) || !std::isfinite(o.mass_max)) {
-    throw std::invalid_argument("--max: expected a payload mass > --min (" + Fmt("%g", o.mass_min) +
-                                " kg), got " + Fmt("%g", o.mass_max));
+    throw std::invalid_argument("--max: expected a payload mass > --min (" +
+                                FormatFinite("%g", o.mass_min) + " kg), got " +
+                                FormatFinite("%g", o.mass_max));
   }
   if (!(o.tolerance > 0.0) || !std::isfinite(o.tolerance)) {
-    throw std::invalid_argument("--tolerance: expected > 0 kg, got " + Fmt("%g", o.tolerance));
+    throw std::invalid_argument("--tolerance: expected > 0 kg, got " +
+                                FormatFinite("%g", o.tolerance));
   }
   if (o.check_points < 0 || o.check_points > 100) {
     throw std::invalid_argument("--check-points: expected 0 to 100, got " +
@@ -290,23 +289,23 @@ nlohmann::json CapacityToJson(const CapacityResult& r) {
 
 std::string CapacityTable(const CapacityResult& r) {
   std::ostringstream out;
-  char line[256];
-  std::snprintf(line, sizeof(line), "%-10s %14s %10s %14s  %s\n", "controller", "capacity [kg]",
-                "T/W", "next fails", "why the next mass failed");
-  out << line;
+  out << StrFormat("%-10s %14s %10s %14s  %s\n", "controller", "capacity [kg]", "T/W", "next fails",
+                   "why the next mass failed");
   for (const ControllerCapacity& c : r.controllers) {
-    std::string why = c.above.reason.empty()
-                          ? "-"
-                          : c.above.reason + " at t = " + Fmt("%.2f", c.above.failure_time) + " s";
-    std::snprintf(line, sizeof(line), "%-10s %14s %10s %14s  %s\n", c.controller.c_str(),
-                  Fmt("%.4f", c.capacity).c_str(), Fmt("%.3f", c.thrust_to_weight).c_str(),
-                  Fmt("%.4f", c.first_failing_mass).c_str(), why.c_str());
-    out << line;
+    std::string why =
+        c.above.reason.empty()
+            ? "-"
+            : c.above.reason + " at t = " + FormatFinite("%.2f", c.above.failure_time) + " s";
+    out << StrFormat("%-10s %14s %10s %14s  %s\n", c.controller.c_str(),
+                     FormatFinite("%.4f", c.capacity).c_str(),
+                     FormatFinite("%.3f", c.thrust_to_weight).c_str(),
+                     FormatFinite("%.4f", c.first_failing_mass).c_str(), why.c_str());
     if (!c.note.empty()) out << "  note: " << c.note << "\n";
   }
-  out << "static hover bound 4 f_max/g - m_q = " << Fmt("%.4f", r.static_hover_bound)
-      << " kg; f_max = " << Fmt("%g", r.max_rotor_thrust)
-      << " N per rotor; empty-vehicle T/W = " << Fmt("%.3f", r.empty_thrust_to_weight) << "\n";
+  out << "static hover bound 4 f_max/g - m_q = " << FormatFinite("%.4f", r.static_hover_bound)
+      << " kg; f_max = " << FormatFinite("%g", r.max_rotor_thrust)
+      << " N per rotor; empty-vehicle T/W = " << FormatFinite("%.3f", r.empty_thrust_to_weight)
+      << "\n";
   return out.str();
 }
 
@@ -314,27 +313,30 @@ std::string CapacityMarkdown(const CapacityResult& r, const std::string& source)
   const CapacityOptions& o = r.options;
   std::ostringstream md;
   md << "# Payload capacity: `" << r.scenario << "`\n\n";
-  md << "Scenario `" << source << "`. Rotors: f_max = " << Fmt("%g", r.max_rotor_thrust)
-     << " N per rotor (4 f_max = " << Fmt("%g", r.max_total_thrust)
-     << " N), m_q = " << Fmt("%g", r.quadrotor_mass) << " kg, g = " << Fmt("%g", r.gravity)
-     << " m/s². Static hover bound 4 f_max/g − m_q = **" << Fmt("%.4f", r.static_hover_bound)
+  md << "Scenario `" << source << "`. Rotors: f_max = " << FormatFinite("%g", r.max_rotor_thrust)
+     << " N per rotor (4 f_max = " << FormatFinite("%g", r.max_total_thrust)
+     << " N), m_q = " << FormatFinite("%g", r.quadrotor_mass)
+     << " kg, g = " << FormatFinite("%g", r.gravity)
+     << " m/s². Static hover bound 4 f_max/g − m_q = **"
+     << FormatFinite("%.4f", r.static_hover_bound)
      << " kg**; thrust-to-weight ratio of the empty vehicle 4 f_max/(m_q g) = "
-     << Fmt("%.3f", r.empty_thrust_to_weight) << ".\n\n";
-  md << "Bisection on payload.mass over [" << Fmt("%g", o.mass_min) << ", "
-     << Fmt("%.4f", o.mass_max) << "] kg to " << Fmt("%g", o.tolerance)
+     << FormatFinite("%.3f", r.empty_thrust_to_weight) << ".\n\n";
+  md << "Bisection on payload.mass over [" << FormatFinite("%g", o.mass_min) << ", "
+     << FormatFinite("%.4f", o.mass_max) << "] kg to " << FormatFinite("%g", o.tolerance)
      << " kg. A flight completes when it raises no simulation error (slack cable, non-finite "
         "state, solver failure), max ‖e_p‖ ≤ ‖e_p(0)‖ + "
-     << Fmt("%g", o.criteria.max_error_growth) << " m, the final ‖e_p‖ ≤ "
-     << Fmt("%g", o.criteria.max_final_error)
+     << FormatFinite("%g", o.criteria.max_error_growth) << " m, the final ‖e_p‖ ≤ "
+     << FormatFinite("%g", o.criteria.max_final_error)
      << " m, and the final mass estimate is finite. Definitions: `docs/capacity.md`.\n\n";
   md << "| controller | capacity [kg] | T/W at capacity | next mass [kg] | why it failed | "
         "bracket | monotone |\n|---|---:|---:|---:|---|---|---|\n";
   for (const ControllerCapacity& c : r.controllers) {
-    md << "| " << c.controller << " | " << Fmt("%.4f", c.capacity) << " | "
-       << Fmt("%.3f", c.thrust_to_weight) << " | " << Fmt("%.4f", c.first_failing_mass) << " | "
+    md << "| " << c.controller << " | " << FormatFinite("%.4f", c.capacity) << " | "
+       << FormatFinite("%.3f", c.thrust_to_weight) << " | "
+       << FormatFinite("%.4f", c.first_failing_mass) << " | "
        << (c.above.reason.empty()
                ? std::string("-")
-               : c.above.reason + " (t = " + Fmt("%.2f", c.above.failure_time) + " s)")
+               : c.above.reason + " (t = " + FormatFinite("%.2f", c.above.failure_time) + " s)")
        << " | " << (c.bracket_ok ? "verified" : "NOT verified") << " | "
        << (c.monotone ? "yes" : "**no**") << " |\n";
   }
@@ -347,13 +349,15 @@ std::string CapacityMarkdown(const CapacityResult& r, const std::string& source)
        << "| m_p [kg] | result | max ‖e_p‖ [m] | final ‖e_p‖ [m] | m̂(T) [kg] | max thrust [N] "
           "| rotors saturated |\n|---:|---|---:|---:|---:|---:|---:|\n";
     for (const CapacityFlight& f : c.flights) {
-      md << "| " << Fmt("%.4f", f.payload_mass) << " | "
-         << (f.completes ? std::string("completes")
-                         : "fails at t = " + Fmt("%.2f", f.failure_time) + " s: " + f.reason)
-         << " | " << Fmt("%.4f", f.max_position_error) << " | "
-         << Fmt("%.4f", f.final_position_error) << " | " << Fmt("%.4f", f.final_mass_estimate)
-         << " | " << Fmt("%.2f", f.max_thrust) << " | " << Fmt("%.1f", 100.0 * f.saturated_fraction)
-         << " % |\n";
+      md << "| " << FormatFinite("%.4f", f.payload_mass) << " | "
+         << (f.completes
+                 ? std::string("completes")
+                 : "fails at t = " + FormatFinite("%.2f", f.failure_time) + " s: " + f.reason)
+         << " | " << FormatFinite("%.4f", f.max_position_error) << " | "
+         << FormatFinite("%.4f", f.final_position_error) << " | "
+         << FormatFinite("%.4f", f.final_mass_estimate) << " | "
+         << FormatFinite("%.2f", f.max_thrust) << " | "
+         << FormatFinite("%.1f", 100.0 * f.saturated_fraction) << " % |\n";
     }
   }
   return md.str();

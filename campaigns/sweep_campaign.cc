@@ -10,6 +10,7 @@
 #include "analysis/metrics.h"
 #include "closed_loop/scenario_runner.h"
 #include "common/parallel_for.h"
+#include "common/string_format.h"
 #include "config/config_reader.h"
 
 namespace slung {
@@ -270,10 +271,8 @@ SweepFlight SweepCampaign::Fly(int flight) const {
     const double v = row.metrics[k];
     if (!(v <= limit)) {  // NaN fails too: an undefined metric cannot show success
       row.status = "threshold";
-      char buffer[160];
-      std::snprintf(buffer, sizeof(buffer), "%s = %.6g exceeds the failure limit %.6g",
-                    name.c_str(), v, limit);
-      row.reason += (row.reason.empty() ? "" : "; ") + std::string(buffer);
+      row.reason += (row.reason.empty() ? "" : "; ") +
+                    StrFormat("%s = %.6g exceeds the failure limit %.6g", name.c_str(), v, limit);
     }
   }
   return row;

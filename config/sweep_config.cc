@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "common/string_format.h"
 #include "config/config_reader.h"
 
 namespace slung {
@@ -16,22 +17,14 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Large enough for any campaign this machine class can fly; small enough that an int indexes it.
 constexpr int kMaxFlights = 100000000;
 
-std::string FormatDouble(const char* format, double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buffer[40];
-  std::snprintf(buffer, sizeof(buffer), format, v);
-  return buffer;
-}
-
 // The shortest "%.{15,16,17}g" that reads back as `v` (0.4, not 0.40000000000000002).
 std::string RoundTrip(double v) {
-  if (!std::isfinite(v)) return FormatDouble("%g", v);
+  if (!std::isfinite(v)) return FormatNumber("%g", v);
   for (const char* format : {"%.15g", "%.16g"}) {
-    const std::string s = FormatDouble(format, v);
+    const std::string s = FormatNumber(format, v);
     if (std::strtod(s.c_str(), nullptr) == v) return s;
   }
-  return FormatDouble("%.17g", v);
+  return FormatNumber("%.17g", v);
 }
 
 // A scalar as a number if it reads as a finite one, else as a word; a list of numbers as a
@@ -193,7 +186,7 @@ SweepConfig Read(const ConfigReader& r, const std::string& text, const std::stri
     double points = c.repeats;
     for (const SweepParameter& p : c.parameters) points *= static_cast<double>(p.values.size());
     if (points > kMaxFlights) {
-      r.Fail("parameters", "the grid has " + FormatDouble("%.0f", points) +
+      r.Fail("parameters", "the grid has " + FormatNumber("%.0f", points) +
                                " flights; expected at most " + std::to_string(kMaxFlights));
     }
     c.flights = static_cast<int>(points);
@@ -274,7 +267,7 @@ SweepValue SweepValue::Text(std::string t) {
 }
 
 std::string SweepValue::ToString() const {
-  return is_number ? FormatDouble("%.10g", number) : text;
+  return is_number ? FormatNumber("%.10g", number) : text;
 }
 
 YAML::Node SweepValue::ToYaml(int broadcast) const {

@@ -10,6 +10,7 @@
 #include "analysis/metrics.h"
 #include "closed_loop/closed_loop.h"
 #include "common/parallel_for.h"
+#include "common/string_format.h"
 #include "config/gain_schedule_yaml.h"
 #include "stability/closed_loop_matrix.h"
 #include "stability/lyapunov.h"
@@ -420,9 +421,8 @@ Eigen::VectorXd ScheduleParametrization::FromSchedule(const GainSchedule& schedu
 std::vector<std::string> ScheduleParametrization::Names() const {
   std::vector<std::string> names;
   for (double mass : config_.knots) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof(buffer), "@%g", mass);
-    for (int g : free_gains_) names.push_back(std::string(kKnotGainNames[g]) + buffer);
+    const std::string at = StrFormat("@%g", mass);
+    for (int g : free_gains_) names.push_back(kKnotGainNames[g] + at);
   }
   if (km_free_) names.push_back("km");
   return names;

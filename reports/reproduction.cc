@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/string_format.h"
 #include "analysis/time_series_csv.h"
 #include "common/atomic_file.h"
 #include "common/parallel_for.h"
@@ -59,12 +60,6 @@ const ChannelMetrics& Channel(const RunMetrics& m, int channel) {
     default:
       return m.beta;
   }
-}
-
-std::string Format(const char* format, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, value);
-  return buffer;
 }
 
 // One flight, sampled at the logger's instants for the channels the log does not carry.
@@ -583,8 +578,8 @@ std::vector<ReproductionCase> RunReproduction(const ReproductionOptions& options
     const std::string controller = i % 2 == 0 ? "var_param" : "smc";
     ReproductionFlight flight = Fly(MakePaperScenario(rc.paper, controller));
     messages[i] = rc.paper.name + " " + controller + ": " +
-                  Format("%.1f", flight.result.simulated_time) + " s simulated in " +
-                  Format("%.2f", flight.result.wall_time) + " s wall (" +
+                  StrFormat("%.1f", flight.result.simulated_time) + " s simulated in " +
+                  StrFormat("%.2f", flight.result.wall_time) + " s wall (" +
                   std::to_string(flight.result.statistics.steps) + " steps)";
     (i % 2 == 0 ? rc.var_param : rc.smc) = std::move(flight);
   });
@@ -604,10 +599,10 @@ std::string FormatTable3Csv(const std::vector<ReproductionCase>& cases) {
       const double paper = rc.paper.paper_eta[ch];
       csv += std::string(kChannels[ch]) + "," + rc.paper.name + "," +
              (rc.paper.helix ? "helix" : "point_to_point") + "," +
-             Format("%g", rc.paper.payload_mass) + "," +
-             Format("%.6g", Channel(rc.var_param.metrics, ch).iae) + "," +
-             Format("%.6g", Channel(rc.smc.metrics, ch).iae) + "," + Format("%.4f", measured) +
-             "," + Format("%.2f", paper) + "," + SideWord(measured) + "," + SideWord(paper) + "," +
+             StrFormat("%g", rc.paper.payload_mass) + "," +
+             StrFormat("%.6g", Channel(rc.var_param.metrics, ch).iae) + "," +
+             StrFormat("%.6g", Channel(rc.smc.metrics, ch).iae) + "," + StrFormat("%.4f", measured) +
+             "," + StrFormat("%.2f", paper) + "," + SideWord(measured) + "," + SideWord(paper) + "," +
              ((measured < 1.0) == (paper < 1.0) ? "yes" : "no") + "\n";
     }
   }
@@ -672,7 +667,7 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
     for (const ReproductionCase& rc : cases) {
       const double m = Eta(rc.eta, ch), p = rc.paper.paper_eta[ch];
       const std::string cell = std::string(kChannelSymbols[ch]) + ", " + rc.paper.name +
-                               " (measured " + Format("%.2f", m) + ", paper " + Format("%.2f", p) +
+                               " (measured " + StrFormat("%.2f", m) + ", paper " + StrFormat("%.2f", p) +
                                ")";
       if ((m < 1.0) == (p < 1.0)) {
         ++same;
@@ -730,10 +725,10 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
       std::vector<std::string> row = {kChannelSymbols[ch]};
       for (const ReproductionCase& rc : cases) {
         const double m = Eta(rc.eta, ch), p = rc.paper.paper_eta[ch];
-        row.push_back(Format("%.2f", m) + ((m < 1.0) == (p < 1.0) ? "" : " ✗"));
+        row.push_back(StrFormat("%.2f", m) + ((m < 1.0) == (p < 1.0) ? "" : " ✗"));
       }
       for (const ReproductionCase& rc : cases)
-        row.push_back(Format("%.2f", rc.paper.paper_eta[ch]));
+        row.push_back(StrFormat("%.2f", rc.paper.paper_eta[ch]));
       rows.push_back(row);
     }
     r.Table(header, rows);
@@ -752,7 +747,7 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
     const RunMetrics& a = rc.var_param.metrics;
     const RunMetrics& b = rc.smc.metrics;
     auto row2 = [&](const std::string& name, double va, double vb, const char* fmt) {
-      auto cell = [&](double x) { return std::isfinite(x) ? Format(fmt, x) : "n/a"; };
+      auto cell = [&](double x) { return FormatFinite(fmt, x); };
       return std::vector<std::string>{name, cell(va), cell(vb)};
     };
     std::vector<std::vector<std::string>> rows;
@@ -763,8 +758,8 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
     }
     rows.push_back(row2("position IAE ∫‖e_p‖ dt [m s]", a.position_iae, b.position_iae, "%.4f"));
     rows.push_back({"settling time [s]",
-                    a.settled ? Format("%.2f", a.settling_time) : "not settled",
-                    b.settled ? Format("%.2f", b.settling_time) : "not settled"});
+                    a.settled ? StrFormat("%.2f", a.settling_time) : "not settled",
+                    b.settled ? StrFormat("%.2f", b.settling_time) : "not settled"});
     rows.push_back(row2("overshoot [%]", a.overshoot_percent, b.overshoot_percent, "%.1f"));
     rows.push_back(row2("steady-state ‖e_p‖ [m]", a.steady_state_position_error,
                         b.steady_state_position_error, "%.2e"));
@@ -829,19 +824,19 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
     }
     std::string amplitudes, times;
     for (size_t i = 0; i < shaper.impulses.times.size(); ++i) {
-      amplitudes += (i ? ", " : "") + Format("%.4f", shaper.impulses.amplitudes[i]);
-      times += (i ? ", " : "") + Format("%.4f", shaper.impulses.times[i]);
+      amplitudes += (i ? ", " : "") + StrFormat("%.4f", shaper.impulses.amplitudes[i]);
+      times += (i ? ", " : "") + StrFormat("%.4f", shaper.impulses.times[i]);
     }
     r.Paragraph(
-        "Both controllers fly the same vehicle (m_q = " + Format("%g", smc.vehicle.quadrotor_mass) +
-        " kg, L = " + Format("%g", smc.vehicle.cable_length) +
+        "Both controllers fly the same vehicle (m_q = " + StrFormat("%g", smc.vehicle.quadrotor_mass) +
+        " kg, L = " + StrFormat("%g", smc.vehicle.cable_length) +
         " m, J = diag(11.9, 11.9, 20.8)·10⁻³ kg m²), drag (eq. 94 as linear + quadratic drag, "
         "μ1 = " +
-        Format("%g", smc.drag_mu1) + ", μ2 = " + Format("%g", smc.drag_mu2) +
-        "), attitude controller (eq. 21, ω_n = " + Format("%g", smc.attitude_natural_frequency) +
-        " rad/s, ζ = " + Format("%g", smc.attitude_damping_ratio) +
+        StrFormat("%g", smc.drag_mu1) + ", μ2 = " + StrFormat("%g", smc.drag_mu2) +
+        "), attitude controller (eq. 21, ω_n = " + StrFormat("%g", smc.attitude_natural_frequency) +
+        " rad/s, ζ = " + StrFormat("%g", smc.attitude_damping_ratio) +
         ") and mass estimator (eq. 69 sign-corrected, k_m from Table 2, m̂(0) = " +
-        Format("%g", smc.initial_mass_estimate) + " kg), for " + Format("%g", smc.duration) +
+        StrFormat("%g", smc.initial_mass_estimate) + " kg), for " + StrFormat("%g", smc.duration) +
         " s from rest with the payload hanging straight down.");
     r.Bullets({
         "**var-param**: Table 2 gains evaluated at the current estimate m̂.",
@@ -849,27 +844,27 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
         "axis (θ = (β, −α)) and s_z = ė_z + λ_z e_z, reaching law ṡ = −K sat(s/φ), equivalent "
         "control from the var-param model with m̂. Gains chosen so that the SMC's linearised "
         "closed loop at hover equals the var-param's at m_p = " +
-            Format("%g", smc.smc.design_mass) + " kg (the middle of the payload range): " +
-            "sliding pole ω_p = " + Format("%.4f", d.position_bandwidth) +
-            " rad/s, swing mode ω_s = " + Format("%.4f", d.swing_frequency) +
-            " rad/s with ζ_s = " + Format("%.4f", d.swing_damping) +
-            ", reaching rate κ_h = " + Format("%.4f", d.horizontal_reaching_rate) +
-            " 1/s; λ_z = " + Format("%.4f", d.vertical_bandwidth) +
-            ", κ_z = " + Format("%.4f", d.vertical_reaching_rate) + " 1/s. Surface: λ = " +
-            Format("%.4f", g.lambda_horizontal) + " 1/s, c₁ = " + Format("%.4f", g.swing_rate) +
-            " m, c₀ = " + Format("%.4f", g.swing_angle) + " m/s. Switching gains K = (" +
-            Format("%g", g.switching_gain.x()) + ", " + Format("%g", g.switching_gain.y()) + ", " +
-            Format("%g", g.switching_gain.z()) + ") m/s², boundary layers φ = (" +
-            Format("%.4f", g.boundary_layer.x()) + ", " + Format("%.4f", g.boundary_layer.y()) +
-            ", " + Format("%.4f", g.boundary_layer.z()) + ") m/s.",
+            StrFormat("%g", smc.smc.design_mass) + " kg (the middle of the payload range): " +
+            "sliding pole ω_p = " + StrFormat("%.4f", d.position_bandwidth) +
+            " rad/s, swing mode ω_s = " + StrFormat("%.4f", d.swing_frequency) +
+            " rad/s with ζ_s = " + StrFormat("%.4f", d.swing_damping) +
+            ", reaching rate κ_h = " + StrFormat("%.4f", d.horizontal_reaching_rate) +
+            " 1/s; λ_z = " + StrFormat("%.4f", d.vertical_bandwidth) +
+            ", κ_z = " + StrFormat("%.4f", d.vertical_reaching_rate) + " 1/s. Surface: λ = " +
+            StrFormat("%.4f", g.lambda_horizontal) + " 1/s, c₁ = " + StrFormat("%.4f", g.swing_rate) +
+            " m, c₀ = " + StrFormat("%.4f", g.swing_angle) + " m/s. Switching gains K = (" +
+            StrFormat("%g", g.switching_gain.x()) + ", " + StrFormat("%g", g.switching_gain.y()) + ", " +
+            StrFormat("%g", g.switching_gain.z()) + ") m/s², boundary layers φ = (" +
+            StrFormat("%.4f", g.boundary_layer.x()) + ", " + StrFormat("%.4f", g.boundary_layer.y()) +
+            ", " + StrFormat("%.4f", g.boundary_layer.z()) + ") m/s.",
         "**Input shaper** (SMC only): " + shaper.type +
-            " on the SMC's closed-loop swing mode (ω = " + Format("%.4f", shaper.frequency) +
-            " rad/s, ζ = " + Format("%.4f", shaper.damping) + "), amplitudes A = (" + amplitudes +
-            "), times t = (" + times + ") s, mean delay Σ A_i t_i = " + Format("%.3f", delay) +
+            " on the SMC's closed-loop swing mode (ω = " + StrFormat("%.4f", shaper.frequency) +
+            " rad/s, ζ = " + StrFormat("%.4f", shaper.damping) + "), amplitudes A = (" + amplitudes +
+            "), times t = (" + times + ") s, mean delay Σ A_i t_i = " + StrFormat("%.3f", delay) +
             " s; it shapes p_d, ṗ_d and p̈_d alike (history sampled every " +
-            Format("%.5f", shaper.sample_period) + " s).",
+            StrFormat("%.5f", shaper.sample_period) + " s).",
         "Integrator: " + cases[0].smc.result.integrator + "; log every " +
-            Format("%g", smc.log_period) + " s.",
+            StrFormat("%g", smc.log_period) + " s.",
     });
     r.Paragraph(
         "Departures from the printed paper (details and the tests that show each: "

@@ -10,8 +10,9 @@
 #include <stdexcept>
 
 #include "analysis/gnuplot.h"
-#include "stability/closed_loop_matrix.h"
+#include "common/string_format.h"
 #include "design/gain_schedule_design.h"
+#include "stability/closed_loop_matrix.h"
 
 namespace slung {
 namespace {
@@ -19,12 +20,9 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const char* const kChannelNames[5] = {"x", "y", "z", "α", "β"};
 
-std::string Fmt(const char* format, double x) {
-  if (!std::isfinite(x)) return "n/a";
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, x);
-  std::string out = buffer;
-  // A value that rounds to zero prints as 0, not -0.
+// A table cell: "n/a" for a non-finite value, and 0, not -0, for one that rounds to zero.
+std::string Cell(const char* format, double x) {
+  std::string out = FormatFinite(format, x);
   if (out[0] == '-' && out.find_first_of("123456789") == std::string::npos) out.erase(0, 1);
   return out;
 }
@@ -102,34 +100,34 @@ std::complex<double> Slowest(const Eigen::VectorXcd& eigenvalues) {
 
 std::string Complex(std::complex<double> l) {
   const double re = std::abs(l.real()) < 5e-13 ? 0.0 : l.real();
-  if (std::abs(l.imag()) < 5e-13) return Fmt("%.4g", re);
-  return Fmt("%.4g", re) + " ± " + Fmt("%.4g", std::abs(l.imag())) + "i";
+  if (std::abs(l.imag()) < 5e-13) return Cell("%.4g", re);
+  return Cell("%.4g", re) + " ± " + Cell("%.4g", std::abs(l.imag())) + "i";
 }
 
 // Verdict sentences for one schedule (plain statements, computed from the certificate).
 std::string StabilityText(const std::string& who, const ScheduleStability& s,
                           const std::vector<double>& masses, double margin) {
   const size_t n = masses.size();
-  const std::string range = Fmt("%g", masses.front()) + "–" + Fmt("%g", masses.back()) + " kg";
+  const std::string range = Cell("%g", masses.front()) + "–" + Cell("%g", masses.back()) + " kg";
   std::string text;
   if (s.failed_masses.empty()) {
     text = "**" + who + ": certified** at all " + std::to_string(n) + " masses of " + range +
-           "; margin −max Re λ(A2) = " + Fmt("%.4f", -s.max_abscissa) +
-           " 1/s (smallest at m_p = " + Fmt("%g", s.worst_mass) + " kg)";
-    if (margin > 0.0) text += ", required σ = " + Fmt("%g", margin) + " 1/s";
+           "; margin −max Re λ(A2) = " + Cell("%.4f", -s.max_abscissa) +
+           " 1/s (smallest at m_p = " + Cell("%g", s.worst_mass) + " kg)";
+    if (margin > 0.0) text += ", required σ = " + Cell("%g", margin) + " 1/s";
     return text + ".";
   }
   text = "**" + who + ": NOT certified** over " + range + ": it fails at " +
          std::to_string(s.failed_masses.size()) + " of " + std::to_string(n) + " masses (m_p = ";
   for (size_t i = 0; i < s.failed_masses.size() && i < 5; ++i) {
-    text += (i ? ", " : "") + Fmt("%g", s.failed_masses[i]);
+    text += (i ? ", " : "") + Cell("%g", s.failed_masses[i]);
   }
   text += s.failed_masses.size() > 5 ? ", … kg)." : " kg).";
   // Explain the first failure from its certificate.
   for (const MassCertificate& m : s.certificate.masses) {
     if (m.pass) continue;
     const std::complex<double> slowest = Slowest(m.eigenvalues);
-    text += " At m_p = " + Fmt("%g", m.payload_mass) + " kg the slowest eigenvalues of A2 are " +
+    text += " At m_p = " + Cell("%g", m.payload_mass) + " kg the slowest eigenvalues of A2 are " +
             Complex(slowest) + " 1/s";
     const bool no_swing_gains = m.gains.kpl.isZero(0.0) && m.gains.kdl.isZero(0.0);
     if (no_swing_gains && std::abs(slowest.real()) < 1e-9) {
@@ -141,7 +139,7 @@ std::string StabilityText(const std::string& who, const ScheduleStability& s,
       std::string failing;
       for (const StabilityCondition& c : m.conditions) {
         if (!c.pass)
-          failing += (failing.empty() ? "" : ", ") + c.name + " = " + Fmt("%.3g", c.value);
+          failing += (failing.empty() ? "" : ", ") + c.name + " = " + Cell("%.3g", c.value);
       }
       if (!failing.empty()) text += "; failing Routh–Hurwitz conditions: " + failing;
     }
@@ -150,7 +148,7 @@ std::string StabilityText(const std::string& who, const ScheduleStability& s,
   }
   if (std::isfinite(s.max_abscissa_where_passing)) {
     text +=
-        " Where it passes, its margin is " + Fmt("%.4f", -s.max_abscissa_where_passing) + " 1/s.";
+        " Where it passes, its margin is " + Cell("%.4f", -s.max_abscissa_where_passing) + " 1/s.";
   }
   return text;
 }
@@ -161,9 +159,9 @@ std::string CaseRow(const ScheduleCaseIae& c, bool designed) {
   if (designed && c.designed_failed) {
     return row + " failed: " + c.designed_failure + " | | | | | | |";
   }
-  for (int k = 0; k < 5; ++k) row.append(" ").append(Fmt("%.4f", iae[k])).append(" |");
-  row.append(" ").append(Fmt("%.4f", iae.sum())).append(" | ");
-  row.append(Fmt("%.2f", designed ? c.designed_max_thrust : c.reference_max_thrust)).append(" |");
+  for (int k = 0; k < 5; ++k) row.append(" ").append(Cell("%.4f", iae[k])).append(" |");
+  row.append(" ").append(Cell("%.4f", iae.sum())).append(" | ");
+  row.append(Cell("%.2f", designed ? c.designed_max_thrust : c.reference_max_thrust)).append(" |");
   return row;
 }
 
@@ -290,8 +288,9 @@ ScheduleComparison CompareSchedules(const std::vector<ReproductionCase>& flown,
   c.cable_length = first.vehicle.cable_length;
   c.gravity = first.vehicle.gravity;
   c.options = options;
-  c.masses = ParseMassRange(Fmt("%.17g", options.mass_min) + ":" + Fmt("%.17g", options.mass_max) +
-                            ":" + Fmt("%.17g", options.mass_step));
+  c.masses =
+      ParseMassRange(Cell("%.17g", options.mass_min) + ":" + Cell("%.17g", options.mass_max) + ":" +
+                     Cell("%.17g", options.mass_step));
   CertificateOptions certificate;
   certificate.cable_length = c.cable_length;
   certificate.gravity = c.gravity;
@@ -344,10 +343,10 @@ ReportSection ScheduleComparisonSection(const ScheduleComparison& c,
   md << "### Result\n\n";
   const double reduction = 100.0 * c.iae_reduction;
   md << "- **Summed IAE of the " << c.cases.size() << " cases** (x, y, z in m s plus α, β in "
-     << "rad s): Table 2 " << Fmt("%.4f", c.reference_total_iae) << ", designed "
-     << Fmt("%.4f", c.designed_total_iae) << ": **"
+     << "rad s): Table 2 " << Cell("%.4f", c.reference_total_iae) << ", designed "
+     << Cell("%.4f", c.designed_total_iae) << ": **"
      << (std::isfinite(reduction)
-             ? Fmt("%.1f", std::abs(reduction)) + (reduction >= 0.0 ? " % lower" : " % higher")
+             ? Cell("%.1f", std::abs(reduction)) + (reduction >= 0.0 ? " % lower" : " % higher")
              : std::string("not comparable: a designed flight failed"))
      << "** with the designed schedule (issue 5 asks for at least 40 % lower).\n";
   md << "- " << StabilityText("Designed", c.designed_stability, c.masses, c.options.margin) << "\n";
@@ -368,16 +367,16 @@ ReportSection ScheduleComparisonSection(const ScheduleComparison& c,
       a += row.reference_iae[k];
       b += row.designed_failed ? kNaN : row.designed_iae[k];
     }
-    md << (k ? ", " : "") << kChannelNames[k] << " " << Fmt("%.4f", a) << " → " << Fmt("%.4f", b);
+    md << (k ? ", " : "") << kChannelNames[k] << " " << Cell("%.4f", a) << " → " << Cell("%.4f", b);
   }
   md << ". Both flights of a case are the same scenario except for the gain schedule: the Table "
         "2 numbers are the var-param flights of the tables above.\n\n";
 
   md << "### Stability margin over payload mass\n\n";
-  md << "max Re λ(A2) at every " << Fmt("%g", std::max(0.1, c.options.mass_step))
-     << " kg (the certificate uses every " << Fmt("%g", c.options.mass_step)
+  md << "max Re λ(A2) at every " << Cell("%g", std::max(0.1, c.options.mass_step))
+     << " kg (the certificate uses every " << Cell("%g", c.options.mass_step)
      << " kg); pass: all 14 Routh–Hurwitz conditions > 0 and max Re λ ≤ −σ with σ = "
-     << Fmt("%g", c.options.margin) << " 1/s.\n\n";
+     << Cell("%g", c.options.margin) << " 1/s.\n\n";
   md << "| m_p [kg] | Table 2 max Re λ [1/s] | Table 2 | designed max Re λ [1/s] | designed |\n"
         "|---:|---:|---|---:|---|\n";
   const double shown = std::max(0.1, c.options.mass_step);
@@ -387,8 +386,8 @@ ReportSection ScheduleComparisonSection(const ScheduleComparison& c,
     if (std::abs(k - std::round(k)) > 1e-6 && i + 1 != c.masses.size()) continue;
     const MassCertificate& a = c.reference_stability.certificate.masses[i];
     const MassCertificate& b = c.designed_stability.certificate.masses[i];
-    md << "| " << Fmt("%g", m) << " | " << Fmt("%.4f", a.spectral_abscissa) << " | "
-       << (a.pass ? "pass" : "**FAIL**") << " | " << Fmt("%.4f", b.spectral_abscissa) << " | "
+    md << "| " << Cell("%g", m) << " | " << Cell("%.4f", a.spectral_abscissa) << " | "
+       << (a.pass ? "pass" : "**FAIL**") << " | " << Cell("%.4f", b.spectral_abscissa) << " | "
        << (b.pass ? "pass" : "**FAIL**") << " |\n";
   }
   md << "\n";
@@ -427,7 +426,7 @@ ReportSection ScheduleComparisonSection(const ScheduleComparison& c,
                std::string(y_alpha_differs ? ", y–α" : "; y–α has the same spectrum") + "; z)." +
                (c.reference_stability.certificate.masses.front().spectral_abscissa > -1e-9
                     ? " Table 2's slowest x–β pair starts on the imaginary axis at " +
-                          Fmt("%g", c.masses.front()) + " kg."
+                          Cell("%g", c.masses.front()) + " kg."
                     : std::string())},
           {"figures/design-abscissa.png",
            "Spectral abscissa max Re λ(A2) over payload mass: below the line is stable; the "

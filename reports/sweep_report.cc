@@ -8,22 +8,15 @@
 #include <map>
 #include <stdexcept>
 
-#include "common/atomic_file.h"
 #include "analysis/gnuplot.h"
+#include "common/atomic_file.h"
+#include "common/string_format.h"
 
 namespace slung {
 namespace {
 
 namespace fs = std::filesystem;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string Format(const char* format, double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buffer[48];
-  std::snprintf(buffer, sizeof(buffer), format, v);
-  return buffer;
-}
 
 std::string CsvField(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -44,11 +37,12 @@ bool Flew(const SweepFlight& f) { return f.status == "ok" || f.status == "thresh
 std::string Describe(const SweepParameter& p) {
   switch (p.distribution) {
     case SweepParameter::Distribution::kUniform:
-      return "uniform(" + Format("%.6g", p.a) + ", " + Format("%.6g", p.b) + ")";
+      return "uniform(" + FormatNumber("%.6g", p.a) + ", " + FormatNumber("%.6g", p.b) + ")";
     case SweepParameter::Distribution::kLogUniform:
-      return "log_uniform(" + Format("%.6g", p.a) + ", " + Format("%.6g", p.b) + ")";
+      return "log_uniform(" + FormatNumber("%.6g", p.a) + ", " + FormatNumber("%.6g", p.b) + ")";
     case SweepParameter::Distribution::kNormal:
-      return "normal(mean " + Format("%.6g", p.a) + ", std " + Format("%.6g", p.b) + ")";
+      return "normal(mean " + FormatNumber("%.6g", p.a) + ", std " + FormatNumber("%.6g", p.b) +
+             ")";
     case SweepParameter::Distribution::kChoice:
     case SweepParameter::Distribution::kGrid: {
       std::string s = p.distribution == SweepParameter::Distribution::kChoice ? "choice" : "grid";
@@ -71,7 +65,7 @@ nlohmann::json StatsJson(const SampleStatistics& s) {
 }
 
 std::string JsonNumber(const nlohmann::json& j, const char* format = "%.4g") {
-  return j.is_number() ? Format(format, j.get<double>()) : "–";
+  return j.is_number() ? FormatNumber(format, j.get<double>()) : "–";
 }
 
 // Mean and 5/95 % percentiles of y in bins of x: each distinct x if there are at most 20,
@@ -209,7 +203,7 @@ std::string FormatSweepCsv(const SweepCampaign& campaign, const std::vector<Swee
     field(std::to_string(f.seed));
     field(f.status);
     for (const SweepValue& v : campaign.ParameterValues(f.index)) field(CsvField(v.ToString()));
-    for (double m : f.metrics) field(Format("%.10g", m));
+    for (double m : f.metrics) field(FormatNumber("%.10g", m));
     field(CsvField(f.reason));
     csv += '\n';
   }
@@ -317,13 +311,13 @@ std::string FormatSweepSummaryMarkdown(const nlohmann::json& s) {
   }
   md += "\nFailure rate (failed + threshold over flights with a valid scenario): " +
         (s["failure_rate"].is_number()
-             ? Format("%.4g", 100.0 * s["failure_rate"].get<double>()) + " %"
+             ? FormatNumber("%.4g", 100.0 * s["failure_rate"].get<double>()) + " %"
              : std::string("–")) +
         ".\n";
   if (!s["failure_limits"].empty()) {
     md += "Failure limits:";
     for (const auto& [name, limit] : s["failure_limits"].items()) {
-      md += " `" + name + "` ≤ " + Format("%.6g", limit.get<double>()) + ";";
+      md += " `" + name + "` ≤ " + FormatNumber("%.6g", limit.get<double>()) + ";";
     }
     md.back() = '.';
     md += "\n";
@@ -352,7 +346,7 @@ std::string FormatSweepSummaryMarkdown(const nlohmann::json& s) {
     md += "|\n";
     for (const auto& row : p["values"]) {
       md += "| " +
-            (row["value"].is_number() ? Format("%.6g", row["value"].get<double>())
+            (row["value"].is_number() ? FormatNumber("%.6g", row["value"].get<double>())
                                       : row["value"].get<std::string>()) +
             " | " + std::to_string(row["flights"].get<int>()) + " | " +
             std::to_string(row["failed"].get<int>());

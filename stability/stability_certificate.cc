@@ -9,18 +9,14 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "common/string_format.h"
+
 namespace slung {
 namespace {
 
 nlohmann::json Number(double x) {
   if (!std::isfinite(x)) return nullptr;
   return x;
-}
-
-std::string Format(double x, const char* format = "%.6g") {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, x);
-  return buffer;
 }
 
 void ValidateOptions(const CertificateOptions& o) {
@@ -65,7 +61,7 @@ StabilityCertificate CertifyGainSchedule(const GainSchedule& schedule,
   model.gravity = options.gravity;
   for (double m : masses) {
     if (!(m >= 0.0) || !std::isfinite(m)) {
-      throw std::invalid_argument("certificate: payload mass " + Format(m) +
+      throw std::invalid_argument("certificate: payload mass " + StrFormat("%.6g", m) +
                                   " must be non-negative and finite");
     }
     MassCertificate c;
@@ -95,8 +91,9 @@ std::string FormatCertificateText(const StabilityCertificate& cert) {
   std::ostringstream out;
   out << "Stability certificate of the linear closed loop A2 (eq. 70)\n"
       << "  schedule: " << cert.schedule << "\n"
-      << "  L = " << Format(cert.options.cable_length) << " m, g = " << Format(cert.options.gravity)
-      << " m/s^2, margin sigma = " << Format(cert.options.margin) << " 1/s\n"
+      << "  L = " << StrFormat("%.6g", cert.options.cable_length)
+      << " m, g = " << StrFormat("%.6g", cert.options.gravity)
+      << " m/s^2, margin sigma = " << StrFormat("%.6g", cert.options.margin) << " 1/s\n"
       << "  pass = all 14 Routh-Hurwitz conditions > 0 and max Re(lambda) <= -sigma\n\n";
   char line[256];
   std::snprintf(line, sizeof(line), "%10s %12s %6s %12s %12s %12s %14s  %s\n", "m_p [kg]",
@@ -123,8 +120,8 @@ std::string FormatCertificateText(const StabilityCertificate& cert) {
       if (cond.pass) continue;
       if (!any_failed_condition) out << "\nFailing Routh-Hurwitz conditions:\n";
       any_failed_condition = true;
-      out << "  m_p = " << Format(c.payload_mass) << ": " << cond.name << " = "
-          << Format(cond.value) << " (" << cond.expression << " > 0)\n";
+      out << "  m_p = " << StrFormat("%.6g", c.payload_mass) << ": " << cond.name << " = "
+          << StrFormat("%.6g", cond.value) << " (" << cond.expression << " > 0)\n";
     }
   }
   out << "\nOverall: " << (cert.pass ? "PASS" : "FAIL") << "\n";

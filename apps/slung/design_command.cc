@@ -10,14 +10,15 @@
 #include <memory>
 #include <sstream>
 
-#include "common/atomic_file.h"
 #include "analysis/gnuplot.h"
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
-#include "stability/closed_loop_matrix.h"
+#include "common/atomic_file.h"
+#include "common/string_format.h"
 #include "config/design_config.h"
-#include "design/gain_schedule_design.h"
 #include "config/gain_schedule_yaml.h"
+#include "design/gain_schedule_design.h"
+#include "stability/closed_loop_matrix.h"
 #include "systems/controllers/paper_gain_schedule.h"
 
 namespace slung::cli {
@@ -66,12 +67,6 @@ nlohmann::json ReportJson(const ScheduleReport& r) {
           {"max_thrust", Number(r.max_thrust)}};
 }
 
-std::string Fmt(const char* format, double x) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, x);
-  return buffer;
-}
-
 std::string ReportMarkdown(const DesignConfig& config, const DesignResult& result,
                            const ScheduleReport& designed, const ScheduleReport& paper,
                            const std::string& schedule_path) {
@@ -80,13 +75,14 @@ std::string ReportMarkdown(const DesignConfig& config, const DesignResult& resul
   md << "Schedule: `" << schedule_path << "` (from `" << config.source << "`). "
      << result.evaluations << " simulation-based evaluations; objective (weighted IAE over "
      << config.scenarios.size() << " scenarios x " << config.masses.size() << " masses) "
-     << Fmt("%.4f", result.start_evaluation.objective) << " at the start, "
-     << Fmt("%.4f", result.evaluation.objective) << " designed.\n\n";
-  md << "Stability over " << Fmt("%g", config.stability_mass_min) << "-"
-     << Fmt("%g", config.stability_mass_max) << " kg (step "
-     << Fmt("%g", config.stability_mass_step) << " kg): max Re(eig A2) designed "
-     << Fmt("%.4f", designed.max_abscissa) << " 1/s (required <= " << Fmt("%g", -config.margin)
-     << "), Table 2 " << Fmt("%.4f", paper.max_abscissa) << " 1/s.\n\n";
+     << StrFormat("%.4f", result.start_evaluation.objective) << " at the start, "
+     << StrFormat("%.4f", result.evaluation.objective) << " designed.\n\n";
+  md << "Stability over " << StrFormat("%g", config.stability_mass_min) << "-"
+     << StrFormat("%g", config.stability_mass_max) << " kg (step "
+     << StrFormat("%g", config.stability_mass_step) << " kg): max Re(eig A2) designed "
+     << StrFormat("%.4f", designed.max_abscissa)
+     << " 1/s (required <= " << StrFormat("%g", -config.margin) << "), Table 2 "
+     << StrFormat("%.4f", paper.max_abscissa) << " 1/s.\n\n";
   if (!designed.cases.empty()) {
     md << "| case | schedule | IAE x | IAE y | IAE z | IAE alpha | IAE beta | sum | max thrust "
           "[N] |\n|---|---|---|---|---|---|---|---|---|\n";
@@ -94,13 +90,14 @@ std::string ReportMarkdown(const DesignConfig& config, const DesignResult& resul
       for (int k = 0; k < 2; ++k) {
         const FlightCaseResult& c = k == 0 ? paper.cases[i] : designed.cases[i];
         md << "| " << c.scenario << " | " << (k == 0 ? "Table 2" : "designed") << " |";
-        for (int j = 0; j < 5; ++j) md << " " << Fmt("%.4f", c.iae[j]) << " |";
-        md << " " << Fmt("%.4f", c.iae.sum()) << " | " << Fmt("%.2f", c.max_thrust) << " |\n";
+        for (int j = 0; j < 5; ++j) md << " " << StrFormat("%.4f", c.iae[j]) << " |";
+        md << " " << StrFormat("%.4f", c.iae.sum()) << " | " << StrFormat("%.2f", c.max_thrust)
+           << " |\n";
       }
     }
-    md << "\nSummed IAE of the report cases: Table 2 " << Fmt("%.4f", paper.total_iae)
-       << ", designed " << Fmt("%.4f", designed.total_iae) << " ("
-       << Fmt("%.1f", 100.0 * (1.0 - designed.total_iae / paper.total_iae)) << " % lower).\n";
+    md << "\nSummed IAE of the report cases: Table 2 " << StrFormat("%.4f", paper.total_iae)
+       << ", designed " << StrFormat("%.4f", designed.total_iae) << " ("
+       << StrFormat("%.1f", 100.0 * (1.0 - designed.total_iae / paper.total_iae)) << " % lower).\n";
   }
   return md.str();
 }
@@ -232,7 +229,7 @@ CommandRunner AddDesignCommand(CLI::App& app) {
               "best feasible %s\n",
               t, p.stage.c_str(), p.evaluations, p.objective, p.max_abscissa, p.max_thrust,
               p.feasible ? "feasible" : "infeasible",
-              p.have_feasible ? Fmt("%.4f", p.best_objective).c_str() : "none");
+              p.have_feasible ? StrFormat("%.4f", p.best_objective).c_str() : "none");
           std::fflush(stdout);
         }
         if (p.have_feasible) last_best = p.best_objective;

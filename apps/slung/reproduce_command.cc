@@ -10,10 +10,11 @@
 
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
-#include "reports/schedule_comparison.h"
+#include "common/string_format.h"
+#include "config/gain_schedule_yaml.h"
 #include "reports/real_conditions_report.h"
 #include "reports/reproduction.h"
-#include "config/gain_schedule_yaml.h"
+#include "reports/schedule_comparison.h"
 
 namespace slung::cli {
 namespace {
@@ -168,11 +169,8 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
       if (!options->quiet) {
         const auto verdict = [](const ScheduleStability& st) {
           if (st.failed_masses.empty()) return std::string("certified");
-          char text[128];
-          std::snprintf(text, sizeof(text),
-                        "NOT certified (fails at %zu of the masses, first %g kg)",
-                        st.failed_masses.size(), st.failed_masses.front());
-          return std::string(text);
+          return StrFormat("NOT certified (fails at %zu of the masses, first %g kg)",
+                           st.failed_masses.size(), st.failed_masses.front());
         };
         std::printf(
             "design section: summed IAE %.4f (Table 2) -> %.4f (designed), %.1f %% lower; "

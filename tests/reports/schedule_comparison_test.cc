@@ -13,20 +13,15 @@
 
 #include "analysis/gnuplot.h"
 #include "analysis/metrics.h"
-#include "stability/closed_loop_matrix.h"
 #include "closed_loop/scenario_runner.h"
+#include "common/string_format.h"
 #include "config/gain_schedule_yaml.h"
+#include "stability/closed_loop_matrix.h"
 
 namespace slung {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string F(const char* format, double x) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, x);
-  return buffer;
-}
 
 class ScheduleComparisonTest : public ::testing::Test {
  protected:
@@ -91,7 +86,7 @@ TEST_F(ScheduleComparisonTest, MarginIsMinusTheMaxRealEigenvalueOfA2) {
   const ReportSection section = ScheduleComparisonSection(c, dir_.string(), false);
   EXPECT_NE(section.markdown.find("**Designed: certified** at all 151 masses of 0–1.5 kg; margin "
                                   "−max Re λ(A2) = " +
-                                  F("%.4f", -worst) + " 1/s"),
+                                  StrFormat("%.4f", -worst) + " 1/s"),
             std::string::npos)
       << section.markdown;
 }
@@ -121,9 +116,9 @@ TEST_F(ScheduleComparisonTest, TableTwoFailsAtZeroMassAndTheSectionSaysWhy) {
                     "(m_p = 0 kg)"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("0 ± " + F("%.4g", std::sqrt(9.81)) + "i 1/s"), std::string::npos);
+  EXPECT_NE(md.find("0 ± " + StrFormat("%.4g", std::sqrt(9.81)) + "i 1/s"), std::string::npos);
   EXPECT_NE(md.find("pendulum mode is undamped"), std::string::npos);
-  EXPECT_NE(md.find("| 0 | " + F("%.4f", 0.0) + " | **FAIL** |"), std::string::npos);
+  EXPECT_NE(md.find("| 0 | " + StrFormat("%.4f", 0.0) + " | **FAIL** |"), std::string::npos);
 }
 
 // Table 2's IAE are the reproduction's var-param flights; the designed IAE equal a flight of
@@ -158,11 +153,12 @@ TEST_F(ScheduleComparisonTest, IaeRowsMatchIndependentFlightsAndTotalsAreTheirSu
   // The shipped design lowers the summed IAE on these cases (docs/design.md: 45.5 % on four).
   EXPECT_GT(c.iae_reduction, 0.3);
   const std::string md = ScheduleComparisonSection(c, dir_.string(), false).markdown;
-  EXPECT_NE(md.find("Table 2 " + F("%.4f", reference) + ", designed " + F("%.4f", designed) +
-                    ": **" + F("%.1f", 100.0 * (1.0 - designed / reference)) + " % lower**"),
+  EXPECT_NE(md.find("Table 2 " + StrFormat("%.4f", reference) + ", designed " +
+                    StrFormat("%.4f", designed) + ": **" +
+                    StrFormat("%.1f", 100.0 * (1.0 - designed / reference)) + " % lower**"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("| p2p-1 | designed | " + F("%.4f", c.cases[0].designed_iae[0]) + " |"),
+  EXPECT_NE(md.find("| p2p-1 | designed | " + StrFormat("%.4f", c.cases[0].designed_iae[0]) + " |"),
             std::string::npos);
 }
 
