@@ -11,13 +11,13 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "common/string_format.h"
-#include "analysis/time_series_csv.h"
-#include "common/atomic_file.h"
-#include "common/parallel_for.h"
 #include "analysis/gnuplot.h"
+#include "analysis/time_series_csv.h"
 #include "analysis/time_series_math.h"
 #include "closed_loop/closed_loop.h"
+#include "common/atomic_file.h"
+#include "common/parallel_for.h"
+#include "common/string_format.h"
 #include "config/smc_setup.h"
 #include "systems/controllers/paper_gain_schedule.h"
 #include "systems/math/so3.h"
@@ -31,21 +31,6 @@ constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 constexpr double kTransient = 5.0;  // s: "converge in 5 s" (paper Sec. IV-A)
 const char* const kChannels[5] = {"x", "y", "z", "alpha", "beta"};
 const char* const kChannelSymbols[5] = {"η_x", "η_y", "η_z", "η_α", "η_β"};
-
-double Eta(const IaeRatios& r, int channel) {
-  switch (channel) {
-    case 0:
-      return r.x;
-    case 1:
-      return r.y;
-    case 2:
-      return r.z;
-    case 3:
-      return r.alpha;
-    default:
-      return r.beta;
-  }
-}
 
 const ChannelMetrics& Channel(const RunMetrics& m, int channel) {
   switch (channel) {
@@ -589,21 +574,52 @@ std::vector<ReproductionCase> RunReproduction(const ReproductionOptions& options
   return cases;
 }
 
+double ChannelEta(const IaeRatios& r, int channel) {
+  switch (channel) {
+    case 0:
+      return r.x;
+    case 1:
+      return r.y;
+    case 2:
+      return r.z;
+    case 3:
+      return r.alpha;
+    default:
+      return r.beta;
+  }
+}
+
+bool SameSideAsPaper(const ReproductionCase& rc, int channel) {
+  return (ChannelEta(rc.eta, channel) < 1.0) == (rc.paper.paper_eta[channel] < 1.0);
+}
+
+Table3Agreement CountTable3Agreement(const std::vector<ReproductionCase>& cases) {
+  Table3Agreement a;
+  for (const ReproductionCase& rc : cases) {
+    for (int ch = 0; ch < 5; ++ch) {
+      ++a.total;
+      a.same += SameSideAsPaper(rc, ch) ? 1 : 0;
+    }
+  }
+  return a;
+}
+
 std::string FormatTable3Csv(const std::vector<ReproductionCase>& cases) {
   std::string csv =
       "channel,case,trajectory,payload_mass_kg,iae_var_param,iae_smc,eta_measured,eta_paper,"
       "better_measured,better_paper,same_side_of_1\n";
   for (int ch = 0; ch < 5; ++ch) {
     for (const ReproductionCase& rc : cases) {
-      const double measured = Eta(rc.eta, ch);
+      const double measured = ChannelEta(rc.eta, ch);
       const double paper = rc.paper.paper_eta[ch];
       csv += std::string(kChannels[ch]) + "," + rc.paper.name + "," +
              (rc.paper.helix ? "helix" : "point_to_point") + "," +
              StrFormat("%g", rc.paper.payload_mass) + "," +
              StrFormat("%.6g", Channel(rc.var_param.metrics, ch).iae) + "," +
-             StrFormat("%.6g", Channel(rc.smc.metrics, ch).iae) + "," + StrFormat("%.4f", measured) +
-             "," + StrFormat("%.2f", paper) + "," + SideWord(measured) + "," + SideWord(paper) + "," +
-             ((measured < 1.0) == (paper < 1.0) ? "yes" : "no") + "\n";
+             StrFormat("%.6g", Channel(rc.smc.metrics, ch).iae) + "," +
+             StrFormat("%.4f", measured) + "," + StrFormat("%.2f", paper) + "," +
+             SideWord(measured) + "," + SideWord(paper) + "," +
+             (SameSideAsPaper(rc, ch) ? "yes" : "no") + "\n";
     }
   }
   return csv;
@@ -661,16 +677,14 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
   }
 
   // The report.
-  int same = 0;
   std::vector<std::string> reproduced, not_reproduced;
   for (int ch = 0; ch < 5; ++ch) {
     for (const ReproductionCase& rc : cases) {
-      const double m = Eta(rc.eta, ch), p = rc.paper.paper_eta[ch];
+      const double m = ChannelEta(rc.eta, ch), p = rc.paper.paper_eta[ch];
       const std::string cell = std::string(kChannelSymbols[ch]) + ", " + rc.paper.name +
-                               " (measured " + StrFormat("%.2f", m) + ", paper " + StrFormat("%.2f", p) +
-                               ")";
-      if ((m < 1.0) == (p < 1.0)) {
-        ++same;
+                               " (measured " + StrFormat("%.2f", m) + ", paper " +
+                               StrFormat("%.2f", p) + ")";
+      if (SameSideAsPaper(rc, ch)) {
         reproduced.push_back(cell);
       } else {
         not_reproduced.push_back(cell + ": the " + Better(m) +
@@ -678,7 +692,7 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
       }
     }
   }
-  const int total = static_cast<int>(5 * cases.size());
+  const Table3Agreement agreement = CountTable3Agreement(cases);
 
   ReportBuilder r("slung: reproduction of Table 3 and Figs. 3–6");
   r.Paragraph(
@@ -692,7 +706,7 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
       "`docs/paper-errata.md` (paths in the slung source tree).");
 
   r.Heading(2, "Result");
-  r.Paragraph("**" + std::to_string(same) + " of " + std::to_string(total) +
+  r.Paragraph("**" + std::to_string(agreement.same) + " of " + std::to_string(agreement.total) +
               " cells of Table 3 fall on the same side of 1 as in the paper.**");
   if (!not_reproduced.empty()) {
     r.Paragraph("Cells that do **not** reproduce the paper's pattern:");
@@ -724,8 +738,8 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
     for (int ch = 0; ch < 5; ++ch) {
       std::vector<std::string> row = {kChannelSymbols[ch]};
       for (const ReproductionCase& rc : cases) {
-        const double m = Eta(rc.eta, ch), p = rc.paper.paper_eta[ch];
-        row.push_back(StrFormat("%.2f", m) + ((m < 1.0) == (p < 1.0) ? "" : " ✗"));
+        row.push_back(StrFormat("%.2f", ChannelEta(rc.eta, ch)) +
+                      (SameSideAsPaper(rc, ch) ? "" : " ✗"));
       }
       for (const ReproductionCase& rc : cases)
         row.push_back(StrFormat("%.2f", rc.paper.paper_eta[ch]));
@@ -828,7 +842,8 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
       times += (i ? ", " : "") + StrFormat("%.4f", shaper.impulses.times[i]);
     }
     r.Paragraph(
-        "Both controllers fly the same vehicle (m_q = " + StrFormat("%g", smc.vehicle.quadrotor_mass) +
+        "Both controllers fly the same vehicle (m_q = " +
+        StrFormat("%g", smc.vehicle.quadrotor_mass) +
         " kg, L = " + StrFormat("%g", smc.vehicle.cable_length) +
         " m, J = diag(11.9, 11.9, 20.8)·10⁻³ kg m²), drag (eq. 94 as linear + quadratic drag, "
         "μ1 = " +
@@ -850,17 +865,19 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
             " rad/s with ζ_s = " + StrFormat("%.4f", d.swing_damping) +
             ", reaching rate κ_h = " + StrFormat("%.4f", d.horizontal_reaching_rate) +
             " 1/s; λ_z = " + StrFormat("%.4f", d.vertical_bandwidth) +
-            ", κ_z = " + StrFormat("%.4f", d.vertical_reaching_rate) + " 1/s. Surface: λ = " +
-            StrFormat("%.4f", g.lambda_horizontal) + " 1/s, c₁ = " + StrFormat("%.4f", g.swing_rate) +
-            " m, c₀ = " + StrFormat("%.4f", g.swing_angle) + " m/s. Switching gains K = (" +
-            StrFormat("%g", g.switching_gain.x()) + ", " + StrFormat("%g", g.switching_gain.y()) + ", " +
-            StrFormat("%g", g.switching_gain.z()) + ") m/s², boundary layers φ = (" +
-            StrFormat("%.4f", g.boundary_layer.x()) + ", " + StrFormat("%.4f", g.boundary_layer.y()) +
-            ", " + StrFormat("%.4f", g.boundary_layer.z()) + ") m/s.",
+            ", κ_z = " + StrFormat("%.4f", d.vertical_reaching_rate) +
+            " 1/s. Surface: λ = " + StrFormat("%.4f", g.lambda_horizontal) + " 1/s, c₁ = " +
+            StrFormat("%.4f", g.swing_rate) + " m, c₀ = " + StrFormat("%.4f", g.swing_angle) +
+            " m/s. Switching gains K = (" + StrFormat("%g", g.switching_gain.x()) + ", " +
+            StrFormat("%g", g.switching_gain.y()) + ", " + StrFormat("%g", g.switching_gain.z()) +
+            ") m/s², boundary layers φ = (" + StrFormat("%.4f", g.boundary_layer.x()) + ", " +
+            StrFormat("%.4f", g.boundary_layer.y()) + ", " +
+            StrFormat("%.4f", g.boundary_layer.z()) + ") m/s.",
         "**Input shaper** (SMC only): " + shaper.type +
             " on the SMC's closed-loop swing mode (ω = " + StrFormat("%.4f", shaper.frequency) +
-            " rad/s, ζ = " + StrFormat("%.4f", shaper.damping) + "), amplitudes A = (" + amplitudes +
-            "), times t = (" + times + ") s, mean delay Σ A_i t_i = " + StrFormat("%.3f", delay) +
+            " rad/s, ζ = " + StrFormat("%.4f", shaper.damping) + "), amplitudes A = (" +
+            amplitudes + "), times t = (" + times +
+            ") s, mean delay Σ A_i t_i = " + StrFormat("%.3f", delay) +
             " s; it shapes p_d, ṗ_d and p̈_d alike (history sampled every " +
             StrFormat("%.5f", shaper.sample_period) + " s).",
         "Integrator: " + cases[0].smc.result.integrator + "; log every " +

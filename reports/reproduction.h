@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "analysis/metrics.h"
-#include "config/scenario.h"
 #include "closed_loop/scenario_runner.h"
+#include "config/scenario.h"
 #include "systems/framework/time_series.h"
 
 namespace slung {
@@ -66,6 +66,20 @@ struct ReproductionOptions {
 /// Runs every selected case with both controllers. Throws std::invalid_argument naming the
 /// valid cases for an unknown case name, SimulationError for a failed flight.
 std::vector<ReproductionCase> RunReproduction(const ReproductionOptions& options);
+
+/// η of one channel of Table 3: 0…4 are x, y, z, α, β.
+double ChannelEta(const IaeRatios& ratios, int channel);
+
+/// Whether the measured η of `channel` is on the same side of 1 as the paper's: the same
+/// controller has the smaller IAE.
+bool SameSideAsPaper(const ReproductionCase& reproduction_case, int channel);
+
+/// How many cells of Table 3 (5 channels × cases) are on the same side of 1 as the paper.
+struct Table3Agreement {
+  int same = 0;
+  int total = 0;
+};
+Table3Agreement CountTable3Agreement(const std::vector<ReproductionCase>& cases);
 
 /// table3.csv: one row per cell (channel × case) with the measured and the paper's η and
 /// whether they are on the same side of 1. Deterministic text (fixed formatting).

@@ -201,19 +201,12 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
     if (files.figures_skipped && !options->no_figures) {
       std::fprintf(stderr, "slung: warning: %s\n", files.figures_note.c_str());
     }
-    int same = 0, total = 0;
-    for (const ReproductionCase& rc : cases) {
-      const double eta[5] = {rc.eta.x, rc.eta.y, rc.eta.z, rc.eta.alpha, rc.eta.beta};
-      for (int ch = 0; ch < 5; ++ch) {
-        ++total;
-        same += (eta[ch] < 1.0) == (rc.paper.paper_eta[ch] < 1.0);
-      }
-    }
+    const Table3Agreement agreement = CountTable3Agreement(cases);
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!options->quiet) {
-      std::printf("%d of %d cells of Table 3 on the same side of 1 as the paper (%s)\n", same,
-                  total, files.table3.c_str());
+      std::printf("%d of %d cells of Table 3 on the same side of 1 as the paper (%s)\n",
+                  agreement.same, agreement.total, files.table3.c_str());
       std::printf("%zu figures, %zu run logs; %.1f s wall\n", files.figures.size(),
                   files.runs.size(), wall);
     }

@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "analysis/metrics.h"
 #include "analysis/time_series_csv.h"
 #include "common/atomic_file.h"
-#include "analysis/metrics.h"
 #include "config/scenario.h"
 
 namespace slung {
@@ -102,6 +102,23 @@ TEST(ReproductionOptionsTest, UnknownCaseIsRejectedWithTheValidNames) {
   }
 }
 
+TEST(Table3AgreementTest, CountsTheCellsOnThePapersSideOfOne) {
+  ReproductionCase a;
+  a.paper = PaperCases()[0];  // paper η: 0.65, 0.65, 0.51, 2.30, 2.30
+  a.eta = {0.5, 2.0, 0.99, 1.5, 0.8};
+  EXPECT_EQ(ChannelEta(a.eta, 3), 1.5);
+  EXPECT_TRUE(SameSideAsPaper(a, 0));
+  EXPECT_FALSE(SameSideAsPaper(a, 1));
+  EXPECT_FALSE(SameSideAsPaper(a, 4));
+  ReproductionCase b;
+  b.paper = PaperCases()[2];          // paper η: 0.04, 0.03, 0.39, 0.52, 0.74
+  b.eta = {0.1, 0.1, 0.1, 0.1, 1.0};  // η = 1 counts as the SMC's side
+  const Table3Agreement agreement = CountTable3Agreement({a, b});
+  EXPECT_EQ(agreement.total, 10);
+  EXPECT_EQ(agreement.same, 3 + 4);
+  EXPECT_EQ(CountTable3Agreement({}).total, 0);
+}
+
 // All four cases with both controllers: table3.csv has the 20 cells of Table 3, each η the
 // ratio of the IAEs recomputed from the written run logs (read back from CSV), the paper's value
 // beside it, and a same-side flag consistent with both.
@@ -158,6 +175,8 @@ TEST_F(ReproductionTest, FourCasesGiveTwentyCellsConsistentWithTheRunLogs) {
     EXPECT_EQ(row[8], eta < 1.0 ? "var-param" : "SMC");
     same += same_side;
   }
+  EXPECT_EQ(CountTable3Agreement(cases).same, same);
+  EXPECT_EQ(CountTable3Agreement(cases).total, 20);
   // The report states the count plainly.
   const std::string md = ReadFile(files.markdown);
   EXPECT_NE(md.find("**" + std::to_string(same) + " of 20 cells"), std::string::npos);
