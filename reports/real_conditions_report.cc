@@ -7,8 +7,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "common/atomic_file.h"
 #include "analysis/gnuplot.h"
+#include "common/atomic_file.h"
 #include "common/parallel_for.h"
 #include "systems/simulation/simulation_error.h"
 

@@ -5,9 +5,9 @@
 #include <vector>
 
 #include "analysis/metrics.h"
-#include "reports/reproduction.h"
-#include "config/scenario.h"
 #include "closed_loop/scenario_runner.h"
+#include "config/scenario.h"
+#include "reports/report_builder.h"
 
 namespace slung {
 

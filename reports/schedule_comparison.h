@@ -5,8 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "stability/stability_certificate.h"
+#include "reports/report_builder.h"
 #include "reports/reproduction.h"
+#include "stability/stability_certificate.h"
 #include "systems/controllers/gain_schedule.h"
 
 namespace slung {

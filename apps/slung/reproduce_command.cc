@@ -14,6 +14,7 @@
 #include "config/gain_schedule_yaml.h"
 #include "reports/real_conditions_report.h"
 #include "reports/reproduction.h"
+#include "reports/reproduction_report.h"
 #include "reports/schedule_comparison.h"
 
 namespace slung::cli {
@@ -105,9 +106,7 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
   cmd->add_flag("--quiet,-q", options->quiet, "Print only errors and the report's path");
   return [options]() {
     for (const std::string& name : options->cases) {
-      bool known = false;
-      for (const PaperCase& c : PaperCases()) known = known || c.name == name;
-      if (!known) {
+      if (FindPaperCase(name) == nullptr) {
         throw BadInput{"unknown case '" + name + "' for --cases (valid: " + PaperCaseNames() + ")"};
       }
     }

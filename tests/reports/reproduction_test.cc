@@ -18,6 +18,7 @@
 #include "analysis/time_series_csv.h"
 #include "common/atomic_file.h"
 #include "config/scenario.h"
+#include "reports/reproduction_report.h"
 
 namespace slung {
 namespace {
@@ -50,44 +51,6 @@ class ReproductionTest : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
   fs::path dir_;
 };
-
-TEST(PaperCasesTest, FourCasesInTableOrder) {
-  const auto& cases = PaperCases();
-  ASSERT_EQ(cases.size(), 4u);
-  EXPECT_EQ(cases[0].name, "p2p-0.5");
-  EXPECT_EQ(cases[3].name, "helix-1");
-  EXPECT_FALSE(cases[1].helix);
-  EXPECT_TRUE(cases[2].helix);
-  EXPECT_DOUBLE_EQ(cases[1].payload_mass, 1.0);
-  EXPECT_DOUBLE_EQ(cases[0].paper_eta[3], 2.30);  // η_α, p̈_d = 0, 0.5 kg
-  EXPECT_DOUBLE_EQ(cases[2].paper_eta[1], 0.03);  // η_y, p̈_d ≠ 0, 0.5 kg
-}
-
-// The built-in scenarios are exactly the shipped example files (every resolved parameter), so
-// `slung reproduce` and `slung simulate examples/scenarios/paper-*.yaml` fly the same cases.
-TEST(PaperCasesTest, ScenariosMatchTheExampleFiles) {
-  const std::map<std::string, std::string> files = {{"p2p-0.5", "paper-p2p-0.5kg.yaml"},
-                                                    {"p2p-1", "paper-p2p-1kg.yaml"},
-                                                    {"helix-0.5", "paper-helix-0.5kg.yaml"},
-                                                    {"helix-1", "paper-helix-1kg.yaml"}};
-  for (const PaperCase& c : PaperCases()) {
-    const std::string path =
-        std::string(SLUNG_SOURCE_DIR) + "/examples/scenarios/" + files.at(c.name);
-    const Scenario loaded = LoadScenario(path);
-    EXPECT_EQ(ScenarioToJson(MakePaperScenario(c, "var_param")).dump(),
-              ScenarioToJson(loaded).dump())
-        << c.name;
-    // The SMC flight differs in the controller only.
-    nlohmann::json smc = ScenarioToJson(MakePaperScenario(c, "smc"));
-    nlohmann::json var = ScenarioToJson(loaded);
-    EXPECT_EQ(smc["controller"]["type"], "smc");
-    EXPECT_TRUE(smc["controller"].contains("smc"));
-    smc.erase("controller");
-    var.erase("controller");
-    EXPECT_EQ(smc.dump(), var.dump()) << c.name;
-  }
-  EXPECT_THROW(MakePaperScenario(PaperCases()[0], "pid"), std::invalid_argument);
-}
 
 TEST(ReproductionOptionsTest, UnknownCaseIsRejectedWithTheValidNames) {
   ReproductionOptions options;

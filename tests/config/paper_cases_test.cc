@@ -1,13 +1,19 @@
-// The paper's four cases, flown from examples/scenarios/, checked against what the paper claims
+// The paper's four cases: their definitions (config/paper_cases.h) against the shipped example
+// files, and the cases flown from examples/scenarios/, checked against what the paper claims
 // for its controller where a faithful implementation supports the claim, and against an
 // independent prediction where it does not (docs/results.md reports the measured figures).
-#include <cmath>
+#include "config/paper_cases.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <string>
+
 #include "analysis/metrics.h"
-#include "config/scenario.h"
 #include "closed_loop/scenario_runner.h"
+#include "config/scenario.h"
 
 namespace slung {
 namespace {
@@ -23,6 +29,52 @@ RunMetrics Fly(const Scenario& s, FlightResult* result = nullptr) {
   const RunMetrics m = ComputeRunMetrics(r.log, options);
   if (result != nullptr) *result = std::move(r);
   return m;
+}
+
+TEST(PaperCasesTest, FourCasesInTableOrder) {
+  const auto& cases = PaperCases();
+  ASSERT_EQ(cases.size(), 4u);
+  EXPECT_EQ(cases[0].name, "p2p-0.5");
+  EXPECT_EQ(cases[3].name, "helix-1");
+  EXPECT_FALSE(cases[1].helix);
+  EXPECT_TRUE(cases[2].helix);
+  EXPECT_DOUBLE_EQ(cases[1].payload_mass, 1.0);
+  EXPECT_DOUBLE_EQ(cases[0].paper_eta[3], 2.30);  // η_α, p̈_d = 0, 0.5 kg
+  EXPECT_DOUBLE_EQ(cases[2].paper_eta[1], 0.03);  // η_y, p̈_d ≠ 0, 0.5 kg
+}
+
+// The built-in scenarios are exactly the shipped example files (every resolved parameter), so
+// `slung reproduce` and `slung simulate examples/scenarios/paper-*.yaml` fly the same cases.
+TEST(PaperCasesTest, ScenariosMatchTheExampleFiles) {
+  const std::map<std::string, std::string> files = {{"p2p-0.5", "paper-p2p-0.5kg.yaml"},
+                                                    {"p2p-1", "paper-p2p-1kg.yaml"},
+                                                    {"helix-0.5", "paper-helix-0.5kg.yaml"},
+                                                    {"helix-1", "paper-helix-1kg.yaml"}};
+  for (const PaperCase& c : PaperCases()) {
+    const std::string path =
+        std::string(SLUNG_SOURCE_DIR) + "/examples/scenarios/" + files.at(c.name);
+    const Scenario loaded = LoadScenario(path);
+    EXPECT_EQ(ScenarioToJson(MakePaperScenario(c, "var_param")).dump(),
+              ScenarioToJson(loaded).dump())
+        << c.name;
+    // The SMC flight differs in the controller only.
+    nlohmann::json smc = ScenarioToJson(MakePaperScenario(c, "smc"));
+    nlohmann::json var = ScenarioToJson(loaded);
+    EXPECT_EQ(smc["controller"]["type"], "smc");
+    EXPECT_TRUE(smc["controller"].contains("smc"));
+    smc.erase("controller");
+    var.erase("controller");
+    EXPECT_EQ(smc.dump(), var.dump()) << c.name;
+  }
+  EXPECT_THROW(MakePaperScenario(PaperCases()[0], "pid"), std::invalid_argument);
+}
+
+TEST(PaperCasesTest, FindPaperCaseByName) {
+  ASSERT_NE(FindPaperCase("helix-0.5"), nullptr);
+  EXPECT_EQ(FindPaperCase("helix-0.5"), &PaperCases()[2]);
+  EXPECT_EQ(FindPaperCase("p2p-2"), nullptr);
+  EXPECT_EQ(FindPaperCase(""), nullptr);
+  EXPECT_EQ(PaperCaseNames(), "p2p-0.5, p2p-1, helix-0.5, helix-1");
 }
 
 class PointToPointTest : public ::testing::TestWithParam<const char*> {};
@@ -68,7 +120,8 @@ TEST_P(HelixTest, MassEstimateAbsorbsVerticalDragAsPredicted) {
   EXPECT_LT(m.residual_swing, 0.05);
 }
 
-INSTANTIATE_TEST_SUITE_P(Paper, HelixTest, ::testing::Values("paper-helix-0.5kg", "paper-helix-1kg"));
+INSTANTIATE_TEST_SUITE_P(Paper, HelixTest,
+                         ::testing::Values("paper-helix-0.5kg", "paper-helix-1kg"));
 
 TEST(PaperCasesTest, HoverIsAnEquilibriumOfTheClosedLoop) {
   Scenario s = Load("paper-p2p-1kg");
