@@ -2,7 +2,6 @@
 
 #include <functional>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -102,12 +101,5 @@ CapacityOptions ResolveCapacityOptions(const Scenario& scenario, const CapacityO
 /// Bisection on payload.mass for each controller (in parallel; deterministic): options are
 /// resolved by ResolveCapacityOptions (which throws for bad input).
 CapacityResult FindPayloadCapacity(const Scenario& scenario, const CapacityOptions& options);
-
-/// capacity.json.
-nlohmann::json CapacityToJson(const CapacityResult& result);
-/// capacity.md; `source` names the scenario file.
-std::string CapacityMarkdown(const CapacityResult& result, const std::string& source);
-/// The summary table printed by `slung capacity`.
-std::string CapacityTable(const CapacityResult& result);
 
 }  // namespace slung

@@ -8,11 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "common/atomic_file.h"
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
 #include "campaigns/payload_capacity.h"
+#include "common/atomic_file.h"
 #include "config/scenario.h"
+#include "reports/capacity_report.h"
 
 namespace slung::cli {
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "reports/capacity_report.h"
 #include "systems/controllers/paper_gain_schedule.h"
 
 namespace slung {
