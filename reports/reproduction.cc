@@ -145,33 +145,13 @@ std::vector<ReproductionCase> RunReproduction(const ReproductionOptions& options
 }
 
 const ChannelMetrics& ChannelMetricsOf(const RunMetrics& m, int channel) {
-  switch (channel) {
-    case 0:
-      return m.x;
-    case 1:
-      return m.y;
-    case 2:
-      return m.z;
-    case 3:
-      return m.alpha;
-    default:
-      return m.beta;
-  }
+  const ChannelMetrics* const channels[5] = {&m.x, &m.y, &m.z, &m.alpha, &m.beta};
+  return *channels[channel];
 }
 
 double ChannelEta(const IaeRatios& r, int channel) {
-  switch (channel) {
-    case 0:
-      return r.x;
-    case 1:
-      return r.y;
-    case 2:
-      return r.z;
-    case 3:
-      return r.alpha;
-    default:
-      return r.beta;
-  }
+  const double eta[5] = {r.x, r.y, r.z, r.alpha, r.beta};
+  return eta[channel];
 }
 
 bool SameSideAsPaper(const ReproductionCase& rc, int channel) {

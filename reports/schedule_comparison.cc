@@ -327,12 +327,10 @@ ScheduleComparison CompareSchedules(const std::vector<ReproductionCase>& flown,
   return c;
 }
 
-ReportSection ScheduleComparisonSection(const ScheduleComparison& c,
-                                        const std::string& report_directory, bool figures) {
-  namespace fs = std::filesystem;
-  ReportSection section;
-  section.title = kScheduleComparisonTitle;
-  std::ostringstream md;
+namespace {
+
+// The introduction and "### Result": summed IAE and both stability verdicts.
+void WriteResult(const ScheduleComparison& c, std::ostringstream& md) {
   md << "The var-param controller flown with the schedule `" << c.designed_name << "` ("
      << c.designed->description() << ") instead of " << c.reference->description()
      << ", on the same " << c.cases.size() << (c.cases.size() == 1 ? " case" : " cases")
@@ -352,7 +350,10 @@ ReportSection ScheduleComparisonSection(const ScheduleComparison& c,
   md << "- " << StabilityText("Designed", c.designed_stability, c.masses, c.options.margin) << "\n";
   md << "- " << StabilityText("Table 2", c.reference_stability, c.masses, c.options.margin)
      << "\n\n";
+}
 
+// "### IAE of the paper's cases": both schedules per case, then per channel.
+void WriteIaeTable(const ScheduleComparison& c, std::ostringstream& md) {
   md << "### IAE of the paper's cases (var-param controller)\n\n";
   md << "| case | schedule | IAE x [m s] | IAE y [m s] | IAE z [m s] | IAE α [rad s] | "
         "IAE β [rad s] | sum | max thrust [N] |\n"
@@ -371,7 +372,10 @@ ReportSection ScheduleComparisonSection(const ScheduleComparison& c,
   }
   md << ". Both flights of a case are the same scenario except for the gain schedule: the Table "
         "2 numbers are the var-param flights of the tables above.\n\n";
+}
 
+// "### Stability margin over payload mass": max Re λ(A2) and pass/fail every 0.1 kg.
+void WriteMarginTable(const ScheduleComparison& c, std::ostringstream& md) {
   md << "### Stability margin over payload mass\n\n";
   md << "max Re λ(A2) at every " << Cell("%g", std::max(0.1, c.options.mass_step))
      << " kg (the certificate uses every " << Cell("%g", c.options.mass_step)
@@ -391,7 +395,12 @@ ReportSection ScheduleComparisonSection(const ScheduleComparison& c,
        << (b.pass ? "pass" : "**FAIL**") << " |\n";
   }
   md << "\n";
+}
 
+// The three PNGs under DIRECTORY/figures/ (or why there are none), listed in section->figures.
+void WriteFigures(const ScheduleComparison& c, const std::string& report_directory, bool figures,
+                  std::ostringstream& md, ReportSection* section) {
+  namespace fs = std::filesystem;
   if (!figures) {
     md << "Figures (gains, pole migration, spectral abscissa over mass) were not requested.\n";
   } else if (!IsGnuplotAvailable()) {
@@ -415,7 +424,7 @@ ReportSection ScheduleComparisonSection(const ScheduleComparison& c,
       PngOptions one;
       one.panel_height = 380;
       RenderPng(Padded({AbscissaFigure(c)}), (dir / "design-abscissa.png").string(), one);
-      section.figures = {
+      section->figures = {
           {"figures/design-gains.png",
            "Gains of both schedules over payload mass (the schedule is evaluated at the mass "
            "estimate m̂; x and y gains " +
@@ -432,10 +441,23 @@ ReportSection ScheduleComparisonSection(const ScheduleComparison& c,
            "Spectral abscissa max Re λ(A2) over payload mass: below the line is stable; the "
            "distance to it is the margin."}};
     } catch (const GnuplotError& e) {
-      section.figures.clear();
+      section->figures.clear();
       md << "**Figures skipped:** gnuplot failed: " << e.what() << "\n";
     }
   }
+}
+
+}  // namespace
+
+ReportSection ScheduleComparisonSection(const ScheduleComparison& c,
+                                        const std::string& report_directory, bool figures) {
+  ReportSection section;
+  section.title = kScheduleComparisonTitle;
+  std::ostringstream md;
+  WriteResult(c, md);
+  WriteIaeTable(c, md);
+  WriteMarginTable(c, md);
+  WriteFigures(c, report_directory, figures, md, &section);
   section.markdown = md.str();
   return section;
 }
