@@ -169,7 +169,7 @@ std::vector<RealConditionsFlight> RunRealConditions(
 ReportSection RealConditionsSection(const std::vector<RealConditionsFlight>& flights,
                                     const std::string& directory, bool figures) {
   ReportSection section;
-  section.title = "Beyond the paper: real flight conditions";
+  section.title = kRealConditionsTitle;
   std::ostringstream md;
   md << "The paper flies ideal actuators in calm air with a perfectly measured swing and a fixed "
         "payload. These flights use the parameter-adaptive controller with Table 2 under the "
@@ -236,6 +236,10 @@ ReportSection RealConditionsSection(const std::vector<RealConditionsFlight>& fli
   }
   section.markdown = md.str();
   return section;
+}
+
+ReportSection SkippedRealConditionsSection(const std::string& reason) {
+  return {kRealConditionsTitle, "Skipped: " + reason + ".\n", {}};
 }
 
 }  // namespace slung

@@ -39,4 +39,10 @@ std::vector<RealConditionsFlight> RunRealConditions(
 ReportSection RealConditionsSection(const std::vector<RealConditionsFlight>& flights,
                                     const std::string& directory, bool figures);
 
+/// The section when no scenario is flown, stating `reason`.
+ReportSection SkippedRealConditionsSection(const std::string& reason);
+
+/// Title of the sections above.
+inline constexpr const char* kRealConditionsTitle = "Beyond the paper: real flight conditions";
+
 }  // namespace slung

@@ -192,8 +192,7 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
       const std::string why =
           "the example scenarios (examples/scenarios/) were found neither in the working "
           "directory nor in the source tree; pass them with --conditions FILE...";
-      report.sections.push_back(
-          {"Beyond the paper: real flight conditions", "Skipped: " + why + ".\n", {}});
+      report.sections.push_back(SkippedRealConditionsSection(why));
       if (!options->quiet) std::printf("real-conditions section skipped: %s\n", why.c_str());
     }
     const ReportFiles files = WriteReproductionReport(cases, options->out, report);

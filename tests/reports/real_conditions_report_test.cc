@@ -66,5 +66,12 @@ TEST(RealConditionsReportTest, AFailedFlightIsARowWithItsTimeAndBadInputStopsEar
   EXPECT_THROW(RunRealConditions({failing, bad}, 1), ConfigError);
 }
 
+TEST(RealConditionsReportTest, SkippedSectionStatesWhy) {
+  const ReportSection section = SkippedRealConditionsSection("no scenarios here");
+  EXPECT_EQ(section.title, "Beyond the paper: real flight conditions");
+  EXPECT_EQ(section.markdown, "Skipped: no scenarios here.\n");
+  EXPECT_TRUE(section.figures.empty());
+}
+
 }  // namespace
 }  // namespace slung
