@@ -5,9 +5,9 @@
 #include <vector>
 
 #include "analysis/metrics.h"
-#include "reports/reproduction.h"
-#include "config/scenario.h"
 #include "closed_loop/scenario_runner.h"
+#include "config/scenario.h"
+#include "reports/report_builder.h"
 
 namespace slung {
 
@@ -38,5 +38,11 @@ std::vector<RealConditionsFlight> RunRealConditions(
 /// Throws FileError if a figure cannot be written; a gnuplot failure is noted in the text.
 ReportSection RealConditionsSection(const std::vector<RealConditionsFlight>& flights,
                                     const std::string& directory, bool figures);
+
+/// The section when no scenario is flown, stating `reason`.
+ReportSection SkippedRealConditionsSection(const std::string& reason);
+
+/// Title of the sections above.
+inline constexpr const char* kRealConditionsTitle = "Beyond the paper: real flight conditions";
 
 }  // namespace slung

@@ -10,10 +10,12 @@
 
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
-#include "reports/schedule_comparison.h"
+#include "common/string_format.h"
+#include "config/gain_schedule_yaml.h"
 #include "reports/real_conditions_report.h"
 #include "reports/reproduction.h"
-#include "config/gain_schedule_yaml.h"
+#include "reports/reproduction_report.h"
+#include "reports/schedule_comparison.h"
 
 namespace slung::cli {
 namespace {
@@ -104,9 +106,7 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
   cmd->add_flag("--quiet,-q", options->quiet, "Print only errors and the report's path");
   return [options]() {
     for (const std::string& name : options->cases) {
-      bool known = false;
-      for (const PaperCase& c : PaperCases()) known = known || c.name == name;
-      if (!known) {
+      if (FindPaperCase(name) == nullptr) {
         throw BadInput{"unknown case '" + name + "' for --cases (valid: " + PaperCaseNames() + ")"};
       }
     }
@@ -168,11 +168,8 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
       if (!options->quiet) {
         const auto verdict = [](const ScheduleStability& st) {
           if (st.failed_masses.empty()) return std::string("certified");
-          char text[128];
-          std::snprintf(text, sizeof(text),
-                        "NOT certified (fails at %zu of the masses, first %g kg)",
-                        st.failed_masses.size(), st.failed_masses.front());
-          return std::string(text);
+          return StrFormat("NOT certified (fails at %zu of the masses, first %g kg)",
+                           st.failed_masses.size(), st.failed_masses.front());
         };
         std::printf(
             "design section: summed IAE %.4f (Table 2) -> %.4f (designed), %.1f %% lower; "
@@ -195,27 +192,19 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
       const std::string why =
           "the example scenarios (examples/scenarios/) were found neither in the working "
           "directory nor in the source tree; pass them with --conditions FILE...";
-      report.sections.push_back(
-          {"Beyond the paper: real flight conditions", "Skipped: " + why + ".\n", {}});
+      report.sections.push_back(SkippedRealConditionsSection(why));
       if (!options->quiet) std::printf("real-conditions section skipped: %s\n", why.c_str());
     }
     const ReportFiles files = WriteReproductionReport(cases, options->out, report);
     if (files.figures_skipped && !options->no_figures) {
       std::fprintf(stderr, "slung: warning: %s\n", files.figures_note.c_str());
     }
-    int same = 0, total = 0;
-    for (const ReproductionCase& rc : cases) {
-      const double eta[5] = {rc.eta.x, rc.eta.y, rc.eta.z, rc.eta.alpha, rc.eta.beta};
-      for (int ch = 0; ch < 5; ++ch) {
-        ++total;
-        same += (eta[ch] < 1.0) == (rc.paper.paper_eta[ch] < 1.0);
-      }
-    }
+    const Table3Agreement agreement = CountTable3Agreement(cases);
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!options->quiet) {
-      std::printf("%d of %d cells of Table 3 on the same side of 1 as the paper (%s)\n", same,
-                  total, files.table3.c_str());
+      std::printf("%d of %d cells of Table 3 on the same side of 1 as the paper (%s)\n",
+                  agreement.same, agreement.total, files.table3.c_str());
       std::printf("%zu figures, %zu run logs; %.1f s wall\n", files.figures.size(),
                   files.runs.size(), wall);
     }

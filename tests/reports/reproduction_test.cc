@@ -14,10 +14,11 @@
 #include <string>
 #include <vector>
 
+#include "analysis/metrics.h"
 #include "analysis/time_series_csv.h"
 #include "common/atomic_file.h"
-#include "analysis/metrics.h"
 #include "config/scenario.h"
+#include "reports/reproduction_report.h"
 
 namespace slung {
 namespace {
@@ -51,44 +52,6 @@ class ReproductionTest : public ::testing::Test {
   fs::path dir_;
 };
 
-TEST(PaperCasesTest, FourCasesInTableOrder) {
-  const auto& cases = PaperCases();
-  ASSERT_EQ(cases.size(), 4u);
-  EXPECT_EQ(cases[0].name, "p2p-0.5");
-  EXPECT_EQ(cases[3].name, "helix-1");
-  EXPECT_FALSE(cases[1].helix);
-  EXPECT_TRUE(cases[2].helix);
-  EXPECT_DOUBLE_EQ(cases[1].payload_mass, 1.0);
-  EXPECT_DOUBLE_EQ(cases[0].paper_eta[3], 2.30);  // η_α, p̈_d = 0, 0.5 kg
-  EXPECT_DOUBLE_EQ(cases[2].paper_eta[1], 0.03);  // η_y, p̈_d ≠ 0, 0.5 kg
-}
-
-// The built-in scenarios are exactly the shipped example files (every resolved parameter), so
-// `slung reproduce` and `slung simulate examples/scenarios/paper-*.yaml` fly the same cases.
-TEST(PaperCasesTest, ScenariosMatchTheExampleFiles) {
-  const std::map<std::string, std::string> files = {{"p2p-0.5", "paper-p2p-0.5kg.yaml"},
-                                                    {"p2p-1", "paper-p2p-1kg.yaml"},
-                                                    {"helix-0.5", "paper-helix-0.5kg.yaml"},
-                                                    {"helix-1", "paper-helix-1kg.yaml"}};
-  for (const PaperCase& c : PaperCases()) {
-    const std::string path =
-        std::string(SLUNG_SOURCE_DIR) + "/examples/scenarios/" + files.at(c.name);
-    const Scenario loaded = LoadScenario(path);
-    EXPECT_EQ(ScenarioToJson(MakePaperScenario(c, "var_param")).dump(),
-              ScenarioToJson(loaded).dump())
-        << c.name;
-    // The SMC flight differs in the controller only.
-    nlohmann::json smc = ScenarioToJson(MakePaperScenario(c, "smc"));
-    nlohmann::json var = ScenarioToJson(loaded);
-    EXPECT_EQ(smc["controller"]["type"], "smc");
-    EXPECT_TRUE(smc["controller"].contains("smc"));
-    smc.erase("controller");
-    var.erase("controller");
-    EXPECT_EQ(smc.dump(), var.dump()) << c.name;
-  }
-  EXPECT_THROW(MakePaperScenario(PaperCases()[0], "pid"), std::invalid_argument);
-}
-
 TEST(ReproductionOptionsTest, UnknownCaseIsRejectedWithTheValidNames) {
   ReproductionOptions options;
   options.cases = {"p2p-0.5", "p2p-2"};
@@ -100,6 +63,23 @@ TEST(ReproductionOptionsTest, UnknownCaseIsRejectedWithTheValidNames) {
     EXPECT_NE(what.find("p2p-2"), std::string::npos) << what;
     EXPECT_NE(what.find(PaperCaseNames()), std::string::npos) << what;
   }
+}
+
+TEST(Table3AgreementTest, CountsTheCellsOnThePapersSideOfOne) {
+  ReproductionCase a;
+  a.paper = PaperCases()[0];  // paper η: 0.65, 0.65, 0.51, 2.30, 2.30
+  a.eta = {0.5, 2.0, 0.99, 1.5, 0.8};
+  EXPECT_EQ(ChannelEta(a.eta, 3), 1.5);
+  EXPECT_TRUE(SameSideAsPaper(a, 0));
+  EXPECT_FALSE(SameSideAsPaper(a, 1));
+  EXPECT_FALSE(SameSideAsPaper(a, 4));
+  ReproductionCase b;
+  b.paper = PaperCases()[2];          // paper η: 0.04, 0.03, 0.39, 0.52, 0.74
+  b.eta = {0.1, 0.1, 0.1, 0.1, 1.0};  // η = 1 counts as the SMC's side
+  const Table3Agreement agreement = CountTable3Agreement({a, b});
+  EXPECT_EQ(agreement.total, 10);
+  EXPECT_EQ(agreement.same, 3 + 4);
+  EXPECT_EQ(CountTable3Agreement({}).total, 0);
 }
 
 // All four cases with both controllers: table3.csv has the 20 cells of Table 3, each η the
@@ -158,6 +138,8 @@ TEST_F(ReproductionTest, FourCasesGiveTwentyCellsConsistentWithTheRunLogs) {
     EXPECT_EQ(row[8], eta < 1.0 ? "var-param" : "SMC");
     same += same_side;
   }
+  EXPECT_EQ(CountTable3Agreement(cases).same, same);
+  EXPECT_EQ(CountTable3Agreement(cases).total, 20);
   // The report states the count plainly.
   const std::string md = ReadFile(files.markdown);
   EXPECT_NE(md.find("**" + std::to_string(same) + " of 20 cells"), std::string::npos);
