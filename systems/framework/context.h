@@ -1,11 +1,10 @@
 #pragma once
 
+#include <Eigen/Dense>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "systems/framework/time_series.h"
 
@@ -17,8 +16,8 @@ class System;
 /// parameters and fixed input values. A Diagram's context holds one subcontext per subsystem,
 /// and the whole diagram's continuous state is one contiguous vector owned by the root.
 ///
-/// Output values are cached here; any mutation through this class invalidates every cache in
-/// the tree (a counter in the root, so invalidation is O(1) and allocation-free).
+/// Output values and cache entries are cached here; any mutation through this class invalidates
+/// every cache in the tree (a counter in the root, so invalidation is O(1) and allocation-free).
 class Context {
  public:
   Context(const Context&) = delete;
@@ -106,6 +105,9 @@ class Context {
   std::vector<char> has_fixed_input_;
   mutable std::vector<Eigen::VectorXd> output_cache_;
   mutable std::vector<int64_t> output_epoch_;
+  // A leaf's cache entries, stamped with the epoch like the outputs.
+  mutable std::vector<Eigen::VectorXd> cache_values_;
+  mutable std::vector<int64_t> cache_epoch_;
   mutable std::vector<TimeSeries> recordings_;
   std::vector<std::unique_ptr<Context>> children_;
 };

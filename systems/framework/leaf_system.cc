@@ -25,9 +25,20 @@ int LeafSystem::DeclareRecording(int width, std::vector<std::string> labels) {
   return static_cast<int>(recordings_.size()) - 1;
 }
 
+const CacheEntry& LeafSystem::AddCacheEntry(std::string description, int size, VectorCalc calc) {
+  if (size < 0) {
+    throw std::invalid_argument("'" + name() + "': negative size for cache entry " + description);
+  }
+  cache_entries_.push_back(
+      std::make_unique<CacheEntry>(this, num_cache_entries(), std::move(description), size));
+  cache_calcs_.push_back(std::move(calc));
+  return *cache_entries_.back();
+}
+
 void LeafSystem::AddPeriodicEvent(PeriodicEvent::Kind kind, double period, double offset) {
   if (!(period > 0.0) || !std::isfinite(period) || !(offset >= 0.0) || !std::isfinite(offset)) {
-    throw std::invalid_argument("'" + name() + "': periodic event needs period > 0 and offset >= 0");
+    throw std::invalid_argument("'" + name() +
+                                "': periodic event needs period > 0 and offset >= 0");
   }
   int index = 0;
   for (const auto& e : events_) index += (e.kind == kind);
@@ -68,6 +79,9 @@ std::unique_ptr<Context> LeafSystem::DoCreateContext(Context* root, Context* par
   c->params_ = default_parameters_;
   c->recordings_.reserve(recordings_.size());
   for (const auto& [width, labels] : recordings_) c->recordings_.emplace_back(width, labels);
+  c->cache_values_.reserve(cache_entries_.size());
+  for (const auto& e : cache_entries_) c->cache_values_.push_back(Eigen::VectorXd::Zero(e->size()));
+  c->cache_epoch_.assign(cache_entries_.size(), -1);
   return c;
 }
 
@@ -78,16 +92,26 @@ void LeafSystem::DoCollectPeriodicEvents(Context* context,
   }
 }
 
-const Eigen::VectorXd& LeafSystem::DoEvalOutput(const Context& context, int index) const {
-  const int64_t epoch = context.root_->epoch_;
-  Eigen::VectorXd& value = context.output_cache_[index];
-  if (context.output_epoch_[index] != epoch) {
-    output_calcs_[index](context, &value);
+const Eigen::VectorXd& LeafSystem::EvalCached(const Context& context, const VectorCalc& calc,
+                                              Eigen::VectorXd* value, int64_t* epoch) {
+  if (*epoch != context.root_->epoch_) {
+    calc(context, value);
     // A callback that itself changes the context would make the cache stale; read the epoch
     // after the call only if nothing moved it.
-    context.output_epoch_[index] = context.root_->epoch_;
+    *epoch = context.root_->epoch_;
   }
-  return value;
+  return *value;
+}
+
+const Eigen::VectorXd& LeafSystem::DoEvalOutput(const Context& context, int index) const {
+  return EvalCached(context, output_calcs_[index], &context.output_cache_[index],
+                    &context.output_epoch_[index]);
+}
+
+const Eigen::VectorXd& LeafSystem::EvalCacheEntry(const Context& context, int index) const {
+  if (context.system_ != this) ValidateContext(context);
+  return EvalCached(context, cache_calcs_[index], &context.cache_values_[index],
+                    &context.cache_epoch_[index]);
 }
 
 }  // namespace slung

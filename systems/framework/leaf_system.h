@@ -1,18 +1,21 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <type_traits>
 #include <vector>
 
+#include "systems/framework/cache_entry.h"
 #include "systems/framework/system.h"
 
 namespace slung {
 
 /// A System with its own equations. Subclasses declare, in their constructor, the continuous
-/// state (with its initial value), discrete state, numeric parameters, input ports, output
-/// ports (member-function callbacks, with an explicit direct-feedthrough flag) and periodic
-/// events, and override DoCalcTimeDerivatives when they have continuous state.
+/// state (with its initial value), discrete state, numeric parameters, input ports, cache
+/// entries and output ports (member-function callbacks; outputs with an explicit
+/// direct-feedthrough flag) and periodic events, and override DoCalcTimeDerivatives when they
+/// have continuous state.
 class LeafSystem : public System {
  public:
   ~LeafSystem() override;
@@ -25,6 +28,12 @@ class LeafSystem : public System {
   void CalcDiscreteUpdate(const Context& context, int index, Eigen::VectorXd* next) const;
   /// Fires publish event `index` at `context`.
   void Publish(const Context& context, int index) const;
+
+  int num_cache_entries() const { return static_cast<int>(cache_entries_.size()); }
+  const CacheEntry& get_cache_entry(int index) const { return *cache_entries_.at(index); }
+  /// The value of cache entry `index` in `context`, computed if the context changed since it
+  /// was last computed (CacheEntry::Eval).
+  const Eigen::VectorXd& EvalCacheEntry(const Context& context, int index) const;
 
  protected:
   explicit LeafSystem(std::string name) : System(std::move(name)) {}
@@ -42,14 +51,25 @@ class LeafSystem : public System {
   /// Declares an output computed by `calc(context, &value)`; `value` arrives sized.
   template <class S>
   const OutputPort& DeclareVectorOutputPort(std::string name, int size,
-                                            void (S::*calc)(const Context&, Eigen::VectorXd*)
-                                                const,
+                                            void (S::*calc)(const Context&, Eigen::VectorXd*) const,
                                             bool direct_feedthrough) {
     static_assert(std::is_base_of_v<LeafSystem, S>);
     const S* self = static_cast<const S*>(this);
     output_calcs_.emplace_back(
         [self, calc](const Context& c, Eigen::VectorXd* v) { (self->*calc)(c, v); });
     return AddOutputPort(std::move(name), size, direct_feedthrough);
+  }
+
+  /// Declares a cache entry of `size` computed by `calc(context, &value)` (`value` arrives
+  /// sized); several outputs can share it so that `calc` runs once per context change.
+  template <class S>
+  const CacheEntry& DeclareCacheEntry(std::string description, int size,
+                                      void (S::*calc)(const Context&, Eigen::VectorXd*) const) {
+    static_assert(std::is_base_of_v<LeafSystem, S>);
+    const S* self = static_cast<const S*>(this);
+    return AddCacheEntry(
+        std::move(description), size,
+        [self, calc](const Context& c, Eigen::VectorXd* v) { (self->*calc)(c, v); });
   }
 
   /// Declares a discrete update at t = offset + k * period; `update(context, &next)` receives
@@ -86,7 +106,13 @@ class LeafSystem : public System {
     double offset;
     int index;
   };
+  using VectorCalc = std::function<void(const Context&, Eigen::VectorXd*)>;
+
   void AddPeriodicEvent(PeriodicEvent::Kind kind, double period, double offset);
+  const CacheEntry& AddCacheEntry(std::string description, int size, VectorCalc calc);
+  // Returns `*value`, first recomputing it with `calc` unless `*epoch` is the root's epoch.
+  static const Eigen::VectorXd& EvalCached(const Context& context, const VectorCalc& calc,
+                                           Eigen::VectorXd* value, int64_t* epoch);
 
   std::unique_ptr<Context> DoCreateContext(Context* root, Context* parent, int index,
                                            double* xc_storage) const final;
@@ -97,8 +123,10 @@ class LeafSystem : public System {
   Eigen::VectorXd default_discrete_state_;
   Eigen::VectorXd default_parameters_;
   std::vector<std::pair<int, std::vector<std::string>>> recordings_;
-  std::vector<std::function<void(const Context&, Eigen::VectorXd*)>> output_calcs_;
-  std::vector<std::function<void(const Context&, Eigen::VectorXd*)>> discrete_updates_;
+  std::vector<VectorCalc> output_calcs_;
+  std::vector<std::unique_ptr<CacheEntry>> cache_entries_;
+  std::vector<VectorCalc> cache_calcs_;
+  std::vector<VectorCalc> discrete_updates_;
   std::vector<std::function<void(const Context&)>> publishes_;
   std::vector<EventSpec> events_;
 };
