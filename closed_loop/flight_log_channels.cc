@@ -33,7 +33,7 @@ FlightLogChannels::FlightLogChannels() : LeafSystem("flight_log_channels") {
   DeclareVectorInputPort("wind", 3);
   DeclareVectorInputPort("measured_state", SlungLoadState::kSize);
   DeclareVectorOutputPort("channels", static_cast<int>(ChannelLabels().size()),
-                          &FlightLogChannels::CalcChannels, true);
+                          &FlightLogChannels::CalcChannels, DirectFeedthrough::kYes);
 }
 
 void FlightLogChannels::CalcChannels(const Context& context, Eigen::VectorXd* out) const {

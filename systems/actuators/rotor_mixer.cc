@@ -53,10 +53,13 @@ RotorMixer::RotorMixer(const RotorConfiguration& configuration, std::string name
   if (lagged_) {
     DeclareContinuousState(Eigen::Vector4d::Constant(configuration_.initial_thrust));
   }
-  DeclareVectorOutputPort("thrust", 1, &RotorMixer::CalcThrust, !lagged_);
-  DeclareVectorOutputPort("torque", 3, &RotorMixer::CalcTorque, !lagged_);
-  DeclareVectorOutputPort("rotor_thrusts", 4, &RotorMixer::CalcRotorThrusts, !lagged_);
-  DeclareVectorOutputPort("saturated", 1, &RotorMixer::CalcSaturated, true);
+  DeclareVectorOutputPort("thrust", 1, &RotorMixer::CalcThrust,
+                          lagged_ ? DirectFeedthrough::kNo : DirectFeedthrough::kYes);
+  DeclareVectorOutputPort("torque", 3, &RotorMixer::CalcTorque,
+                          lagged_ ? DirectFeedthrough::kNo : DirectFeedthrough::kYes);
+  DeclareVectorOutputPort("rotor_thrusts", 4, &RotorMixer::CalcRotorThrusts,
+                          lagged_ ? DirectFeedthrough::kNo : DirectFeedthrough::kYes);
+  DeclareVectorOutputPort("saturated", 1, &RotorMixer::CalcSaturated, DirectFeedthrough::kYes);
 }
 
 Eigen::Vector4d RotorMixer::RotorCommands(double thrust, const Eigen::Vector3d& torque,

@@ -124,7 +124,8 @@ InputShaper::InputShaper(int size, ShaperImpulses impulses, double sample_period
   if (initial_input.size() != 0) xd.segment(kInitialInput, size) = initial_input;
   DeclareDiscreteState(xd);
   DeclareVectorInputPort("u", size);
-  DeclareVectorOutputPort("y", size, &InputShaper::CalcOutput, feedthrough_);
+  DeclareVectorOutputPort("y", size, &InputShaper::CalcOutput,
+                          feedthrough_ ? DirectFeedthrough::kYes : DirectFeedthrough::kNo);
   DeclarePeriodicDiscreteUpdateEvent(sample_period, start_time, &InputShaper::Sample);
 }
 

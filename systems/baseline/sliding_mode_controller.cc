@@ -53,12 +53,14 @@ SlidingModeController::SlidingModeController(const ControllerModel& model,
   reference_port_ = DeclareVectorInputPort("reference", Trajectory::kSize).index();
   mass_port_ = DeclareVectorInputPort("mass_estimate", 1).index();
   using Self = SlidingModeController;
-  DeclareVectorOutputPort("thrust", 1, &Self::CalcThrust, true);
-  DeclareVectorOutputPort("desired_attitude", 9, &Self::CalcAttitude, true);
-  DeclareVectorOutputPort("u_q", 3, &Self::CalcUq, true);
-  DeclareVectorOutputPort("force", 3, &Self::CalcForce, true);
-  DeclareVectorOutputPort("surface", 3, &Self::CalcSurface, true);
-  packed_port_ = DeclareVectorOutputPort("packed", kPackedSize, &Self::CalcPacked, true).index();
+  DeclareVectorOutputPort("thrust", 1, &Self::CalcThrust, DirectFeedthrough::kYes);
+  DeclareVectorOutputPort("desired_attitude", 9, &Self::CalcAttitude, DirectFeedthrough::kYes);
+  DeclareVectorOutputPort("u_q", 3, &Self::CalcUq, DirectFeedthrough::kYes);
+  DeclareVectorOutputPort("force", 3, &Self::CalcForce, DirectFeedthrough::kYes);
+  DeclareVectorOutputPort("surface", 3, &Self::CalcSurface, DirectFeedthrough::kYes);
+  packed_port_ =
+      DeclareVectorOutputPort("packed", kPackedSize, &Self::CalcPacked, DirectFeedthrough::kYes)
+          .index();
 }
 
 void SlidingModeController::Compute(const StateVector& x, const ReferenceSample& ref,

@@ -41,7 +41,7 @@ GeometricAttitudeController::GeometricAttitudeController(
     rates_port_ = DeclareVectorInputPort("desired_rates", 6).index();
   }
   DeclareVectorOutputPort("torque", 3, &GeometricAttitudeController::CalcTorque,
-                          /*direct_feedthrough=*/true);
+                          DirectFeedthrough::kYes);
 }
 
 Eigen::Vector3d GeometricAttitudeController::ComputeTorque(

@@ -9,13 +9,15 @@ ParameterAdaptivePositionController::ParameterAdaptivePositionController(
   reference_port_ = DeclareVectorInputPort("reference", Trajectory::kSize).index();
   mass_port_ = DeclareVectorInputPort("mass_estimate", 1).index();
   using Self = ParameterAdaptivePositionController;
-  DeclareVectorOutputPort("thrust", 1, &Self::CalcThrust, true);
-  DeclareVectorOutputPort("desired_attitude", 9, &Self::CalcAttitude, true);
-  DeclareVectorOutputPort("u_q", 3, &Self::CalcUq, true);
-  DeclareVectorOutputPort("force", 3, &Self::CalcForce, true);
-  DeclareVectorOutputPort("u_l", 2, &Self::CalcUl, true);
+  DeclareVectorOutputPort("thrust", 1, &Self::CalcThrust, DirectFeedthrough::kYes);
+  DeclareVectorOutputPort("desired_attitude", 9, &Self::CalcAttitude, DirectFeedthrough::kYes);
+  DeclareVectorOutputPort("u_q", 3, &Self::CalcUq, DirectFeedthrough::kYes);
+  DeclareVectorOutputPort("force", 3, &Self::CalcForce, DirectFeedthrough::kYes);
+  DeclareVectorOutputPort("u_l", 2, &Self::CalcUl, DirectFeedthrough::kYes);
   // One evaluation of the law serves every output through the port cache.
-  packed_port_ = DeclareVectorOutputPort("packed", kPackedSize, &Self::CalcPacked, true).index();
+  packed_port_ =
+      DeclareVectorOutputPort("packed", kPackedSize, &Self::CalcPacked, DirectFeedthrough::kYes)
+          .index();
 }
 
 void ParameterAdaptivePositionController::CalcPacked(const Context& context,

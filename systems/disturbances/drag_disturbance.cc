@@ -21,7 +21,7 @@ DragDisturbance::DragDisturbance(const DragParameters& parameters, std::string n
     velocity_offset_ = SlungLoadState::kVelocity;
   }
   if (parameters_.wind_input) wind_port_ = DeclareVectorInputPort("wind", 3).index();
-  DeclareVectorOutputPort("force", 3, &DragDisturbance::CalcForce, /*direct_feedthrough=*/true);
+  DeclareVectorOutputPort("force", 3, &DragDisturbance::CalcForce, DirectFeedthrough::kYes);
 }
 
 Eigen::Vector3d DragDisturbance::Force(const DragParameters& p, const Eigen::Vector3d& v) {

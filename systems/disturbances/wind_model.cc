@@ -50,7 +50,7 @@ WindModel::WindModel(const Eigen::Vector3d& mean_wind, const DrydenParameters& d
     DeclarePeriodicDiscreteUpdateEvent(dryden.sample_period, dryden.sample_period,
                                        &WindModel::DrawNoise);
   }
-  DeclareVectorOutputPort("wind", 3, &WindModel::CalcWind, false);
+  DeclareVectorOutputPort("wind", 3, &WindModel::CalcWind, DirectFeedthrough::kNo);
 }
 
 void WindModel::DrawNoise(const Context& context, Eigen::VectorXd* next) const {

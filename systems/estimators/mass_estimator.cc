@@ -19,8 +19,7 @@ MassEstimator::MassEstimator(const GainSchedule& schedule, const MassEstimatorOp
   DeclareContinuousState(Eigen::VectorXd::Constant(1, options_.initial_estimate));
   uq_port_ = DeclareVectorInputPort("u_q", 3).index();
   if (options_.freeze_input) freeze_port_ = DeclareVectorInputPort("freeze", 1).index();
-  DeclareVectorOutputPort("mass_estimate", 1, &MassEstimator::CalcEstimate,
-                          /*direct_feedthrough=*/false);
+  DeclareVectorOutputPort("mass_estimate", 1, &MassEstimator::CalcEstimate, DirectFeedthrough::kNo);
 }
 
 double MassEstimator::EstimateRate(double m_hat, double u_qz, bool frozen) const {

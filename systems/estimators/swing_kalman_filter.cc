@@ -124,9 +124,10 @@ SwingKalmanFilter::SwingKalmanFilter(const SwingKalmanFilterParameters& paramete
   DeclareVectorInputPort("measured_state", SlungLoadState::kSize);
   DeclareVectorInputPort("acceleration", 3);
   DeclareDiscreteState(d);
-  DeclareVectorOutputPort("state", SlungLoadState::kSize, &SwingKalmanFilter::CalcState, false);
-  DeclareVectorOutputPort("swing", 4, &SwingKalmanFilter::CalcSwing, false);
-  DeclareVectorOutputPort("swing_std", 4, &SwingKalmanFilter::CalcSwingStd, false);
+  DeclareVectorOutputPort("state", SlungLoadState::kSize, &SwingKalmanFilter::CalcState,
+                          DirectFeedthrough::kNo);
+  DeclareVectorOutputPort("swing", 4, &SwingKalmanFilter::CalcSwing, DirectFeedthrough::kNo);
+  DeclareVectorOutputPort("swing_std", 4, &SwingKalmanFilter::CalcSwingStd, DirectFeedthrough::kNo);
   DeclarePeriodicDiscreteUpdateEvent(parameters_.sample_period, parameters_.sample_period,
                                      &SwingKalmanFilter::Update);
 }

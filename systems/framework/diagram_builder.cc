@@ -178,8 +178,8 @@ std::unique_ptr<Diagram> DiagramBuilder::Build(std::string name) {
           while (stack[start].first != v) ++start;
           cycle = Describe(*node_port[v]);
           for (size_t k = start + 1; k < stack.size(); ++k) {
-            cycle += " -> " + Describe(*stack[k].second) + " -> " +
-                     Describe(*node_port[stack[k].first]);
+            cycle +=
+                " -> " + Describe(*stack[k].second) + " -> " + Describe(*node_port[stack[k].first]);
           }
           return true;
         }
@@ -229,7 +229,8 @@ std::unique_ptr<Diagram> DiagramBuilder::Build(std::string name) {
       return false;
     };
     feedthrough = depends(index[&e.port->system()], e.port->index());
-    diagram->AddOutputPort(e.name, e.port->size(), feedthrough);
+    diagram->AddOutputPort(e.name, e.port->size(),
+                           feedthrough ? DirectFeedthrough::kYes : DirectFeedthrough::kNo);
     diagram->output_sources_.push_back({index[&e.port->system()], e.port->index()});
   }
   diagram->input_sources_ = std::move(sources);

@@ -52,7 +52,7 @@ class LeafSystem : public System {
   template <class S>
   const OutputPort& DeclareVectorOutputPort(std::string name, int size,
                                             void (S::*calc)(const Context&, Eigen::VectorXd*) const,
-                                            bool direct_feedthrough) {
+                                            DirectFeedthrough direct_feedthrough) {
     static_assert(std::is_base_of_v<LeafSystem, S>);
     const S* self = static_cast<const S*>(this);
     output_calcs_.emplace_back(

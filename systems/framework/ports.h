@@ -1,13 +1,17 @@
 #pragma once
 
-#include <string>
-
 #include <Eigen/Dense>
+#include <string>
 
 namespace slung {
 
 class Context;
 class System;
+
+/// Whether an output may depend on its system's inputs at the same instant. DiagramBuilder
+/// finds algebraic loops through the kYes outputs; a kNo output (a function of time, state
+/// and parameters only) breaks any cycle it is on.
+enum class DirectFeedthrough { kNo, kYes };
 
 /// A vector-valued input of a System. Its value comes from the output it is connected to in a
 /// Diagram, from the enclosing diagram's exported input, or from a value fixed in the Context.
@@ -42,7 +46,8 @@ class InputPort {
 /// until the time, state, parameters or fixed inputs change.
 class OutputPort {
  public:
-  OutputPort(const System* system, int index, std::string name, int size, bool direct_feedthrough)
+  OutputPort(const System* system, int index, std::string name, int size,
+             DirectFeedthrough direct_feedthrough)
       : system_(system),
         index_(index),
         name_(std::move(name)),
@@ -56,7 +61,7 @@ class OutputPort {
   const std::string& name() const { return name_; }
   int size() const { return size_; }
   /// True if the value may depend on the system's inputs at the same instant.
-  bool direct_feedthrough() const { return direct_feedthrough_; }
+  bool direct_feedthrough() const { return direct_feedthrough_ == DirectFeedthrough::kYes; }
 
   /// The port's value in `context` (which must belong to system()).
   const Eigen::VectorXd& Eval(const Context& context) const;
@@ -67,7 +72,7 @@ class OutputPort {
   int index_;
   std::string name_;
   int size_;
-  bool direct_feedthrough_;
+  DirectFeedthrough direct_feedthrough_;
 };
 
 }  // namespace slung

@@ -83,7 +83,8 @@ const InputPort& System::AddInputPort(std::string name, int size) {
   return *inputs_.back();
 }
 
-const OutputPort& System::AddOutputPort(std::string name, int size, bool direct_feedthrough) {
+const OutputPort& System::AddOutputPort(std::string name, int size,
+                                        DirectFeedthrough direct_feedthrough) {
   if (size < 0) throw std::invalid_argument("'" + name_ + "': negative size for output " + name);
   for (const auto& p : outputs_) {
     if (p->name() == name) {
@@ -125,10 +126,9 @@ void System::CalcTimeDerivatives(const Context& context,
                                  Eigen::Ref<Eigen::VectorXd> derivatives) const {
   if (context.system_ != this) ValidateContext(context);
   if (derivatives.size() != num_continuous_states_) {
-    throw std::invalid_argument("CalcTimeDerivatives: '" + name_ + "' has " +
-                                std::to_string(num_continuous_states_) +
-                                " continuous states, derivative vector has " +
-                                std::to_string(derivatives.size()));
+    throw std::invalid_argument(
+        "CalcTimeDerivatives: '" + name_ + "' has " + std::to_string(num_continuous_states_) +
+        " continuous states, derivative vector has " + std::to_string(derivatives.size()));
   }
   DoCalcTimeDerivatives(context, derivatives);
 }

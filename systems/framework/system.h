@@ -1,11 +1,10 @@
 #pragma once
 
+#include <Eigen/Dense>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "systems/framework/context.h"
 #include "systems/framework/ports.h"
@@ -72,7 +71,7 @@ class System {
   explicit System(std::string name);
 
   const InputPort& AddInputPort(std::string name, int size);
-  const OutputPort& AddOutputPort(std::string name, int size, bool direct_feedthrough);
+  const OutputPort& AddOutputPort(std::string name, int size, DirectFeedthrough direct_feedthrough);
   void set_num_continuous_states(int n) { num_continuous_states_ = n; }
   // Context initialisation shared by leaves and diagrams.
   std::unique_ptr<Context> MakeContext(Context* root, Context* parent, int index,

@@ -72,15 +72,14 @@ QuadrotorSlungLoadPlant::QuadrotorSlungLoadPlant(const SlungLoadParameters& para
   DeclareVectorInputPort("force_quadrotor", 3);
   DeclareVectorInputPort("force_payload", 3);
   DeclareVectorOutputPort("state", SlungLoadState::kSize, &QuadrotorSlungLoadPlant::CalcState,
-                          /*direct_feedthrough=*/false);
-  DeclareVectorOutputPort("swing", 4, &QuadrotorSlungLoadPlant::CalcSwing,
-                          /*direct_feedthrough=*/false);
+                          DirectFeedthrough::kNo);
+  DeclareVectorOutputPort("swing", 4, &QuadrotorSlungLoadPlant::CalcSwing, DirectFeedthrough::kNo);
   DeclareVectorOutputPort("payload", 6, &QuadrotorSlungLoadPlant::CalcPayload,
-                          /*direct_feedthrough=*/false);
+                          DirectFeedthrough::kNo);
   DeclareVectorOutputPort("acceleration", 3, &QuadrotorSlungLoadPlant::CalcAcceleration,
-                          /*direct_feedthrough=*/true);
+                          DirectFeedthrough::kYes);
   DeclareVectorOutputPort("tension", 1, &QuadrotorSlungLoadPlant::CalcTension,
-                          /*direct_feedthrough=*/true);
+                          DirectFeedthrough::kYes);
 }
 
 SlungLoadParameters QuadrotorSlungLoadPlant::GetParameters(const Context& context) const {

@@ -11,7 +11,7 @@ Adder::Adder(int num_inputs, int size, std::string name) : LeafSystem(std::move(
     port.insert(0, 1, 'u');  // not "u" + ...: g++ 12 -O2 warns falsely (-Wrestrict) on that
     DeclareVectorInputPort(std::move(port), size);
   }
-  DeclareVectorOutputPort("sum", size, &Adder::CalcSum, true);
+  DeclareVectorOutputPort("sum", size, &Adder::CalcSum, DirectFeedthrough::kYes);
 }
 
 void Adder::CalcSum(const Context& context, Eigen::VectorXd* y) const {

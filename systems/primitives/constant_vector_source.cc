@@ -8,7 +8,7 @@ ConstantVectorSource::ConstantVectorSource(const Eigen::VectorXd& value, std::st
     : LeafSystem(std::move(name)) {
   DeclareNumericParameters(value);
   DeclareVectorOutputPort("y", static_cast<int>(value.size()), &ConstantVectorSource::CalcOutput,
-                          false);
+                          DirectFeedthrough::kNo);
 }
 
 void ConstantVectorSource::SetValue(Context* context,

@@ -4,7 +4,8 @@ namespace slung {
 
 Gain::Gain(const Eigen::MatrixXd& k, std::string name) : LeafSystem(std::move(name)), k_(k) {
   DeclareVectorInputPort("u", static_cast<int>(k.cols()));
-  DeclareVectorOutputPort("y", static_cast<int>(k.rows()), &Gain::CalcOutput, true);
+  DeclareVectorOutputPort("y", static_cast<int>(k.rows()), &Gain::CalcOutput,
+                          DirectFeedthrough::kYes);
 }
 
 Gain::Gain(double k, int size, std::string name)

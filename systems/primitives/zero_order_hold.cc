@@ -7,7 +7,7 @@ ZeroOrderHold::ZeroOrderHold(double period, const Eigen::VectorXd& initial_value
   const int n = static_cast<int>(initial_value.size());
   DeclareVectorInputPort("u", n);
   DeclareDiscreteState(initial_value);
-  DeclareVectorOutputPort("y", n, &ZeroOrderHold::CalcOutput, false);
+  DeclareVectorOutputPort("y", n, &ZeroOrderHold::CalcOutput, DirectFeedthrough::kNo);
   DeclarePeriodicDiscreteUpdateEvent(period, 0.0, &ZeroOrderHold::Sample);
 }
 

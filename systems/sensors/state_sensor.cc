@@ -53,7 +53,8 @@ StateSensor::StateSensor(const StateSensorParameters& parameters,
   state[kIndex] = 0.0;
   DeclareVectorInputPort("state", kSize);
   DeclareDiscreteState(state);
-  DeclareVectorOutputPort("measured_state", kSize, &StateSensor::CalcMeasuredState, false);
+  DeclareVectorOutputPort("measured_state", kSize, &StateSensor::CalcMeasuredState,
+                          DirectFeedthrough::kNo);
   DeclarePeriodicDiscreteUpdateEvent(parameters_.sample_period, 0.0, &StateSensor::Sample);
 }
 

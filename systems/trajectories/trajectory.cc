@@ -3,8 +3,7 @@
 namespace slung {
 
 Trajectory::Trajectory(std::string name) : LeafSystem(std::move(name)) {
-  DeclareVectorOutputPort("reference", kSize, &Trajectory::CalcReference,
-                          /*direct_feedthrough=*/false);
+  DeclareVectorOutputPort("reference", kSize, &Trajectory::CalcReference, DirectFeedthrough::kNo);
 }
 
 void Trajectory::CalcReference(const Context& context, Eigen::VectorXd* reference) const {

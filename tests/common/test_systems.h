@@ -14,7 +14,7 @@ class IntegratorBlock final : public LeafSystem {
   IntegratorBlock(int size, double initial, std::string name) : LeafSystem(std::move(name)) {
     DeclareContinuousState(Eigen::VectorXd::Constant(size, initial));
     DeclareVectorInputPort("u", size);
-    DeclareVectorOutputPort("y", size, &IntegratorBlock::CalcY, false);
+    DeclareVectorOutputPort("y", size, &IntegratorBlock::CalcY, DirectFeedthrough::kNo);
   }
 
  private:
@@ -31,7 +31,7 @@ class SpringMass final : public LeafSystem {
       : LeafSystem(std::move(name)), m_(m), c_(c), k_(k) {
     DeclareContinuousState(Eigen::Vector2d(x0, v0));
     DeclareVectorInputPort("force", 1);
-    DeclareVectorOutputPort("state", 2, &SpringMass::CalcState, false);
+    DeclareVectorOutputPort("state", 2, &SpringMass::CalcState, DirectFeedthrough::kNo);
   }
 
  private:

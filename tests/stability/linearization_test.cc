@@ -28,7 +28,7 @@ class Pendulum final : public LeafSystem {
   Pendulum() : LeafSystem("pendulum") {
     DeclareContinuousState(Eigen::Vector2d(0.7, -0.4));
     DeclareVectorInputPort("u", 1);
-    DeclareVectorOutputPort("y", 2, &Pendulum::CalcY, true);
+    DeclareVectorOutputPort("y", 2, &Pendulum::CalcY, DirectFeedthrough::kYes);
   }
 
  private:

@@ -28,7 +28,8 @@ class FunctionSource final : public LeafSystem {
  public:
   explicit FunctionSource(std::vector<std::function<double(double)>> f)
       : LeafSystem("source"), f_(std::move(f)) {
-    DeclareVectorOutputPort("y", static_cast<int>(f_.size()), &FunctionSource::Calc, false);
+    DeclareVectorOutputPort("y", static_cast<int>(f_.size()), &FunctionSource::Calc,
+                            DirectFeedthrough::kNo);
   }
 
  private:
@@ -44,7 +45,7 @@ class Oscillator final : public LeafSystem {
   Oscillator(double omega, double zeta) : LeafSystem("oscillator"), w_(omega), z_(zeta) {
     DeclareContinuousState(Eigen::Vector2d::Zero());
     DeclareVectorInputPort("r", 1);
-    DeclareVectorOutputPort("state", 2, &Oscillator::Calc, false);
+    DeclareVectorOutputPort("state", 2, &Oscillator::Calc, DirectFeedthrough::kNo);
   }
 
  private:

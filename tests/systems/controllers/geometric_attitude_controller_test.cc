@@ -25,7 +25,8 @@ class RigidBody final : public LeafSystem {
     x0 << q0, omega0;
     DeclareContinuousState(x0);
     DeclareVectorInputPort("torque", 3);
-    DeclareVectorOutputPort("state", SlungLoadState::kSize, &RigidBody::CalcState, false);
+    DeclareVectorOutputPort("state", SlungLoadState::kSize, &RigidBody::CalcState,
+                            DirectFeedthrough::kNo);
   }
 
  private:
@@ -52,8 +53,10 @@ class SpinningReference final : public LeafSystem {
  public:
   SpinningReference(const Eigen::Matrix3d& r0, const Eigen::Vector3d& omega_d)
       : LeafSystem("reference"), r0_(r0), omega_d_(omega_d) {
-    DeclareVectorOutputPort("desired_attitude", 9, &SpinningReference::CalcAttitude, false);
-    DeclareVectorOutputPort("desired_rates", 6, &SpinningReference::CalcRates, false);
+    DeclareVectorOutputPort("desired_attitude", 9, &SpinningReference::CalcAttitude,
+                            DirectFeedthrough::kNo);
+    DeclareVectorOutputPort("desired_rates", 6, &SpinningReference::CalcRates,
+                            DirectFeedthrough::kNo);
   }
   Eigen::Matrix3d At(double t) const { return r0_ * ExpSO3(t * omega_d_); }
 

@@ -227,8 +227,8 @@ TEST(SwingKalmanFilterTest, NeesDetectsAFilterThatUnderstatesTheMeasurementNoise
 class Excitation final : public LeafSystem {
  public:
   explicit Excitation(double hover) : LeafSystem("excitation"), hover_(hover) {
-    DeclareVectorOutputPort("thrust", 1, &Excitation::CalcThrust, false);
-    DeclareVectorOutputPort("force", 3, &Excitation::CalcForce, false);
+    DeclareVectorOutputPort("thrust", 1, &Excitation::CalcThrust, DirectFeedthrough::kNo);
+    DeclareVectorOutputPort("force", 3, &Excitation::CalcForce, DirectFeedthrough::kNo);
   }
 
  private:

@@ -19,8 +19,8 @@ class SharedLaw final : public LeafSystem {
     DeclareNumericParameters(Eigen::VectorXd::Constant(1, 10.0));
     DeclareVectorInputPort("u", 1);
     law_ = &DeclareCacheEntry("law", 2, &SharedLaw::CalcLaw);
-    DeclareVectorOutputPort("sum", 1, &SharedLaw::CalcSum, true);
-    DeclareVectorOutputPort("twice", 1, &SharedLaw::CalcTwice, true);
+    DeclareVectorOutputPort("sum", 1, &SharedLaw::CalcSum, DirectFeedthrough::kYes);
+    DeclareVectorOutputPort("twice", 1, &SharedLaw::CalcTwice, DirectFeedthrough::kYes);
   }
   const CacheEntry& law() const { return *law_; }
   mutable int calls = 0;

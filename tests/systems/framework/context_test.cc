@@ -15,7 +15,7 @@ class Counting final : public LeafSystem {
     DeclareDiscreteState(Eigen::VectorXd::Constant(1, 5.0));
     DeclareNumericParameters(Eigen::VectorXd::Constant(1, 10.0));
     DeclareVectorInputPort("u", 1);
-    DeclareVectorOutputPort("y", 1, &Counting::Calc, true);
+    DeclareVectorOutputPort("y", 1, &Counting::Calc, DirectFeedthrough::kYes);
   }
   mutable int calls = 0;
 

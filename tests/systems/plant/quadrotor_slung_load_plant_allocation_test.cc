@@ -102,8 +102,8 @@ TEST(QuadrotorSlungLoadPlantAllocationTest, CounterSeesAllocations) {
 class TimeVaryingInputs final : public LeafSystem {
  public:
   TimeVaryingInputs() : LeafSystem("inputs") {
-    DeclareVectorOutputPort("thrust", 1, &TimeVaryingInputs::CalcThrust, false);
-    DeclareVectorOutputPort("vector", 3, &TimeVaryingInputs::CalcVector, false);
+    DeclareVectorOutputPort("thrust", 1, &TimeVaryingInputs::CalcThrust, DirectFeedthrough::kNo);
+    DeclareVectorOutputPort("vector", 3, &TimeVaryingInputs::CalcVector, DirectFeedthrough::kNo);
   }
 
  private:

@@ -53,10 +53,12 @@ class InputSignals final : public LeafSystem {
       : LeafSystem("inputs"),
         signals_{std::move(thrust), std::move(torque), std::move(force_quadrotor),
                  std::move(force_payload)} {
-    DeclareVectorOutputPort("thrust", 1, &InputSignals::CalcThrust, false);
-    DeclareVectorOutputPort("torque", 3, &InputSignals::CalcTorque, false);
-    DeclareVectorOutputPort("force_quadrotor", 3, &InputSignals::CalcForceQuadrotor, false);
-    DeclareVectorOutputPort("force_payload", 3, &InputSignals::CalcForcePayload, false);
+    DeclareVectorOutputPort("thrust", 1, &InputSignals::CalcThrust, DirectFeedthrough::kNo);
+    DeclareVectorOutputPort("torque", 3, &InputSignals::CalcTorque, DirectFeedthrough::kNo);
+    DeclareVectorOutputPort("force_quadrotor", 3, &InputSignals::CalcForceQuadrotor,
+                            DirectFeedthrough::kNo);
+    DeclareVectorOutputPort("force_payload", 3, &InputSignals::CalcForcePayload,
+                            DirectFeedthrough::kNo);
   }
   static Signal Constant(VectorXd value) {
     return [value](double, VectorXd* out) { *out = value; };
@@ -107,7 +109,7 @@ class PositionHolder final : public LeafSystem {
   explicit PositionHolder(const SlungLoadParameters& p) : LeafSystem("holder"), p_(p) {
     DeclareVectorInputPort("state", 19);
     DeclareVectorInputPort("thrust", 1);
-    DeclareVectorOutputPort("force", 3, &PositionHolder::CalcForce, true);
+    DeclareVectorOutputPort("force", 3, &PositionHolder::CalcForce, DirectFeedthrough::kYes);
   }
 
  private:
