@@ -1,5 +1,6 @@
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -11,10 +12,11 @@ namespace slung {
 
 /// Assembles a Diagram. Single use: after Build() the builder is spent.
 ///
-/// Wiring is checked in Build(), which throws std::logic_error naming the systems and ports
-/// for: size mismatches, inputs connected twice, inputs neither connected nor exported, systems
-/// added twice or belonging to another builder, duplicate names, and algebraic loops (cycles
-/// through direct-feedthrough ports; the message lists the cycle).
+/// Wiring is checked in Build(), which throws std::logic_error with one line per problem,
+/// naming the systems and ports: systems added twice or belonging to another builder,
+/// duplicate system names, size mismatches, inputs connected twice, inputs neither connected
+/// nor exported, duplicate exported names, and (when all else is sound) algebraic loops
+/// (cycles through direct-feedthrough ports; the message lists the cycle).
 class DiagramBuilder {
  public:
   DiagramBuilder() = default;
@@ -45,8 +47,31 @@ class DiagramBuilder {
   std::unique_ptr<Diagram> Build(std::string name = "diagram");
 
  private:
+  // What Build() has found so far: system indices, the source of every subsystem input,
+  // and the problems in the order they are reported.
+  struct BuildState {
+    std::map<const System*, int> index;
+    std::vector<std::vector<Diagram::InputSource>> sources;  // [system][input port]
+    std::vector<std::string> errors;
+  };
+
   void AddSystemImpl(std::unique_ptr<System> system);
   void ThrowIfBuilt(const char* what) const;
+
+  // The checks of Build(), in order; each appends its problems to b->errors.
+  // False (and an error naming `where`) if `system` was not added to this builder.
+  bool IsKnown(const System& system, const std::string& where, BuildState* b) const;
+  void CheckUniqueSystemNames(BuildState* b) const;
+  // Fills b->sources from Connect(); checks sizes and inputs connected twice.
+  void ResolveConnections(BuildState* b) const;
+  // Adds the exported inputs to b->sources; checks they are not also connected.
+  void ResolveExportedInputs(BuildState* b) const;
+  void CheckInputsConnected(BuildState* b) const;
+  // Exported outputs belong to this builder; exported names are unique.
+  void CheckExports(BuildState* b) const;
+  void CheckNoAlgebraicLoop(BuildState* b) const;
+  // Moves the systems and the resolved wiring into a new Diagram.
+  std::unique_ptr<Diagram> AssembleDiagram(std::string name, BuildState* b);
 
   struct Connection {
     const OutputPort* source;
