@@ -2,7 +2,7 @@
 
 #include <Eigen/Dense>
 
-#include "systems/baseline/sliding_mode_controller.h"
+#include "systems/baseline/sliding_mode_control_law.h"
 #include "systems/controllers/gain_schedule.h"
 
 namespace slung {

@@ -36,6 +36,9 @@ class LeafSystem : public System {
   const Eigen::VectorXd& EvalCacheEntry(const Context& context, int index) const;
 
  protected:
+  /// Computes a vector value from a context into an output that arrives sized.
+  using VectorCalc = std::function<void(const Context&, Eigen::VectorXd*)>;
+
   explicit LeafSystem(std::string name) : System(std::move(name)) {}
 
   void DeclareContinuousState(const Eigen::VectorXd& initial_value);
@@ -57,6 +60,13 @@ class LeafSystem : public System {
     const S* self = static_cast<const S*>(this);
     output_calcs_.emplace_back(
         [self, calc](const Context& c, Eigen::VectorXd* v) { (self->*calc)(c, v); });
+    return AddOutputPort(std::move(name), size, direct_feedthrough);
+  }
+
+  /// Declares an output computed by any callable, e.g. a lambda that slices a cache entry.
+  const OutputPort& DeclareVectorOutputPort(std::string name, int size, VectorCalc calc,
+                                            DirectFeedthrough direct_feedthrough) {
+    output_calcs_.push_back(std::move(calc));
     return AddOutputPort(std::move(name), size, direct_feedthrough);
   }
 
@@ -106,8 +116,6 @@ class LeafSystem : public System {
     double offset;
     int index;
   };
-  using VectorCalc = std::function<void(const Context&, Eigen::VectorXd*)>;
-
   void AddPeriodicEvent(PeriodicEvent::Kind kind, double period, double offset);
   const CacheEntry& AddCacheEntry(std::string description, int size, VectorCalc calc);
   // Returns `*value`, first recomputing it with `calc` unless `*epoch` is the root's epoch.

@@ -14,14 +14,14 @@
 #include <stdexcept>
 #include <vector>
 
-#include "stability/closed_loop_matrix.h"
 #include "closed_loop/closed_loop.h"
 #include "config/smc_setup.h"
+#include "stability/closed_loop_matrix.h"
 #include "systems/baseline/sliding_mode_design.h"
 #include "systems/controllers/geometric_attitude_controller.h"
-#include "systems/estimators/mass_estimator.h"
 #include "systems/controllers/paper_gain_schedule.h"
 #include "systems/disturbances/drag_disturbance.h"
+#include "systems/estimators/mass_estimator.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/plant/quadrotor_slung_load_plant.h"
 #include "systems/plant/slung_load_dynamics.h"
@@ -82,7 +82,7 @@ void ExpectSameSpectrum(const std::vector<std::complex<double>>& a,
   }
 }
 
-SlidingModeController::StateVector Hover(const Eigen::Vector3d& p) {
+SlidingModeControlLaw::StateVector Hover(const Eigen::Vector3d& p) {
   return SlungLoadDynamics::MakeState(p, Eigen::Vector3d::Zero(),
                                       SlungLoadDynamics::SwingVector::Zero());
 }
@@ -92,7 +92,7 @@ SlidingModeController::StateVector Hover(const Eigen::Vector3d& p) {
 // acceleration the controller sets; docs/baseline.md §2), has the poles the design asked for.
 TEST(SlidingModeDesignTest, ClosedFormGainsPlaceTheInLayerPoles) {
   const SlidingModeDesign d = ManualDesign();
-  const SlidingModeController smc(ControllerModel{}, DesignSlidingModeGains(d, kL, kG));
+  const SlidingModeControlLaw smc(ControllerModel{}, DesignSlidingModeGains(d, kL, kG));
   const Eigen::Vector3d p0(0.2, -0.3, 1.0);
   ReferenceSample ref;
   ref.position = p0;
@@ -112,7 +112,7 @@ TEST(SlidingModeDesignTest, ClosedFormGainsPlaceTheInLayerPoles) {
         if (j == 1) vel[axis] += delta;
         if (j == 2) swing[axis == 0 ? 1 : 0] = angle_sign * delta;
         if (j == 3) swing[axis == 0 ? 3 : 2] = angle_sign * delta;
-        SlidingModeOutput out;
+        PositionControlOutput out;
         smc.Compute(SlungLoadDynamics::MakeState(pos, vel, swing), ref, mass, &out);
         v[side] = out.u_q[axis];
       }
@@ -128,7 +128,7 @@ TEST(SlidingModeDesignTest, ClosedFormGainsPlaceTheInLayerPoles) {
   }
   // Vertical: v_z = −(λ_z + κ_z) ė_z − λ_z κ_z e_z inside the layer.
   const SlidingModeGains g = DesignSlidingModeGains(d, kL, kG);
-  SlidingModeOutput up, down;
+  PositionControlOutput up, down;
   smc.Compute(Hover(p0 + Eigen::Vector3d(0, 0, 1e-6)), ref, mass, &up);
   smc.Compute(Hover(p0 - Eigen::Vector3d(0, 0, 1e-6)), ref, mass, &down);
   const double kappa_z = g.switching_gain.z() / g.boundary_layer.z();
@@ -186,7 +186,7 @@ TEST(SlidingModeDesignTest, RejectsBadDesigns) {
 TEST(SlidingModeControllerTest, SurfaceFollowsTheReachingLawOnThePlantModel) {
   const SlidingModeDesign d = ManualDesign();
   const SlidingModeGains g = DesignSlidingModeGains(d, kL, kG);
-  const SlidingModeController smc(ControllerModel{}, g);
+  const SlidingModeControlLaw smc(ControllerModel{}, g);
   HelixParameters hp;
   const HelixTrajectory helix(hp);
   std::mt19937 rng(7);
@@ -206,7 +206,7 @@ TEST(SlidingModeControllerTest, SurfaceFollowsTheReachingLawOnThePlantModel) {
       const SlungLoadDynamics::SwingVector swing(0.5 * u(rng) * scale, 0.5 * u(rng) * scale,
                                                  u(rng) * scale, u(rng) * scale);
       SlungLoadDynamics::StateVector x = SlungLoadDynamics::MakeState(p, v, swing);
-      SlidingModeOutput out;
+      PositionControlOutput out;
       smc.Compute(x, helix.Evaluate(t), mass, &out);
       const Eigen::Quaterniond q(out.desired_attitude);
       x.segment<4>(SlungLoadState::kQuaternion) << q.w(), q.x(), q.y(), q.z();
@@ -215,7 +215,7 @@ TEST(SlidingModeControllerTest, SurfaceFollowsTheReachingLawOnThePlantModel) {
       const SlungLoadDynamics::StateVector xdot = plant.Derivative(x, input);
       // Central difference of s along the flow (s does not depend on the attitude).
       const double h = 1e-5;
-      SlidingModeOutput ahead, behind;
+      PositionControlOutput ahead, behind;
       smc.Compute(x + h * xdot, helix.Evaluate(t + h), mass, &ahead);
       smc.Compute(x - h * xdot, helix.Evaluate(t - h), mass, &behind);
       const Eigen::Vector3d s_dot = (ahead.surface - behind.surface) / (2.0 * h);
@@ -234,13 +234,13 @@ TEST(SlidingModeControllerTest, SurfaceFollowsTheReachingLawOnThePlantModel) {
 
 TEST(SlidingModeControllerTest, ComputeDoesNotAllocate) {
   if (!test::kAllocationCounting) GTEST_SKIP() << "allocation counting disabled";
-  const SlidingModeController smc(ControllerModel{},
+  const SlidingModeControlLaw smc(ControllerModel{},
                                   DesignSlidingModeGains(ManualDesign(), kL, kG));
-  const SlidingModeController::StateVector x =
+  const SlidingModeControlLaw::StateVector x =
       SlungLoadDynamics::MakeState(Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(0.3, -0.1, 0.2),
                                    SlungLoadDynamics::SwingVector(0.1, 0.2, -0.3, 0.1));
   ReferenceSample ref;
-  SlidingModeOutput out;
+  PositionControlOutput out;
   double sink = 0.0;
   const long before = test::AllocationCount();
   for (int i = 0; i < 100; ++i) {
