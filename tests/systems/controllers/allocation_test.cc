@@ -13,10 +13,10 @@
 
 #include "systems/controllers/geometric_attitude_controller.h"
 #include "systems/controllers/knot_gain_schedule.h"
-#include "systems/estimators/mass_estimator.h"
 #include "systems/controllers/paper_gain_schedule.h"
 #include "systems/controllers/parameter_adaptive_position_controller.h"
 #include "systems/disturbances/drag_disturbance.h"
+#include "systems/estimators/mass_estimator.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/math/so3.h"
 #include "systems/plant/quadrotor_slung_load_plant.h"
