@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "config/scenario.h"
+#include "systems/controllers/position_controller.h"
 #include "systems/framework/diagram.h"
 #include "systems/plant/quadrotor_slung_load_plant.h"
 #include "systems/primitives/vector_log_sink.h"
@@ -13,7 +14,7 @@ namespace slung {
 struct ClosedLoop {
   std::unique_ptr<Diagram> diagram;
   const QuadrotorSlungLoadPlant* plant = nullptr;
-  const LeafSystem* position_controller = nullptr;
+  const PositionController* position_controller = nullptr;
   const LeafSystem* mass_estimator = nullptr;
   const LeafSystem* rotors = nullptr;     // null with ideal actuators
   const VectorLogSink* logger = nullptr;  // null when built without logging
