@@ -16,7 +16,7 @@ class Mass final : public slung::LeafSystem {
   Mass() : LeafSystem("mass") {
     DeclareContinuousState(Eigen::Vector2d(1.0, 0.0));
     DeclareVectorInputPort("force", 1);
-    DeclareVectorOutputPort("state", 2, &Mass::CalcState, DirectFeedthrough::kNo);
+    DeclareVectorOutputPort("state", 2, &Mass::CalcState, slung::DirectFeedthrough::kNo);
   }
 
  private:

@@ -110,6 +110,9 @@ const Eigen::VectorXd& LeafSystem::DoEvalOutput(const Context& context, int inde
 
 const Eigen::VectorXd& LeafSystem::EvalCacheEntry(const Context& context, int index) const {
   if (context.system_ != this) ValidateContext(context);
+  if (index < 0 || index >= num_cache_entries()) {
+    throw std::out_of_range("'" + name() + "' has no cache entry " + std::to_string(index));
+  }
   return EvalCached(context, cache_calcs_[index], &context.cache_values_[index],
                     &context.cache_epoch_[index]);
 }

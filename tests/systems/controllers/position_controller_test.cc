@@ -3,12 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <utility>
 
 #include "systems/baseline/sliding_mode_controller.h"
 #include "systems/plant/slung_load_dynamics.h"
+#include "tests/common/allocation_counter.h"
 
 namespace slung {
 namespace {
@@ -128,6 +130,27 @@ TEST(SlidingModeControllerTest, BlockOutputsAreTheLaw) {
   for (const auto& [name, value] : expected) {
     EXPECT_EQ(c.GetOutputPort(name).Eval(*context), value) << name;
   }
+}
+
+TEST(PositionControllerTest, EvaluatingTheOutputsDoesNotAllocate) {
+  if (!test::kAllocationCounting) GTEST_SKIP() << "allocation counting disabled";
+  SlidingModeController c(ControllerModel{}, SlidingModeGains{});
+  auto context = c.CreateDefaultContext();
+  c.GetInputPort("state").FixValue(
+      context.get(),
+      SlungLoadDynamics::MakeState(Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d::Zero(),
+                                   SlungLoadDynamics::SwingVector::Zero()));
+  c.GetInputPort("reference").FixValue(context.get(), Eigen::VectorXd::Zero(9));
+  c.GetInputPort("mass_estimate").FixValue(context.get(), 0.5);
+  for (int i = 0; i < c.num_output_ports(); ++i) c.get_output_port(i).Eval(*context);
+  double sink = 0.0;
+  const long before = test::AllocationCount();
+  for (int k = 0; k < 20; ++k) {
+    context->SetTime(0.1 * k);
+    for (int i = 0; i < c.num_output_ports(); ++i) sink += c.get_output_port(i).Eval(*context)(0);
+  }
+  EXPECT_EQ(test::AllocationCount() - before, 0);
+  EXPECT_TRUE(std::isfinite(sink));
 }
 
 }  // namespace

@@ -46,6 +46,8 @@ TEST(CacheEntryTest, DeclaredWithSizeAndIndex) {
   EXPECT_EQ(sys.law().size(), 2);
   EXPECT_EQ(sys.law().description(), "law");
   EXPECT_EQ(&sys.law().system(), &sys);
+  auto c = sys.CreateDefaultContext();
+  EXPECT_THROW(sys.EvalCacheEntry(*c, 1), std::out_of_range);
 }
 
 TEST(CacheEntryTest, ComputedOncePerEvaluationForSeveralOutputs) {
