@@ -74,7 +74,7 @@ slung_add_layer(stability LAYERS systems common)
 slung_add_layer(design LAYERS stability closed_loop config analysis systems common
   PRIVATE NLopt::nlopt PkgConfig::IPOPT HEADERS nlopt ipopt)
 slung_add_layer(campaigns LAYERS closed_loop config analysis systems common
-  PRIVATE yaml-cpp Threads::Threads HEADERS yaml-cpp)
+  PRIVATE Threads::Threads)
 slung_add_layer(reports LAYERS design campaigns stability closed_loop config analysis systems
   common PRIVATE Threads::Threads)
 set_property(GLOBAL APPEND PROPERTY SLUNG_LAYERS

@@ -4,7 +4,6 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
-#include <filesystem>
 #include <limits>
 #include <mutex>
 #include <new>
@@ -12,53 +11,14 @@
 #include <thread>
 
 #include "analysis/metrics.h"
-#include "config/config_reader.h"
 #include "closed_loop/scenario_runner.h"
+#include "config/config_error.h"
 
 namespace slung {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = 3.14159265358979323846;
-
-std::vector<std::string> SplitKey(const std::string& key) {
-  std::vector<std::string> parts;
-  size_t start = 0;
-  while (true) {
-    const size_t dot = key.find('.', start);
-    parts.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
-    if (dot == std::string::npos) return parts;
-    start = dot + 1;
-  }
-}
-
-// Sets root[a][b]...[leaf] = value, creating the intermediate mappings. yaml-cpp's Node `=`
-// assigns through the reference, so walking the tree must rebind with reset().
-void SetDotted(YAML::Node root, const std::string& key, const YAML::Node& value,
-               const std::string& source) {
-  const std::vector<std::string> parts = SplitKey(key);
-  YAML::Node node;
-  node.reset(root);
-  std::string path;
-  for (size_t k = 0; k + 1 < parts.size(); ++k) {
-    path += (path.empty() ? "" : ".") + parts[k];
-    YAML::Node child = node[parts[k]];
-    if (!child.IsDefined() || child.IsNull()) {
-      node[parts[k]] = YAML::Node(YAML::NodeType::Map);
-      child.reset(node[parts[k]]);
-    } else if (!child.IsMap()) {
-      throw ConfigError(source + ": key '" + key + "': '" + path +
-                        "' is a value in the scenario, not a section with keys");
-    }
-    node.reset(child);
-  }
-  const YAML::Node existing = node[parts.back()];
-  if (existing.IsDefined() && existing.IsMap()) {
-    throw ConfigError(source + ": key '" + key +
-                      "': is a section of the scenario; sweep one of its keys");
-  }
-  node[parts.back()] = value;
-}
 
 double Metric(const std::string& name, const RunMetrics& m, const FlightResult& result) {
   if (name == "position_iae") return m.position_iae;
@@ -105,32 +65,14 @@ bool SweepFlight::operator==(const SweepFlight& other) const {
   return true;
 }
 
-SweepCampaign::SweepCampaign(SweepConfig config) : config_(std::move(config)) {
-  base_directory_ = std::filesystem::path(config_.scenario_path).parent_path().string();
-  if (base_directory_.empty()) base_directory_ = ".";
-  YAML::Node root;
-  try {
-    root = YAML::Load(config_.scenario_text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(config_.scenario_path + ": malformed YAML at line " +
-                      std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
-  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  if (!root.IsMap()) {
-    throw ConfigError(config_.scenario_path + ": expected a YAML mapping at the top level");
-  }
-  const std::string overrides_source = config_.source + " (overrides)";
-  for (const auto& [key, value] : config_.overrides) {
-    SetDotted(root, key, value, overrides_source);
-  }
-  YAML::Emitter out;
-  out << root;
-  base_text_ = out.c_str();
+SweepCampaign::SweepCampaign(SweepConfig config)
+    : config_(std::move(config)),
+      overlay_(config_.scenario_text, config_.scenario_path, config_.overrides,
+               config_.source + " (overrides)") {
   // The scenario with the overrides alone, then each swept key with its representative values.
   try {
-    ParseScenario(ApplyAndEmit({}, SweepFlightSeed(config_.seed, 0)),
-                  config_.scenario_path + " with the overrides of " + config_.source,
-                  base_directory_);
+    overlay_.Parse({}, SweepFlightSeed(config_.seed, 0), config_.source,
+                   config_.scenario_path + " with the overrides of " + config_.source);
   } catch (const ConfigError& e) {
     throw ConfigError(config_.source + ": key 'scenario' (with the overrides): " + e.what());
   }
@@ -151,26 +93,14 @@ SweepCampaign::SweepCampaign(SweepConfig config) : config_(std::move(config)) {
     for (const SweepValue& v : representatives) {
       const std::string where = "parameters[" + std::to_string(j) + "].key";
       try {
-        ParseScenario(
-            ApplyAndEmit({{p.key, v.ToYaml(p.broadcast)}}, SweepFlightSeed(config_.seed, 0)),
-            config_.scenario_path, base_directory_);
+        overlay_.Parse({{p.key, v.ToYaml(p.broadcast)}}, SweepFlightSeed(config_.seed, 0),
+                       config_.source, config_.scenario_path);
       } catch (const ConfigError& e) {
         throw ConfigError(config_.source + ": key '" + where + "' (" + p.key + " = " +
                           v.ToString() + "): the scenario rejects it: " + e.what());
       }
     }
   }
-}
-
-std::string SweepCampaign::ApplyAndEmit(
-    const std::vector<std::pair<std::string, YAML::Node>>& values, std::uint64_t seed) const {
-  YAML::Node root = YAML::Load(base_text_);
-  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  for (const auto& [key, value] : values) SetDotted(root, key, value, config_.source);
-  root["seed"] = std::to_string(seed);
-  YAML::Emitter out;
-  out << root;
-  return out.c_str();
 }
 
 std::vector<SweepValue> SweepCampaign::ParameterValues(int flight) const {
@@ -219,14 +149,18 @@ std::vector<SweepValue> SweepCampaign::ParameterValues(int flight) const {
   return values;
 }
 
-std::string SweepCampaign::ScenarioText(int flight) const {
+ScenarioOverlay::Values SweepCampaign::FlightValues(int flight) const {
   const std::vector<SweepValue> values = ParameterValues(flight);
-  std::vector<std::pair<std::string, YAML::Node>> scalars;
+  ScenarioOverlay::Values texts;
   for (size_t j = 0; j < values.size(); ++j) {
-    scalars.emplace_back(config_.parameters[j].key,
-                         values[j].ToYaml(config_.parameters[j].broadcast));
+    texts.emplace_back(config_.parameters[j].key,
+                       values[j].ToYaml(config_.parameters[j].broadcast));
   }
-  return ApplyAndEmit(scalars, SweepFlightSeed(config_.seed, flight));
+  return texts;
+}
+
+std::string SweepCampaign::ScenarioText(int flight) const {
+  return overlay_.Text(FlightValues(flight), SweepFlightSeed(config_.seed, flight), config_.source);
 }
 
 std::string SweepCampaign::FlightSource(int flight) const {
@@ -235,7 +169,8 @@ std::string SweepCampaign::FlightSource(int flight) const {
 }
 
 Scenario SweepCampaign::FlightScenario(int flight) const {
-  return ParseScenario(ScenarioText(flight), FlightSource(flight), base_directory_);
+  return overlay_.Parse(FlightValues(flight), SweepFlightSeed(config_.seed, flight), config_.source,
+                        FlightSource(flight));
 }
 
 SweepFlight SweepCampaign::Fly(int flight) const {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "config/scenario.h"
+#include "config/scenario_overlay.h"
 #include "config/sweep_config.h"
 
 namespace slung {
@@ -50,13 +51,11 @@ class SweepCampaign {
   SweepFlight Fly(int flight) const;
 
  private:
-  std::string ApplyAndEmit(const std::vector<std::pair<std::string, YAML::Node>>& values,
-                           std::uint64_t seed) const;
+  ScenarioOverlay::Values FlightValues(int flight) const;
   std::string FlightSource(int flight) const;
 
   SweepConfig config_;
-  std::string base_text_;  // the scenario with the overrides, as YAML
-  std::string base_directory_;
+  ScenarioOverlay overlay_;  // the scenario with the overrides
 };
 
 /// Flies `indices` on `jobs` threads (0: one per CPU core), calling `done` (serialised, from

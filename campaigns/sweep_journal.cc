@@ -14,7 +14,7 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
-#include "config/config_reader.h"
+#include "config/config_error.h"
 
 namespace slung {
 namespace {

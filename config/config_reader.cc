@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "config/internal/yaml_node.h"
+
 namespace slung {
 
 int EditDistance(const std::string& a, const std::string& b) {
@@ -36,9 +38,9 @@ std::string NearestMatch(const std::string& word, const std::vector<std::string>
   return best_distance <= limit ? best : "";
 }
 
-ConfigReader ConfigReader::Load(const std::string& path) {
+ConfigReader ConfigReader::Load(const std::string& path, const std::string& what) {
   std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the file (missing or unreadable)");
+  if (!in) throw ConfigError(path + ": cannot open " + what + " (missing or unreadable)");
   std::stringstream text;
   text << in.rdbuf();
   return Parse(text.str(), path);
@@ -54,10 +56,10 @@ ConfigReader ConfigReader::Parse(const std::string& text, const std::string& sou
   }
   if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
   if (!node.IsMap()) throw ConfigError(source + ": expected a YAML mapping at the top level");
-  return ConfigReader(node, source, "");
+  return MakeConfigReader(node, source, "");
 }
 
-ConfigReader::ConfigReader(YAML::Node node, std::string source, std::string prefix)
+ConfigReader::ConfigReader(std::shared_ptr<const Node> node, std::string source, std::string prefix)
     : node_(std::move(node)), source_(std::move(source)), prefix_(std::move(prefix)) {}
 
 std::string ConfigReader::KeyPath(const std::string& key) const {
@@ -69,8 +71,7 @@ void ConfigReader::Fail(const std::string& key, const std::string& message) cons
 }
 
 void ConfigReader::ExpectKeys(const std::vector<std::string>& allowed) const {
-  for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
+  for (const std::string& key : Keys()) {
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     std::string message = "unknown key";
     const std::string nearest = NearestMatch(key, allowed);
@@ -82,17 +83,40 @@ void ConfigReader::ExpectKeys(const std::vector<std::string>& allowed) const {
   }
 }
 
-bool ConfigReader::Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+bool ConfigReader::Has(const std::string& key) const {
+  return static_cast<bool>(YamlAt(*this, key));
+}
 
-YAML::Node ConfigReader::Get(const std::string& key) const { return node_[key]; }
+std::vector<std::string> ConfigReader::Keys() const {
+  std::vector<std::string> keys;
+  for (const auto& entry : node_->yaml) keys.push_back(entry.first.as<std::string>());
+  return keys;
+}
+
+std::string ConfigReader::ScalarText(const std::string& key) const {
+  const YAML::Node n = YamlAt(*this, key);
+  return n && n.IsScalar() ? n.Scalar() : "";
+}
+
+void ConfigReader::Require(const std::string& key, const std::string& expected) const {
+  if (!Has(key)) Fail(key, "missing (expected " + expected + ")");
+}
 
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string Describe(const YAML::Node& n) {
   if (n.IsScalar()) return "'" + n.Scalar() + "'";
   if (n.IsSequence()) return "a list";
   if (n.IsMap()) return "a mapping";
   return "nothing";
+}
+
+std::string Num(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
 }
 
 std::string Range(double min, double max, const std::string& unit) {
@@ -114,7 +138,7 @@ std::string Range(double min, double max, const std::string& unit) {
 
 double ConfigReader::GetDouble(const std::string& key, double fallback, double min, double max,
                                const std::string& unit) const {
-  const YAML::Node n = Get(key);
+  const YAML::Node n = YamlAt(*this, key);
   if (!n) return fallback;
   double value = 0.0;
   if (!n.IsScalar() || !YAML::convert<double>::decode(n, value)) {
@@ -128,7 +152,7 @@ double ConfigReader::GetDouble(const std::string& key, double fallback, double m
 
 double ConfigReader::GetPositive(const std::string& key, double fallback,
                                  const std::string& unit) const {
-  const YAML::Node n = Get(key);
+  const YAML::Node n = YamlAt(*this, key);
   if (!n) return fallback;
   double value = 0.0;
   const bool parsed = n.IsScalar() && YAML::convert<double>::decode(n, value);
@@ -140,7 +164,7 @@ double ConfigReader::GetPositive(const std::string& key, double fallback,
 }
 
 int ConfigReader::GetInt(const std::string& key, int fallback, int min, int max) const {
-  const YAML::Node n = Get(key);
+  const YAML::Node n = YamlAt(*this, key);
   if (!n) return fallback;
   int value = 0;
   if (!n.IsScalar() || !YAML::convert<int>::decode(n, value) || value < min || value > max) {
@@ -151,7 +175,7 @@ int ConfigReader::GetInt(const std::string& key, int fallback, int min, int max)
 }
 
 bool ConfigReader::GetBool(const std::string& key, bool fallback) const {
-  const YAML::Node n = Get(key);
+  const YAML::Node n = YamlAt(*this, key);
   if (!n) return fallback;
   bool value = false;
   if (!n.IsScalar() || !YAML::convert<bool>::decode(n, value)) {
@@ -161,7 +185,7 @@ bool ConfigReader::GetBool(const std::string& key, bool fallback) const {
 }
 
 std::string ConfigReader::GetString(const std::string& key, const std::string& fallback) const {
-  const YAML::Node n = Get(key);
+  const YAML::Node n = YamlAt(*this, key);
   if (!n) return fallback;
   if (!n.IsScalar()) Fail(key, "expected a string, got " + Describe(n));
   return n.Scalar();
@@ -179,12 +203,13 @@ std::string ConfigReader::GetChoice(const std::string& key, const std::string& f
   Fail(key, message);
 }
 
-Eigen::VectorXd ConfigReader::GetVector(const std::string& key,
-                                        const Eigen::VectorXd& fallback) const {
-  const YAML::Node n = Get(key);
+Eigen::VectorXd ConfigReader::GetVector(const std::string& key, const Eigen::VectorXd& fallback,
+                                        double min) const {
+  const YAML::Node n = YamlAt(*this, key);
   if (!n) return fallback;
+  const std::string bound = std::isinf(min) ? "" : " >= " + Num(min);
   const std::string expected =
-      "expected a list of " + std::to_string(fallback.size()) + " finite numbers";
+      "expected a list of " + std::to_string(fallback.size()) + " finite numbers" + bound;
   if (!n.IsSequence() || static_cast<int>(n.size()) != fallback.size()) {
     Fail(key, expected + ", got " + Describe(n) +
                   (n.IsSequence() ? " of " + std::to_string(n.size()) : ""));
@@ -192,23 +217,65 @@ Eigen::VectorXd ConfigReader::GetVector(const std::string& key,
   Eigen::VectorXd v(fallback.size());
   for (int i = 0; i < v.size(); ++i) {
     double x = 0.0;
-    if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], x) || !std::isfinite(x)) {
-      Fail(key, expected + ", entry " + std::to_string(i) + " is " + Describe(n[i]));
+    const std::string entry = key + "[" + std::to_string(i) + "]";
+    if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], x)) {
+      Fail(entry, "expected " + Range(min, kInf, "") + ", got " + Describe(n[i]));
+    }
+    if (!std::isfinite(x) || x < min) {
+      Fail(entry, "expected " + Range(min, kInf, "") + ", got " + n[i].Scalar());
     }
     v[i] = x;
   }
   return v;
 }
 
+std::vector<double> ConfigReader::GetNumberList(const std::string& key,
+                                                const std::vector<double>& fallback, double min,
+                                                double max, const std::string& unit) const {
+  const YAML::Node n = YamlAt(*this, key);
+  if (!n) return fallback;
+  const std::string expected =
+      "expected a non-empty list of numbers in [" + Num(min) + ", " + Num(max) + "] " + unit;
+  if (!n.IsSequence() || n.size() == 0) Fail(key, expected);
+  std::vector<double> values;
+  for (size_t i = 0; i < n.size(); ++i) {
+    double x = 0.0;
+    if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], x) || !std::isfinite(x) ||
+        x < min || x > max) {
+      Fail(key, expected + "; entry " + std::to_string(i) + " is " +
+                    (n[i].IsScalar() ? "'" + n[i].Scalar() + "'" : std::string("not a number")));
+    }
+    values.push_back(x);
+  }
+  return values;
+}
+
+std::vector<std::string> ConfigReader::GetStringList(const std::string& key,
+                                                     const std::string& what) const {
+  const YAML::Node n = YamlAt(*this, key);
+  std::vector<std::string> values;
+  if (!n) return values;
+  if (!n.IsSequence()) Fail(key, "expected a list of " + what);
+  for (size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsScalar()) {
+      Fail(key, "expected a list of " + what + "; entry " + std::to_string(i) + " is not one");
+    }
+    values.push_back(n[i].Scalar());
+  }
+  return values;
+}
+
 ConfigReader ConfigReader::Child(const std::string& key) const {
-  YAML::Node n = Get(key);
-  if (!n || n.IsNull()) return ConfigReader(YAML::Node(YAML::NodeType::Map), source_, KeyPath(key));
+  YAML::Node n = YamlAt(*this, key);
+  if (!n || n.IsNull()) {
+    return MakeConfigReader(YAML::Node(YAML::NodeType::Map), source_, KeyPath(key));
+  }
   if (!n.IsMap()) Fail(key, "expected a mapping, got " + Describe(n));
-  return ConfigReader(n, source_, KeyPath(key));
+  return MakeConfigReader(n, source_, KeyPath(key));
 }
 
 std::vector<ConfigReader> ConfigReader::Sequence(const std::string& key) const {
-  YAML::Node n = Get(key);
+  YAML::Node n = YamlAt(*this, key);
   std::vector<ConfigReader> items;
   if (!n) return items;
   if (!n.IsSequence()) Fail(key, "expected a list, got " + Describe(n));
@@ -218,7 +285,7 @@ std::vector<ConfigReader> ConfigReader::Sequence(const std::string& key) const {
       throw ConfigError(source_ + ": key '" + path + "': expected a mapping, got " +
                         Describe(n[i]));
     }
-    items.emplace_back(n[i], source_, path);
+    items.push_back(MakeConfigReader(n[i], source_, path));
   }
   return items;
 }

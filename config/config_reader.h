@@ -1,37 +1,41 @@
 #pragma once
 
-#include <yaml-cpp/yaml.h>
-
 #include <Eigen/Dense>
 #include <limits>
-#include <stdexcept>
+#include <memory>
 #include <string>
 #include <vector>
 
-namespace slung {
+#include "config/config_error.h"
 
-/// Bad user input in a configuration file: names the file, the key and what was expected.
-/// The command-line tool maps it to exit code 2.
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace slung {
 
 /// Reads one YAML mapping of a configuration file with strict checking: every key must be
 /// known (an unknown key is reported with the nearest valid one), every value must have the
 /// right type and lie in its range. Errors read "FILE: key 'a.b': expected ..., got ...".
+/// The YAML tree stays behind Node (config/internal/yaml_node.h, for config/ only), so that
+/// yaml-cpp is private to the config layer.
 class ConfigReader {
  public:
-  /// Parses `path`; throws ConfigError for a missing file or malformed YAML.
-  static ConfigReader Load(const std::string& path);
+  struct Node;
+
+  /// Parses `path`; throws ConfigError for a missing file or malformed YAML. `what` names
+  /// the file in the message for a missing one ("cannot open the file").
+  static ConfigReader Load(const std::string& path, const std::string& what = "the file");
   /// Parses YAML text (for tests and inline configs); `source` names it in messages.
   static ConfigReader Parse(const std::string& text, const std::string& source);
 
-  ConfigReader(YAML::Node node, std::string source, std::string prefix);
+  ConfigReader(std::shared_ptr<const Node> node, std::string source, std::string prefix);
 
   /// Throws ConfigError if the mapping has a key outside `allowed`.
   void ExpectKeys(const std::vector<std::string>& allowed) const;
   bool Has(const std::string& key) const;
+  /// The keys of the mapping, in file order.
+  std::vector<std::string> Keys() const;
+  /// The text of the scalar at `key`; "" if absent or not a scalar.
+  std::string ScalarText(const std::string& key) const;
+  /// Throws ConfigError "key 'k': missing (expected ...)" if `key` is absent.
+  void Require(const std::string& key, const std::string& expected) const;
 
   double GetDouble(const std::string& key, double fallback,
                    double min = -std::numeric_limits<double>::infinity(),
@@ -45,8 +49,15 @@ class ConfigReader {
   /// One of `choices`.
   std::string GetChoice(const std::string& key, const std::string& fallback,
                         const std::vector<std::string>& choices) const;
-  /// A list of exactly `size` finite numbers.
-  Eigen::VectorXd GetVector(const std::string& key, const Eigen::VectorXd& fallback) const;
+  /// A list of exactly `fallback.size()` finite numbers, each >= `min`; a bad entry is
+  /// reported with its index in the key path ("knots[2].kdq[1]").
+  Eigen::VectorXd GetVector(const std::string& key, const Eigen::VectorXd& fallback,
+                            double min = -std::numeric_limits<double>::infinity()) const;
+  /// A non-empty list of finite numbers in [min, max] (any length).
+  std::vector<double> GetNumberList(const std::string& key, const std::vector<double>& fallback,
+                                    double min, double max, const std::string& unit) const;
+  /// A list of strings (empty if absent); `what` names an entry in messages ("file names").
+  std::vector<std::string> GetStringList(const std::string& key, const std::string& what) const;
 
   /// The sub-mapping at `key` (an empty mapping if absent).
   ConfigReader Child(const std::string& key) const;
@@ -57,11 +68,11 @@ class ConfigReader {
   std::string KeyPath(const std::string& key) const;
   [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
   const std::string& source() const { return source_; }
-  const YAML::Node& node() const { return node_; }
+  /// The YAML node (complete only inside config/, see Node).
+  const Node& node() const { return *node_; }
 
  private:
-  YAML::Node Get(const std::string& key) const;
-  YAML::Node node_;
+  std::shared_ptr<const Node> node_;
   std::string source_;
   std::string prefix_;
 };

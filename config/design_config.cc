@@ -24,42 +24,6 @@ std::string Resolve(const std::string& file, const std::string& base) {
   return path.lexically_normal().string();
 }
 
-// A list of finite numbers of any length ≥ 1 within [min, max].
-std::vector<double> GetNumberList(const ConfigReader& r, const std::string& key,
-                                  const std::vector<double>& fallback, double min, double max,
-                                  const std::string& unit) {
-  const YAML::Node n = r.node()[key];
-  if (!n) return fallback;
-  const std::string expected =
-      "expected a non-empty list of numbers in [" + Num(min) + ", " + Num(max) + "] " + unit;
-  if (!n.IsSequence() || n.size() == 0) r.Fail(key, expected);
-  std::vector<double> values;
-  for (size_t i = 0; i < n.size(); ++i) {
-    double x = 0.0;
-    if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], x) || !std::isfinite(x) ||
-        x < min || x > max) {
-      r.Fail(key, expected + "; entry " + std::to_string(i) + " is " +
-                      (n[i].IsScalar() ? "'" + n[i].Scalar() + "'" : std::string("not a number")));
-    }
-    values.push_back(x);
-  }
-  return values;
-}
-
-std::vector<std::string> GetStringList(const ConfigReader& r, const std::string& key) {
-  const YAML::Node n = r.node()[key];
-  std::vector<std::string> values;
-  if (!n) return values;
-  if (!n.IsSequence()) r.Fail(key, "expected a list of file names");
-  for (size_t i = 0; i < n.size(); ++i) {
-    if (!n[i].IsScalar()) {
-      r.Fail(key, "expected a list of file names; entry " + std::to_string(i) + " is not one");
-    }
-    values.push_back(n[i].Scalar());
-  }
-  return values;
-}
-
 std::vector<Scenario> LoadScenarios(const ConfigReader& r, const std::string& key,
                                     std::vector<std::string>* files, const std::string& base) {
   std::vector<Scenario> scenarios;
@@ -128,7 +92,7 @@ DesignConfig Read(const ConfigReader& root, const std::string& base) {
 
   const ConfigReader p = root.Child("parametrisation");
   p.ExpectKeys({"knots", "interpolation", "gains"});
-  c.knots = GetNumberList(p, "knots", c.knots, 0.0, 100.0, "kg");
+  c.knots = p.GetNumberList("knots", c.knots, 0.0, 100.0, "kg");
   for (size_t i = 1; i < c.knots.size(); ++i) {
     if (!(c.knots[i] > c.knots[i - 1])) {
       p.Fail("knots", "expected strictly increasing masses; entry " + std::to_string(i) + " (" +
@@ -148,10 +112,10 @@ DesignConfig Read(const ConfigReader& root, const std::string& base) {
 
   const ConfigReader o = root.Child("objective");
   o.ExpectKeys({"scenarios", "masses", "weights", "log_period"});
-  c.scenario_files = GetStringList(o, "scenarios");
+  c.scenario_files = o.GetStringList("scenarios", "file names");
   if (c.scenario_files.empty()) o.Fail("scenarios", "expected at least one scenario file");
   c.scenarios = LoadScenarios(o, "scenarios", &c.scenario_files, base);
-  c.masses = GetNumberList(o, "masses", c.masses, 0.0, 100.0, "kg");
+  c.masses = o.GetNumberList("masses", c.masses, 0.0, 100.0, "kg");
   const ConfigReader w = o.Child("weights");
   w.ExpectKeys({"x", "y", "z", "alpha", "beta"});
   const char* channels[] = {"x", "y", "z", "alpha", "beta"};
@@ -209,7 +173,7 @@ DesignConfig Read(const ConfigReader& root, const std::string& base) {
 
   const ConfigReader rep = root.Child("report");
   rep.ExpectKeys({"scenarios"});
-  c.report_files = GetStringList(rep, "scenarios");
+  c.report_files = rep.GetStringList("scenarios", "file names");
   c.report_scenarios = LoadScenarios(rep, "scenarios", &c.report_files, base);
   return c;
 }

@@ -19,8 +19,8 @@ namespace slung {
 ///
 /// Masses in kg, ≥ 0 and strictly increasing; every gain finite and ≥ 0. Unknown keys are
 /// errors (a misspelt key would otherwise silently leave a gain at its default).
-/// Errors are std::runtime_error naming the source, the key path (e.g. "knots[2].kdq") and the
-/// expected value or range.
+/// Errors are ConfigError naming the source, the key path (e.g. "knots[2].kdq"), the
+/// expected value or range and, for an unknown key, the nearest valid one.
 
 /// Parses YAML text; `source` names it in error messages (e.g. the file name).
 std::unique_ptr<GainSchedule> ParseGainSchedule(const std::string& yaml_text,
@@ -34,8 +34,8 @@ std::unique_ptr<GainSchedule> LoadGainSchedule(const std::string& path);
 /// 17 significant digits, so Parse(Emit(s)) reproduces s exactly.
 std::string EmitGainSchedule(const GainSchedule& schedule);
 
-/// Writes EmitGainSchedule(schedule) to `path` atomically: a temporary file in the same
-/// directory, then a rename, so a reader never sees a half-written file.
+/// Writes EmitGainSchedule(schedule) to `path` with WriteFileAtomically (a reader never sees a
+/// half-written file); FileError if it cannot.
 void SaveGainSchedule(const GainSchedule& schedule, const std::string& path);
 
 }  // namespace slung

@@ -4,8 +4,8 @@
 #include <filesystem>
 
 #include "config/config_reader.h"
-#include "config/smc_setup.h"
 #include "config/gain_schedule_yaml.h"
+#include "config/smc_setup.h"
 #include "systems/controllers/paper_gain_schedule.h"
 
 namespace slung {
@@ -44,12 +44,7 @@ void ReadInitialState(const ConfigReader& r, Scenario* s) {
 // A number, or the word "auto" (kept as NaN: derived from the design, docs/baseline.md §4).
 double GetAutoDouble(const ConfigReader& r, const std::string& key, double fallback, double min,
                      double max, const std::string& unit) {
-  if (r.Has(key)) {
-    const YAML::Node node = r.node()[key];
-    if (node.IsScalar() && node.as<std::string>() == "auto") {
-      return std::numeric_limits<double>::quiet_NaN();
-    }
-  }
+  if (r.ScalarText(key) == "auto") return std::numeric_limits<double>::quiet_NaN();
   return r.GetDouble(key, fallback, min, max, unit);
 }
 
@@ -119,7 +114,7 @@ void ReadController(const ConfigReader& r, const std::string& base, Scenario* s)
     s->gain_schedule_file = path.lexically_normal().string();
     try {
       s->gain_schedule = LoadGainSchedule(s->gain_schedule_file);
-    } catch (const std::exception& e) {
+    } catch (const ConfigError& e) {
       r.Fail("gain_schedule", std::string("cannot load the schedule: ") + e.what());
     }
   }
@@ -243,8 +238,7 @@ void ReadMeasurement(const ConfigReader& root, Scenario* s) {
 
 uint64_t ReadSeed(const ConfigReader& root) {
   if (!root.Has("seed")) return 1;
-  const YAML::Node node = root.node()["seed"];
-  const std::string text = node.IsScalar() ? node.as<std::string>() : "";
+  const std::string text = root.ScalarText("seed");
   const bool digits = !text.empty() && text.size() <= 20 &&
                       text.find_first_not_of("0123456789") == std::string::npos;
   const std::string expected = "expected an integer from 0 to 18446744073709551615";

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "config/config_reader.h"
+#include "config/internal/yaml_node.h"
 
 namespace slung {
 namespace {
@@ -57,7 +58,7 @@ SweepValue ScalarValue(const ConfigReader& r, const std::string& key, const YAML
 }
 
 std::vector<SweepValue> ValueList(const ConfigReader& r, const std::string& key) {
-  const YAML::Node node = r.node()[key];
+  const YAML::Node node = YamlAt(r, key);
   if (!node.IsSequence() || node.size() == 0) {
     r.Fail(key, "expected a non-empty list of values, e.g. [0.5, 1.0]");
   }
@@ -147,7 +148,7 @@ SweepParameter ReadParameter(const ConfigReader& p, SweepConfig::Mode mode) {
 
 std::uint64_t ReadSeed(const ConfigReader& r) {
   if (!r.Has("seed")) return 0;
-  const YAML::Node n = r.node()["seed"];
+  const YAML::Node n = YamlAt(r, "seed");
   std::uint64_t seed = 0;
   const std::string text = n.IsScalar() ? n.Scalar() : "";
   if (!n.IsScalar() || text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
@@ -199,19 +200,18 @@ SweepConfig Read(const ConfigReader& r, const std::string& text, const std::stri
     c.flights = static_cast<int>(points);
   }
   const ConfigReader overrides = r.Child("overrides");
-  for (const auto& entry : overrides.node()) {
-    const std::string key = entry.first.as<std::string>();
+  for (const std::string& key : overrides.Keys()) {
     if (key.empty() || key == "seed" || key.front() == '.' || key.back() == '.') {
       overrides.Fail(key, "expected a dotted scenario key other than seed");
     }
     for (const SweepParameter& p : c.parameters) {
       if (p.key == key) overrides.Fail(key, "is also a swept parameter");
     }
-    c.overrides.emplace_back(key, YAML::Clone(entry.second));
+    c.overrides.emplace_back(key, EmitYaml(YamlAt(overrides, key)));
   }
   const std::vector<std::string>& names = SweepMetricNames();
   if (r.Has("metrics")) {
-    const YAML::Node m = r.node()["metrics"];
+    const YAML::Node m = YamlAt(r, "metrics");
     if (!m.IsSequence() || m.size() == 0) r.Fail("metrics", "expected a non-empty list of names");
     for (const YAML::Node& n : m) {
       const std::string name = n.IsScalar() ? n.Scalar() : "";
@@ -277,14 +277,14 @@ std::string SweepValue::ToString() const {
   return is_number ? FormatDouble("%.10g", number) : text;
 }
 
-YAML::Node SweepValue::ToYaml(int broadcast) const {
-  if (is_list) return YAML::Load(text);
-  if (!is_number) return YAML::Node(text);
+std::string SweepValue::ToYaml(int broadcast) const {
+  if (is_list) return text;
+  if (!is_number) return EmitYaml(YAML::Node(text));
   const std::string scalar = RoundTrip(number);
-  if (broadcast <= 0) return YAML::Node(scalar);
+  if (broadcast <= 0) return EmitYaml(YAML::Node(scalar));
   YAML::Node list(YAML::NodeType::Sequence);
   for (int k = 0; k < broadcast; ++k) list.push_back(scalar);
-  return list;
+  return EmitYaml(list);
 }
 
 const std::vector<std::string>& SweepMetricNames() {

@@ -1,7 +1,5 @@
 #pragma once
 
-#include <yaml-cpp/yaml.h>
-
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -23,9 +21,9 @@ struct SweepValue {
   static SweepValue Text(std::string s);
   /// "%.10g" of the number (C locale) or the text, as in flights.csv.
   std::string ToString() const;
-  /// The value as set in the scenario: numbers in the shortest form that reads back exactly; with
-  /// `broadcast` > 0 a number becomes a list of that many copies.
-  YAML::Node ToYaml(int broadcast = 0) const;
+  /// The value as YAML text to set in the scenario: numbers in the shortest form that reads
+  /// back exactly; with `broadcast` > 0 a number becomes a list of that many copies.
+  std::string ToYaml(int broadcast = 0) const;
   bool operator==(const SweepValue& other) const = default;
 };
 
@@ -60,8 +58,9 @@ struct SweepConfig {
   int flights = 0;  ///< Monte Carlo: as given; grid: product of the value counts × repeats
   int repeats = 1;  ///< grid: flights per grid point (each with its own seed)
   std::vector<SweepParameter> parameters;
-  /// Scenario keys set for every flight before the swept ones (dotted key → YAML value).
-  std::vector<std::pair<std::string, YAML::Node>> overrides;
+  /// Scenario keys set for every flight before the swept ones (dotted key → its value as
+  /// YAML text; ScenarioOverlay applies them).
+  std::vector<std::pair<std::string, std::string>> overrides;
   std::vector<std::string> metrics;  ///< names from SweepMetricNames(), in output order
   /// A flight whose metric exceeds the limit counts as failed (status "threshold").
   std::vector<std::pair<std::string, double>> failure_limits;

@@ -42,8 +42,13 @@ std::map<std::string, Layer> DeclaredLayers() {
   for (const std::string& entry : Split(SLUNG_LAYERS, '|')) {
     std::vector<std::string> fields = Split(entry + ": : ", ':');
     Layer layer;
-    for (const std::string& l : Split(fields[1], ',')) layer.layers.insert(l);
-    for (const std::string& h : Split(fields[2], ',')) layer.headers.insert(h);
+    // The " " padding stands for an empty field.
+    for (const std::string& l : Split(fields[1], ',')) {
+      if (l != " ") layer.layers.insert(l);
+    }
+    for (const std::string& h : Split(fields[2], ',')) {
+      if (h != " ") layer.headers.insert(h);
+    }
     layer.layers.insert(fields[0]);
     layers[fields[0]] = layer;
   }
@@ -136,6 +141,40 @@ TEST(LayeringTest, NoHeaderIncludesALayerAboveIt) {
     ADD_FAILURE() << v.file << " includes " << v.include
                   << ", which its layer may not use (docs/architecture.md)";
   }
+}
+
+// The files under `folder` (relative to the source tree) with an #include matching `pattern`.
+std::vector<std::string> FilesIncluding(const std::string& folder, const std::regex& pattern) {
+  std::vector<std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(fs::path(SLUNG_SOURCE_DIR) / folder)) {
+    const std::string ext = entry.path().extension().string();
+    if (ext != ".h" && ext != ".cc") continue;
+    std::ifstream in(entry.path());
+    std::string line;
+    while (std::getline(in, line)) {
+      if (std::regex_search(line, pattern)) {
+        files.push_back(fs::relative(entry.path(), SLUNG_SOURCE_DIR).string());
+        break;
+      }
+    }
+  }
+  return files;
+}
+
+TEST(LayeringTest, YamlCppStaysInsideConfig) {
+  // config's public headers do not include yaml-cpp (only config/internal/ does), and no file
+  // outside config/ includes config/internal/.
+  const std::regex yaml(R"(^\s*#\s*include\s*<yaml-cpp/)");
+  for (const std::string& file : FilesIncluding("config", yaml)) {
+    const bool internal = file.rfind("config/internal/", 0) == 0;
+    EXPECT_TRUE(internal || file.size() < 3 || file.substr(file.size() - 3) == ".cc") << file;
+  }
+  const std::regex internal(R"(^\s*#\s*include\s*"config/internal/)");
+  for (const auto& [name, layer] : DeclaredLayers()) {
+    if (name == "config") continue;
+    EXPECT_THAT(FilesIncluding(name, internal), ::testing::IsEmpty()) << name;
+  }
+  EXPECT_THAT(FilesIncluding("config", internal), ::testing::Not(::testing::IsEmpty()));
 }
 
 TEST(LayeringTest, TheCheckFindsAnUpwardInclude) {

@@ -8,7 +8,7 @@
 #include "common/atomic_file.h"
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
-#include "config/config_reader.h"
+#include "config/config_error.h"
 #include "systems/simulation/simulation_error.h"
 
 int main(int argc, char** argv) {

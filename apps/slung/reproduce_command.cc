@@ -10,10 +10,11 @@
 
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
-#include "reports/schedule_comparison.h"
+#include "config/config_error.h"
+#include "config/gain_schedule_yaml.h"
 #include "reports/real_conditions_report.h"
 #include "reports/reproduction.h"
-#include "config/gain_schedule_yaml.h"
+#include "reports/schedule_comparison.h"
 
 namespace slung::cli {
 namespace {
@@ -127,7 +128,7 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
     if (!schedule_file.empty()) {
       try {
         designed = LoadGainSchedule(schedule_file);
-      } catch (const std::runtime_error& e) {
+      } catch (const ConfigError& e) {
         throw BadInput{std::string("--designed-schedule: ") + e.what()};
       }
     }

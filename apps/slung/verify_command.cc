@@ -7,11 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "common/atomic_file.h"
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
-#include "stability/stability_certificate.h"
+#include "common/atomic_file.h"
+#include "config/config_error.h"
 #include "config/gain_schedule_yaml.h"
+#include "stability/stability_certificate.h"
 
 namespace slung::cli {
 
@@ -61,7 +62,7 @@ CommandRunner AddVerifyCommand(CLI::App& app) {
     std::unique_ptr<GainSchedule> schedule;
     try {
       schedule = LoadGainSchedule(options->schedule);
-    } catch (const std::runtime_error& e) {
+    } catch (const ConfigError& e) {
       throw BadInput{e.what()};
     }
     CertificateOptions certificate_options;

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "config/config_reader.h"
+#include "config/config_error.h"
 
 namespace slung {
 namespace {

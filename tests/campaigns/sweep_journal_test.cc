@@ -12,7 +12,7 @@
 #include <random>
 
 #include "common/atomic_file.h"
-#include "config/config_reader.h"
+#include "config/config_error.h"
 
 namespace slung {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "analysis/time_series_math.h"
-#include "config/config_reader.h"
+#include "config/config_error.h"
 #include "config/scenario.h"
 #include "closed_loop/scenario_runner.h"
 

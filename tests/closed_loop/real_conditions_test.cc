@@ -8,7 +8,7 @@
 
 #include "analysis/time_series_math.h"
 #include "closed_loop/closed_loop.h"
-#include "config/config_reader.h"
+#include "config/config_error.h"
 #include "config/scenario.h"
 #include "closed_loop/scenario_runner.h"
 #include "systems/disturbances/drag_disturbance.h"

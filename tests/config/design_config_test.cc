@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "config/config_reader.h"
+#include "config/config_error.h"
 
 namespace slung {
 namespace {

@@ -1,3 +1,5 @@
+#include "config/gain_schedule_yaml.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -9,8 +11,7 @@
 #include <random>
 #include <string>
 
-#include "config/gain_schedule_yaml.h"
-
+#include "config/config_error.h"
 #include "systems/controllers/knot_gain_schedule.h"
 #include "systems/controllers/paper_gain_schedule.h"
 
@@ -94,7 +95,7 @@ void ExpectParseError(const std::string& yaml, const std::vector<std::string>& f
   try {
     ParseGainSchedule(yaml, "bad.yaml");
     ADD_FAILURE() << "no error for:\n" << yaml;
-  } catch (const std::runtime_error& e) {
+  } catch (const ConfigError& e) {
     const std::string msg = e.what();
     EXPECT_THAT(msg, HasSubstr("bad.yaml"));
     for (const std::string& f : fragments) EXPECT_THAT(msg, HasSubstr(f)) << yaml;
@@ -103,7 +104,7 @@ void ExpectParseError(const std::string& yaml, const std::vector<std::string>& f
 
 TEST(GainScheduleYamlTest, BadYamlGivesClearErrors) {
   const std::string knot = "{mass: 0, kpq: [1,1,6], kdq: [3,3,7], kpl: [0,0], kdl: [0,0], km: 1}";
-  ExpectParseError("type: [", {"invalid YAML"});
+  ExpectParseError("type: [", {"malformed YAML at line 1"});
   ExpectParseError("interpolation: linear", {"type", "knots | paper"});
   ExpectParseError("type: spline", {"type", "spline"});
   ExpectParseError("type: paper\nextra: 1", {"extra", "unknown key"});
@@ -130,6 +131,13 @@ TEST(GainScheduleYamlTest, BadYamlGivesClearErrors) {
       "type: knots\nknots: [{mass: 0, kpq: [1,1,6], kdq: [3,3,7], kpl: [0,0], kdl: [0,0], km: 1, "
       "kx: 2}]",
       {"knots[0].kx", "unknown key"});
+  ExpectParseError("type: knots\nknot: [" + knot + "]",
+                   {"key 'knot': unknown key; did you mean 'knots'?"});
+  ExpectParseError(
+      "type: knots\nknots: [{mass: 0, kpq: [1,1,6], kdq: [3,3,7], kpl: [0,0], "
+      "kdl: [0,0], kn: 1}]",
+      {"key 'knots[0].kn': unknown key; did you mean 'knots[0].km'?"});
+  ExpectParseError("type: knot", {"type", "did you mean 'knots'?"});
   ExpectParseError(
       "type: knots\nknots: [{mass: 0, kpq: [1,1,6], kdq: [3,3,7], kpl: [0,0], kdl: [0,0], km: "
       ".nan}]",
@@ -140,7 +148,7 @@ TEST(GainScheduleYamlTest, MissingFileNamesThePath) {
   try {
     LoadGainSchedule("/nonexistent/dir/gains.yaml");
     ADD_FAILURE();
-  } catch (const std::runtime_error& e) {
+  } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), HasSubstr("/nonexistent/dir/gains.yaml"));
   }
 }

@@ -10,7 +10,7 @@
 #include <map>
 #include <set>
 
-#include "config/config_reader.h"
+#include "config/config_error.h"
 #include "campaigns/sweep_campaign.h"
 
 namespace slung {

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "config/config_reader.h"
+#include "config/config_error.h"
 
 namespace slung {
 namespace {

@@ -1,0 +1,90 @@
+#include "config/scenario_overlay.h"
+
+#include <filesystem>
+
+#include "config/config_error.h"
+#include "config/internal/yaml_node.h"
+
+namespace slung {
+namespace {
+
+std::vector<std::string> SplitKey(const std::string& key) {
+  std::vector<std::string> parts;
+  size_t start = 0;
+  while (true) {
+    const size_t dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) return parts;
+    start = dot + 1;
+  }
+}
+
+// Sets root[a][b]...[leaf] = value, creating the intermediate mappings. yaml-cpp's Node `=`
+// assigns through the reference, so walking the tree must rebind with reset().
+void SetDotted(YAML::Node root, const std::string& key, const YAML::Node& value,
+               const std::string& source) {
+  const std::vector<std::string> parts = SplitKey(key);
+  YAML::Node node;
+  node.reset(root);
+  std::string path;
+  for (size_t k = 0; k + 1 < parts.size(); ++k) {
+    path += (path.empty() ? "" : ".") + parts[k];
+    YAML::Node child = node[parts[k]];
+    if (!child.IsDefined() || child.IsNull()) {
+      node[parts[k]] = YAML::Node(YAML::NodeType::Map);
+      child.reset(node[parts[k]]);
+    } else if (!child.IsMap()) {
+      throw ConfigError(source + ": key '" + key + "': '" + path +
+                        "' is a value in the scenario, not a section with keys");
+    }
+    node.reset(child);
+  }
+  const YAML::Node existing = node[parts.back()];
+  if (existing.IsDefined() && existing.IsMap()) {
+    throw ConfigError(source + ": key '" + key +
+                      "': is a section of the scenario; sweep one of its keys");
+  }
+  node[parts.back()] = value;
+}
+
+void SetAll(YAML::Node root, const ScenarioOverlay::Values& values, const std::string& source) {
+  for (const auto& [key, text] : values) SetDotted(root, key, YAML::Load(text), source);
+}
+
+}  // namespace
+
+ScenarioOverlay::ScenarioOverlay(const std::string& scenario_text, const std::string& scenario_path,
+                                 const Values& overrides, const std::string& overrides_source) {
+  const std::filesystem::path directory = std::filesystem::path(scenario_path).parent_path();
+  base_directory_ = directory.empty() ? std::string(".") : directory.string();
+  YAML::Node root;
+  try {
+    root = YAML::Load(scenario_text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(scenario_path + ": malformed YAML at line " +
+                      std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) {
+    throw ConfigError(scenario_path + ": expected a YAML mapping at the top level");
+  }
+  SetAll(root, overrides, overrides_source);
+  base_text_ = EmitYaml(root);
+}
+
+std::string ScenarioOverlay::Text(const Values& values, std::uint64_t seed,
+                                  const std::string& values_source) const {
+  YAML::Node root = YAML::Load(base_text_);
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  SetAll(root, values, values_source);
+  root["seed"] = std::to_string(seed);
+  return EmitYaml(root);
+}
+
+Scenario ScenarioOverlay::Parse(const Values& values, std::uint64_t seed,
+                                const std::string& values_source,
+                                const std::string& scenario_source) const {
+  return ParseScenario(Text(values, seed, values_source), scenario_source, base_directory_);
+}
+
+}  // namespace slung

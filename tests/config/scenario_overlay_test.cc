@@ -1,0 +1,57 @@
+#include "config/scenario_overlay.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "config/config_error.h"
+
+namespace slung {
+namespace {
+
+using ::testing::HasSubstr;
+
+const char kScenario[] = "payload: {mass: 0.5}\nsimulation: {duration: 4}\n";
+
+std::string ErrorOf(const ScenarioOverlay::Values& overrides) {
+  try {
+    ScenarioOverlay(kScenario, "dir/s.yaml", overrides, "sweep.yaml (overrides)");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioOverlayTest, SetsNestedKeysOverTheScenario) {
+  const ScenarioOverlay overlay(kScenario, "dir/s.yaml",
+                                {{"wind.mean", "[1, 0, 0]"}, {"payload.mass", "0.8"}}, "sweep");
+  const Scenario s = overlay.Parse({{"controller.initial_mass_estimate", "0.25"}}, 42, "sweep",
+                                   "flight");
+  EXPECT_EQ(s.vehicle.payload_mass, 0.8);
+  EXPECT_EQ(s.duration, 4.0);
+  EXPECT_TRUE(s.wind.enabled);
+  EXPECT_EQ(s.wind.mean, Eigen::Vector3d(1, 0, 0));
+  EXPECT_EQ(s.initial_mass_estimate, 0.25);
+  EXPECT_EQ(s.seed, 42u);
+  // The per-flight values do not stay in the overlay.
+  EXPECT_EQ(overlay.Parse({}, 1, "sweep", "flight").initial_mass_estimate, 0.0);
+  EXPECT_NE(overlay.Text({}, 1, "sweep"), overlay.Text({}, 2, "sweep"));
+}
+
+TEST(ScenarioOverlayTest, RejectsKeysThroughValuesAndWholeSections) {
+  EXPECT_THAT(ErrorOf({{"payload.mass.x", "1"}}),
+              HasSubstr("sweep.yaml (overrides): key 'payload.mass.x': 'payload.mass' is a value"));
+  EXPECT_THAT(ErrorOf({{"payload", "1"}}), HasSubstr("is a section of the scenario"));
+  EXPECT_EQ(ErrorOf({{"payload.mass", "1"}}), "");
+}
+
+TEST(ScenarioOverlayTest, MalformedScenarioNamesTheFile) {
+  try {
+    ScenarioOverlay("payload: {mass: [1\n", "dir/s.yaml", {}, "sweep");
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("dir/s.yaml: malformed YAML at line"));
+  }
+}
+
+}  // namespace
+}  // namespace slung
