@@ -117,7 +117,7 @@ ControllerCapacity Search(const Scenario& scenario, const std::string& controlle
   ControllerCapacity r;
   r.controller = controller;
   const auto fly = [&](double m) {
-    CapacityFlight f = FlyCapacityFlight(scenario, controller, m, o.criteria);
+    CapacityFlight f = FlyCapacityFlight(scenario, *ParseControllerType(controller), m, o.criteria);
     r.flights.push_back(f);
     report(FlightLine(controller, f));
     return f;
@@ -174,7 +174,7 @@ double ThrustToWeight(const Scenario& scenario, double payload_mass) {
          ((scenario.vehicle.quadrotor_mass + payload_mass) * scenario.vehicle.gravity);
 }
 
-CapacityFlight FlyCapacityFlight(const Scenario& scenario, const std::string& controller,
+CapacityFlight FlyCapacityFlight(const Scenario& scenario, ControllerType controller,
                                  double payload_mass, const CapacityCriteria& criteria) {
   Scenario s = scenario;
   s.controller = controller;
@@ -206,9 +206,12 @@ CapacityOptions ResolveCapacityOptions(const Scenario& scenario, const CapacityO
   }
   if (options.controllers.empty()) throw std::invalid_argument("--controllers: none given");
   for (const std::string& c : options.controllers) {
-    if (c != "var_param" && c != "smc") {
-      throw std::invalid_argument("--controllers: unknown controller '" + c +
-                                  "' (valid: var_param, smc)");
+    if (!ParseControllerType(c)) {
+      std::string valid;
+      for (const std::string& name : ControllerTypeNames())
+        valid += (valid.empty() ? "" : ", ") + name;
+      throw std::invalid_argument("--controllers: unknown controller '" + c + "' (valid: " + valid +
+                                  ")");
     }
   }
   const double total = 4.0 * scenario.rotors.configuration.max_thrust;

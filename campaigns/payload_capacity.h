@@ -23,7 +23,7 @@ struct CapacityCriteria {
 
 /// Settings of FindPayloadCapacity.
 struct CapacityOptions {
-  std::vector<std::string> controllers = {"var_param", "smc"};
+  std::vector<std::string> controllers = ControllerTypeNames();  ///< names, as on the CLI
   /// Bracket of the bisection on payload.mass, kg. NaN max: the static hover bound
   /// 4 f_max / g − m_q (no heavier payload can hover).
   double mass_min = 0.05;
@@ -91,7 +91,7 @@ double ThrustToWeight(const Scenario& scenario, double payload_mass);
 
 /// Flies `scenario` with `controller` and payload.mass = `payload_mass` and judges it by
 /// `criteria`. Never throws SimulationError (it is a failed criterion).
-CapacityFlight FlyCapacityFlight(const Scenario& scenario, const std::string& controller,
+CapacityFlight FlyCapacityFlight(const Scenario& scenario, ControllerType controller,
                                  double payload_mass, const CapacityCriteria& criteria);
 
 /// Checks the scenario and the options and fills in the defaults (mass_max); throws

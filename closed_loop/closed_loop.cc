@@ -69,7 +69,7 @@ ClosedLoop BuildClosedLoop(const Scenario& s, bool log) {
   // against what was asked for).
   LeafSystem* position = nullptr;
   const OutputPort* reference_for_controller = &trajectory->get_output_port();
-  if (s.controller == "smc") {
+  if (s.controller == ControllerType::kSmc) {
     position = builder.AddSystem<SlidingModeController>(model, ResolveSmcGains(s));
     const ResolvedShaper shaper = ResolveSmcShaper(s);
     // Before t = 0 the reference is taken to be the initial state at rest, so a set point

@@ -34,7 +34,7 @@ std::vector<Scenario> LoadScenarios(const ConfigReader& r, const std::string& ke
     } catch (const ConfigError& e) {
       r.Fail(key, std::string("cannot load scenario: ") + e.what());
     }
-    if (scenarios.back().controller != "var_param") {
+    if (scenarios.back().controller != ControllerType::kVarParam) {
       r.Fail(key, "scenario " + file + " must use controller.type: var_param");
     }
   }

@@ -99,7 +99,8 @@ void ReadSmc(const ConfigReader& r, Scenario* s) {
 void ReadController(const ConfigReader& r, const std::string& base, Scenario* s) {
   r.ExpectKeys({"type", "gain_schedule", "initial_mass_estimate", "max_mass_estimate", "heading",
                 "attitude", "smc"});
-  s->controller = r.GetChoice("type", s->controller, {"var_param", "smc"});
+  s->controller = *ParseControllerType(
+      r.GetChoice("type", ControllerTypeName(s->controller), ControllerTypeNames()));
   s->max_mass_estimate = r.GetPositive("max_mass_estimate", s->max_mass_estimate, "kg");
   s->initial_mass_estimate = r.GetDouble("initial_mass_estimate", s->initial_mass_estimate, 0.0,
                                          s->max_mass_estimate, "kg (0 to max_mass_estimate)");
@@ -345,7 +346,7 @@ Scenario Read(const ConfigReader& root, const std::string& base) {
                                 std::to_string(s.duration) + " s)");
   }
   if (!s.gain_schedule) s.gain_schedule = std::make_shared<PaperGainSchedule>();
-  if (s.controller == "smc") {
+  if (s.controller == ControllerType::kSmc) {
     // The design depends on the schedule (tuning: match_var_param): check it now, so a bad
     // combination is reported as a configuration error rather than at assembly time.
     try {
@@ -392,7 +393,7 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
       {"swing", Vec(s.initial_swing)},           {"swing_rate", Vec(s.initial_swing_rate)},
       {"quaternion", Vec(s.initial_quaternion)}, {"body_rates", Vec(s.initial_body_rates)}};
   j["controller"] = {
-      {"type", s.controller},
+      {"type", ControllerTypeName(s.controller)},
       {"gain_schedule", s.gain_schedule_file.empty() ? "paper" : s.gain_schedule_file},
       {"gain_schedule_description", s.gain_schedule ? s.gain_schedule->description() : ""},
       {"initial_mass_estimate", s.initial_mass_estimate},
@@ -401,7 +402,7 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
       {"attitude",
        {{"natural_frequency", s.attitude_natural_frequency},
         {"damping_ratio", s.attitude_damping_ratio}}}};
-  if (s.controller == "smc") {
+  if (s.controller == ControllerType::kSmc) {
     const SlidingModeDesign d = ResolveSmcDesign(s);
     const SlidingModeGains g = ResolveSmcGains(s);
     const ResolvedShaper shaper = ResolveSmcShaper(s);

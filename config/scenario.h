@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "config/controller_type.h"
 #include "systems/actuators/rotor_mixer.h"
 #include "systems/baseline/sliding_mode_design.h"
 #include "systems/controllers/gain_schedule.h"
@@ -114,7 +115,7 @@ struct Scenario {
   Eigen::Vector3d initial_body_rates = Eigen::Vector3d::Zero();
 
   // Controller.
-  std::string controller = "var_param";
+  ControllerType controller = ControllerType::kVarParam;
   std::string gain_schedule_file;                      // empty: the paper's Table 2
   std::shared_ptr<const GainSchedule> gain_schedule;   // resolved
   double initial_mass_estimate = 0.0;                  // kg; the payload is unknown
@@ -122,7 +123,7 @@ struct Scenario {
   Eigen::Vector3d heading = Eigen::Vector3d(1, 0, 0);  // b_1d
   double attitude_natural_frequency = 30.0;            // rad/s (docs/controllers.md)
   double attitude_damping_ratio = 0.9;
-  SmcSpec smc;  // used when controller == "smc"
+  SmcSpec smc;  // used when controller == ControllerType::kSmc
 
   // Disturbance (eq. 94).
   bool drag_enabled = true;

@@ -15,11 +15,11 @@
 #include <stdexcept>
 #include <thread>
 
-#include "analysis/time_series_csv.h"
-#include "common/atomic_file.h"
 #include "analysis/gnuplot.h"
+#include "analysis/time_series_csv.h"
 #include "analysis/time_series_math.h"
 #include "closed_loop/closed_loop.h"
+#include "common/atomic_file.h"
 #include "config/smc_setup.h"
 #include "systems/controllers/paper_gain_schedule.h"
 #include "systems/math/so3.h"
@@ -558,11 +558,7 @@ std::string PaperCaseNames() {
   return names;
 }
 
-Scenario MakePaperScenario(const PaperCase& paper_case, const std::string& controller) {
-  if (controller != "var_param" && controller != "smc") {
-    throw std::invalid_argument("MakePaperScenario: controller must be var_param or smc, got '" +
-                                controller + "'");
-  }
+Scenario MakePaperScenario(const PaperCase& paper_case, ControllerType controller) {
   Scenario s;
   const std::string mass = paper_case.payload_mass == 1.0 ? "1kg" : "0.5kg";
   s.name = std::string(paper_case.helix ? "paper-helix-" : "paper-p2p-") + mass;
@@ -604,8 +600,9 @@ std::vector<ReproductionCase> RunReproduction(const ReproductionOptions& options
   int done = 0;
   ParallelFor(flights, ResolveJobs(options.jobs), [&](int i) {
     ReproductionCase& rc = cases[i / 2];
-    const std::string controller = i % 2 == 0 ? "var_param" : "smc";
-    ReproductionFlight flight = Fly(MakePaperScenario(rc.paper, controller));
+    const ControllerType type = i % 2 == 0 ? ControllerType::kVarParam : ControllerType::kSmc;
+    const std::string controller = ControllerTypeName(type);
+    ReproductionFlight flight = Fly(MakePaperScenario(rc.paper, type));
     const std::string message = rc.paper.name + " " + controller + ": " +
                                 Format("%.1f", flight.result.simulated_time) + " s simulated in " +
                                 Format("%.2f", flight.result.wall_time) + " s wall (" +
@@ -660,7 +657,7 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
   for (const ReproductionCase& rc : cases) {
     for (const auto* f : {&rc.var_param, &rc.smc}) {
       const std::string file =
-          path("runs/" + rc.paper.name + "-" + f->scenario.controller + ".csv");
+          path("runs/" + rc.paper.name + "-" + ControllerTypeName(f->scenario.controller) + ".csv");
       WriteCsv(file, f->result.log);
       files.runs.push_back(file);
     }
@@ -912,7 +909,8 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
     r.Paragraph("The resolved scenario of every flight (every parameter actually used):");
     for (const ReproductionCase& rc : cases) {
       for (const auto* f : {&rc.var_param, &rc.smc}) {
-        r.Code(rc.paper.name + " " + f->scenario.controller, ScenarioToJson(f->scenario).dump(2));
+        r.Code(rc.paper.name + " " + ControllerTypeName(f->scenario.controller),
+               ScenarioToJson(f->scenario).dump(2));
       }
     }
   }

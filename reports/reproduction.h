@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "analysis/metrics.h"
-#include "config/scenario.h"
 #include "closed_loop/scenario_runner.h"
+#include "config/scenario.h"
 #include "systems/framework/time_series.h"
 
 namespace slung {
@@ -28,11 +28,11 @@ const std::vector<PaperCase>& PaperCases();
 /// The names of PaperCases(), comma-separated (for messages).
 std::string PaperCaseNames();
 
-/// The scenario of `paper_case` flown with `controller` ("var_param" or "smc"): every value the
+/// The scenario of `paper_case` flown with `controller`: every value the
 /// default of Scenario (the paper's where it gives one, docs/scenarios.md) except payload,
 /// trajectory and initial position; identical to examples/scenarios/paper-*.yaml with
 /// controller.type set (tested).
-Scenario MakePaperScenario(const PaperCase& paper_case, const std::string& controller);
+Scenario MakePaperScenario(const PaperCase& paper_case, ControllerType controller);
 
 /// One flight of the reproduction.
 struct ReproductionFlight {

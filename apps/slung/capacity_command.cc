@@ -20,7 +20,7 @@ CommandRunner AddCapacityCommand(CLI::App& app) {
   struct Options {
     std::string scenario;
     std::string out = "out/capacity";
-    std::vector<std::string> controllers = {"var_param", "smc"};
+    std::vector<std::string> controllers = ControllerTypeNames();
     double min = 0.05;
     double max = std::numeric_limits<double>::quiet_NaN();
     double tolerance = 0.01;

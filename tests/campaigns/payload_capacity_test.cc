@@ -65,9 +65,10 @@ TEST(PayloadCapacityTest, BisectionIsConsistentAndBelowTheHoverBound) {
   EXPECT_NEAR(c.thrust_to_weight,
               24.0 / ((s.vehicle.quadrotor_mass + c.capacity) * s.vehicle.gravity), 1e-12);
   EXPECT_GE(c.thrust_to_weight, 1.0);  // below the bound the rotors can hold the weight
-  const CapacityFlight below = FlyCapacityFlight(s, "var_param", c.capacity, Fast().criteria);
+  const CapacityFlight below =
+      FlyCapacityFlight(s, ControllerType::kVarParam, c.capacity, Fast().criteria);
   const CapacityFlight above =
-      FlyCapacityFlight(s, "var_param", c.first_failing_mass, Fast().criteria);
+      FlyCapacityFlight(s, ControllerType::kVarParam, c.first_failing_mass, Fast().criteria);
   EXPECT_TRUE(below.completes) << below.reason;
   EXPECT_FALSE(above.completes);
   EXPECT_EQ(above.reason, c.above.reason);
@@ -80,10 +81,10 @@ TEST(PayloadCapacityTest, BisectionIsConsistentAndBelowTheHoverBound) {
 TEST(PayloadCapacityTest, PayloadAboveTheHoverBoundFails) {
   const Scenario s = ShortScenario();
   const double bound = 24.0 / s.vehicle.gravity - s.vehicle.quadrotor_mass;
-  for (const std::string controller : {"var_param", "smc"}) {
+  for (const ControllerType controller : {ControllerType::kVarParam, ControllerType::kSmc}) {
     const CapacityFlight f = FlyCapacityFlight(s, controller, bound + 0.2, Fast().criteria);
-    EXPECT_FALSE(f.completes) << controller;
-    EXPECT_GT(f.saturated_fraction, 0.0) << controller;
+    EXPECT_FALSE(f.completes) << ControllerTypeName(controller);
+    EXPECT_GT(f.saturated_fraction, 0.0) << ControllerTypeName(controller);
   }
 }
 

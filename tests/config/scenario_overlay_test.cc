@@ -24,8 +24,8 @@ std::string ErrorOf(const ScenarioOverlay::Values& overrides) {
 TEST(ScenarioOverlayTest, SetsNestedKeysOverTheScenario) {
   const ScenarioOverlay overlay(kScenario, "dir/s.yaml",
                                 {{"wind.mean", "[1, 0, 0]"}, {"payload.mass", "0.8"}}, "sweep");
-  const Scenario s = overlay.Parse({{"controller.initial_mass_estimate", "0.25"}}, 42, "sweep",
-                                   "flight");
+  const Scenario s =
+      overlay.Parse({{"controller.initial_mass_estimate", "0.25"}}, 42, "sweep", "flight");
   EXPECT_EQ(s.vehicle.payload_mass, 0.8);
   EXPECT_EQ(s.duration, 4.0);
   EXPECT_TRUE(s.wind.enabled);

@@ -12,11 +12,12 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "analysis/metrics.h"
 #include "analysis/time_series_csv.h"
 #include "common/atomic_file.h"
-#include "analysis/metrics.h"
 #include "config/scenario.h"
 
 namespace slung {
@@ -74,11 +75,11 @@ TEST(PaperCasesTest, ScenariosMatchTheExampleFiles) {
     const std::string path =
         std::string(SLUNG_SOURCE_DIR) + "/examples/scenarios/" + files.at(c.name);
     const Scenario loaded = LoadScenario(path);
-    EXPECT_EQ(ScenarioToJson(MakePaperScenario(c, "var_param")).dump(),
+    EXPECT_EQ(ScenarioToJson(MakePaperScenario(c, ControllerType::kVarParam)).dump(),
               ScenarioToJson(loaded).dump())
         << c.name;
     // The SMC flight differs in the controller only.
-    nlohmann::json smc = ScenarioToJson(MakePaperScenario(c, "smc"));
+    nlohmann::json smc = ScenarioToJson(MakePaperScenario(c, ControllerType::kSmc));
     nlohmann::json var = ScenarioToJson(loaded);
     EXPECT_EQ(smc["controller"]["type"], "smc");
     EXPECT_TRUE(smc["controller"].contains("smc"));
@@ -86,7 +87,9 @@ TEST(PaperCasesTest, ScenariosMatchTheExampleFiles) {
     var.erase("controller");
     EXPECT_EQ(smc.dump(), var.dump()) << c.name;
   }
-  EXPECT_THROW(MakePaperScenario(PaperCases()[0], "pid"), std::invalid_argument);
+  // An unknown controller cannot be asked for: the type is an enum, read from its name table.
+  static_assert(!std::is_invocable_v<decltype(MakePaperScenario), PaperCase, std::string>);
+  EXPECT_FALSE(ParseControllerType("pid").has_value());
 }
 
 TEST(ReproductionOptionsTest, UnknownCaseIsRejectedWithTheValidNames) {

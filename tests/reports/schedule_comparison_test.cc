@@ -140,7 +140,7 @@ TEST_F(ScheduleComparisonTest, IaeRowsMatchIndependentFlightsAndTotalsAreTheirSu
     EXPECT_FALSE(row.designed_failed) << row.designed_failure;
     EXPECT_DOUBLE_EQ(row.reference_iae[0], rc.var_param.metrics.x.iae);
     EXPECT_DOUBLE_EQ(row.reference_iae[4], rc.var_param.metrics.beta.iae);
-    Scenario s = MakePaperScenario(rc.paper, "var_param");
+    Scenario s = MakePaperScenario(rc.paper, ControllerType::kVarParam);
     s.gain_schedule = designed_;
     const FlightResult flight = RunScenario(s);
     const RunMetrics m = ComputeRunMetrics(flight.log);

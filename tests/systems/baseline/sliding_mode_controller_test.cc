@@ -256,7 +256,7 @@ TEST(SlidingModeControllerTest, ComputeDoesNotAllocate) {
 TEST(SlidingModeControllerTest, HoverIsAnEquilibriumOfTheClosedLoop) {
   for (double mass : {0.5, 1.0}) {
     Scenario s;
-    s.controller = "smc";
+    s.controller = ControllerType::kSmc;
     s.gain_schedule = std::make_shared<PaperGainSchedule>();
     s.vehicle.payload_mass = mass;
     s.initial_position = Eigen::Vector3d(0.3, -0.2, 1.0);
@@ -297,7 +297,7 @@ TEST(SlidingModeControllerTest, ShaperOnTheClosedLoopSwingModeRemovesTheRingingA
   };
   auto scenario = [](SmcSpec::Shaper shaper) {
     Scenario s;
-    s.controller = "smc";
+    s.controller = ControllerType::kSmc;
     s.gain_schedule = std::make_shared<PaperGainSchedule>();
     s.vehicle.payload_mass = 0.75;
     s.initial_mass_estimate = 0.75;
