@@ -5,6 +5,7 @@
 
 #include "config/config_reader.h"
 #include "config/gain_schedule_yaml.h"
+#include "config/scenario_keys.h"
 #include "config/smc_setup.h"
 #include "systems/controllers/paper_gain_schedule.h"
 
@@ -13,26 +14,21 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// A section whose keys are all in ScenarioKeys(): checks them and reads the plain ones.
+void ReadSection(const ConfigReader& r, const std::string& section, Scenario* s) {
+  r.ExpectKeys(SectionKeys(section));
+  ReadPlainKeys(r, section, s);
+}
+
 void ReadVehicle(const ConfigReader& r, Scenario* s) {
-  r.ExpectKeys({"quadrotor_mass", "inertia", "cable_length", "gravity"});
-  SlungLoadParameters& p = s->vehicle;
-  p.quadrotor_mass = r.GetPositive("quadrotor_mass", p.quadrotor_mass, "kg");
-  p.cable_length = r.GetPositive("cable_length", p.cable_length, "m");
-  p.gravity = r.GetPositive("gravity", p.gravity, "m/s^2");
-  const Eigen::VectorXd inertia = r.GetVector("inertia", p.inertia_diagonal);
-  if ((inertia.array() <= 0.0).any()) {
+  ReadSection(r, "vehicle", s);
+  if ((s->vehicle.inertia_diagonal.array() <= 0.0).any()) {
     r.Fail("inertia", "expected 3 positive principal moments (kg m^2)");
   }
-  p.inertia_diagonal = inertia;
 }
 
 void ReadInitialState(const ConfigReader& r, Scenario* s) {
-  r.ExpectKeys({"position", "velocity", "swing", "swing_rate", "quaternion", "body_rates"});
-  s->initial_position = r.GetVector("position", s->initial_position);
-  s->initial_velocity = r.GetVector("velocity", s->initial_velocity);
-  s->initial_swing = r.GetVector("swing", s->initial_swing);
-  s->initial_swing_rate = r.GetVector("swing_rate", s->initial_swing_rate);
-  s->initial_body_rates = r.GetVector("body_rates", s->initial_body_rates);
+  ReadSection(r, "initial_state", s);
   const Eigen::VectorXd q = r.GetVector("quaternion", s->initial_quaternion);
   if (q.norm() < 1e-9) r.Fail("quaternion", "expected a non-zero quaternion [w, x, y, z]");
   s->initial_quaternion = q.normalized();
@@ -97,14 +93,11 @@ void ReadSmc(const ConfigReader& r, Scenario* s) {
 }
 
 void ReadController(const ConfigReader& r, const std::string& base, Scenario* s) {
-  r.ExpectKeys({"type", "gain_schedule", "initial_mass_estimate", "max_mass_estimate", "heading",
-                "attitude", "smc"});
+  ReadSection(r, "controller", s);
   s->controller = *ParseControllerType(
       r.GetChoice("type", ControllerTypeName(s->controller), ControllerTypeNames()));
-  s->max_mass_estimate = r.GetPositive("max_mass_estimate", s->max_mass_estimate, "kg");
   s->initial_mass_estimate = r.GetDouble("initial_mass_estimate", s->initial_mass_estimate, 0.0,
                                          s->max_mass_estimate, "kg (0 to max_mass_estimate)");
-  s->heading = r.GetVector("heading", s->heading);
   if (s->heading.head<2>().norm() < 1e-6) {
     r.Fail("heading", "expected a heading b_1d with a horizontal component");
   }
@@ -119,21 +112,13 @@ void ReadController(const ConfigReader& r, const std::string& base, Scenario* s)
       r.Fail("gain_schedule", std::string("cannot load the schedule: ") + e.what());
     }
   }
-  const ConfigReader a = r.Child("attitude");
-  a.ExpectKeys({"natural_frequency", "damping_ratio"});
-  s->attitude_natural_frequency =
-      a.GetPositive("natural_frequency", s->attitude_natural_frequency, "rad/s");
-  s->attitude_damping_ratio = a.GetPositive("damping_ratio", s->attitude_damping_ratio);
+  ReadSection(r.Child("attitude"), "controller.attitude", s);
   ReadSmc(r.Child("smc"), s);
 }
 
 void ReadDisturbance(const ConfigReader& r, Scenario* s) {
-  r.ExpectKeys({"drag"});
-  const ConfigReader d = r.Child("drag");
-  d.ExpectKeys({"enabled", "mu1", "mu2"});
-  s->drag_enabled = d.GetBool("enabled", s->drag_enabled);
-  s->drag_mu1 = d.GetDouble("mu1", s->drag_mu1, 0.0, kInf, "N s/m");
-  s->drag_mu2 = d.GetDouble("mu2", s->drag_mu2, 0.0, kInf, "N s^2/m^2");
+  r.ExpectKeys(SectionKeys("disturbance"));
+  ReadSection(r.Child("drag"), "disturbance.drag", s);
 }
 
 void ReadRotors(const ConfigReader& root, Scenario* s) {
@@ -285,10 +270,7 @@ void ReadTrajectory(const ConfigReader& r, Scenario* s) {
 }
 
 void ReadSimulation(const ConfigReader& r, Scenario* s) {
-  r.ExpectKeys({"duration", "log_period", "integrator", "relative_tolerance", "absolute_tolerance",
-                "max_steps", "max_step_size", "rk4_step_size"});
-  s->duration = r.GetPositive("duration", s->duration, "s");
-  s->log_period = r.GetPositive("log_period", s->log_period, "s");
+  ReadSection(r, "simulation", s);
   if (s->log_period > s->duration) r.Fail("log_period", "expected log_period <= duration");
   SimulatorConfig& c = s->integrator;
   const std::string method =
@@ -296,22 +278,16 @@ void ReadSimulation(const ConfigReader& r, Scenario* s) {
   c.integrator = method == "cvode_bdf" ? SimulatorConfig::Integrator::kCvodeBdf
                  : method == "rk4"     ? SimulatorConfig::Integrator::kRungeKutta4
                                        : SimulatorConfig::Integrator::kCvodeAdams;
-  c.relative_tolerance = r.GetDouble("relative_tolerance", c.relative_tolerance, 1e-14, 1e-1);
-  c.absolute_tolerance = r.GetDouble("absolute_tolerance", c.absolute_tolerance, 1e-16, 1.0);
   c.max_steps = r.GetInt("max_steps", static_cast<int>(c.max_steps), 1, 100000000);
-  c.max_step_size = r.GetDouble("max_step_size", c.max_step_size, 0.0, kInf, "s (0: unlimited)");
-  c.rk4_step_size = r.GetDouble("rk4_step_size", c.rk4_step_size, 1e-7, 1.0, "s");
 }
 
 Scenario Read(const ConfigReader& root, const std::string& base) {
-  root.ExpectKeys({"name", "seed", "vehicle", "payload", "initial_state", "controller",
-                   "disturbance", "rotors", "wind", "measurement", "trajectory", "simulation"});
+  root.ExpectKeys(SectionKeys(""));
   Scenario s;
   s.name = root.GetString("name", std::filesystem::path(root.source()).stem().string());
   ReadVehicle(root.Child("vehicle"), &s);
   const ConfigReader payload = root.Child("payload");
-  payload.ExpectKeys({"mass", "changes"});
-  s.vehicle.payload_mass = payload.GetPositive("mass", s.vehicle.payload_mass, "kg");
+  ReadSection(payload, "payload", &s);
   for (const ConfigReader& c : payload.Sequence("changes")) {
     c.ExpectKeys({"time", "mass"});
     if (!c.Has("time")) c.Fail("time", "missing (s)");
@@ -378,30 +354,17 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
   using nlohmann::json;
   json j;
   j["name"] = s.name;
-  j["vehicle"] = {{"quadrotor_mass", s.vehicle.quadrotor_mass},
-                  {"inertia", Vec(s.vehicle.inertia_diagonal)},
-                  {"cable_length", s.vehicle.cable_length},
-                  {"gravity", s.vehicle.gravity}};
-  j["payload"] = {{"mass", s.vehicle.payload_mass}};
   if (!s.payload_changes.empty()) {
     nlohmann::json changes = nlohmann::json::array();
     for (const auto& c : s.payload_changes) changes.push_back({{"time", c.time}, {"mass", c.mass}});
     j["payload"]["changes"] = changes;
   }
-  j["initial_state"] = {
-      {"position", Vec(s.initial_position)},     {"velocity", Vec(s.initial_velocity)},
-      {"swing", Vec(s.initial_swing)},           {"swing_rate", Vec(s.initial_swing_rate)},
-      {"quaternion", Vec(s.initial_quaternion)}, {"body_rates", Vec(s.initial_body_rates)}};
+  j["initial_state"]["quaternion"] = Vec(s.initial_quaternion);
   j["controller"] = {
       {"type", ControllerTypeName(s.controller)},
       {"gain_schedule", s.gain_schedule_file.empty() ? "paper" : s.gain_schedule_file},
       {"gain_schedule_description", s.gain_schedule ? s.gain_schedule->description() : ""},
-      {"initial_mass_estimate", s.initial_mass_estimate},
-      {"max_mass_estimate", s.max_mass_estimate},
-      {"heading", Vec(s.heading)},
-      {"attitude",
-       {{"natural_frequency", s.attitude_natural_frequency},
-        {"damping_ratio", s.attitude_damping_ratio}}}};
+      {"initial_mass_estimate", s.initial_mass_estimate}};
   if (s.controller == ControllerType::kSmc) {
     const SlidingModeDesign d = ResolveSmcDesign(s);
     const SlidingModeGains g = ResolveSmcGains(s);
@@ -431,8 +394,6 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
           {"times", shaper.impulses.times},
           {"sample_period", shaper.sample_period}}}};
   }
-  j["disturbance"] = {
-      {"drag", {{"enabled", s.drag_enabled}, {"mu1", s.drag_mu1}, {"mu2", s.drag_mu2}}}};
   j["seed"] = s.seed;
   if (s.rotors.enabled) {
     const RotorConfiguration& c = s.rotors.configuration;
@@ -512,14 +473,8 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
   const char* method = c.integrator == SimulatorConfig::Integrator::kCvodeBdf      ? "cvode_bdf"
                        : c.integrator == SimulatorConfig::Integrator::kRungeKutta4 ? "rk4"
                                                                                    : "cvode_adams";
-  j["simulation"] = {{"duration", s.duration},
-                     {"log_period", s.log_period},
-                     {"integrator", method},
-                     {"relative_tolerance", c.relative_tolerance},
-                     {"absolute_tolerance", c.absolute_tolerance},
-                     {"max_steps", c.max_steps},
-                     {"max_step_size", c.max_step_size},
-                     {"rk4_step_size", c.rk4_step_size}};
+  j["simulation"] = {{"integrator", method}, {"max_steps", c.max_steps}};
+  WritePlainKeys(s, &j);
   return j;
 }
 
