@@ -44,7 +44,7 @@ TEST_F(AtomicFileTest, ReadOnlyDirectoryThrowsNamingPath) {
   fs::create_directories(locked);
   fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec);
   const std::string path = (locked / "out.csv").string();
-  EXPECT_THAT([&] { WriteCsv(path, Example()); },
+  EXPECT_THAT([&] { WriteFileAtomically(path, "t,x\n0,1\n"); },
               ::testing::ThrowsMessage<FileError>(::testing::HasSubstr(path)));
   fs::permissions(locked, fs::perms::owner_all);
   EXPECT_TRUE(fs::is_empty(locked));
@@ -54,7 +54,7 @@ TEST_F(AtomicFileTest, ParentIsAFileThrows) {
   const std::string blocker = (dir_ / "plain_file").string();
   WriteFileAtomically(blocker, "x");
   const std::string path = blocker + "/out.csv";
-  EXPECT_THROW(WriteCsv(path, Example()), FileError);
+  EXPECT_THROW(WriteFileAtomically(path, "t,x\n0,1\n"), FileError);
   EXPECT_EQ(Listing(), std::set<std::string>{"plain_file"});
 }
 
