@@ -31,23 +31,42 @@ std::string GetAlternative(const ConfigReader& r, const std::string& key,
                   (nearest.empty() ? "" : "; did you mean '" + nearest + "'?"));
 }
 
-template <int N>
-Eigen::Matrix<double, N, 1> GetGains(const ConfigReader& k, const std::string& key) {
-  k.Require(key, "a list of " + std::to_string(N) + " finite numbers >= 0");
-  return k.GetVector(key, Eigen::Matrix<double, N, 1>::Zero(), 0.0);
+// The keys of one knot, read, checked and written from this one table. size 0: a scalar.
+struct KnotKey {
+  const char* name;
+  int size;
+  const char* unit;
+  double* (*value)(GainKnot&);
+};
+
+const std::vector<KnotKey>& KnotKeys() {
+  static const std::vector<KnotKey> keys = {
+      {"mass", 0, "kg", [](GainKnot& k) { return &k.mass; }},
+      {"kpq", 3, "1/s^2", [](GainKnot& k) { return k.gains.kpq.data(); }},
+      {"kdq", 3, "1/s", [](GainKnot& k) { return k.gains.kdq.data(); }},
+      {"kpl", 2, "1/s^2", [](GainKnot& k) { return k.gains.kpl.data(); }},
+      {"kdl", 2, "1/s", [](GainKnot& k) { return k.gains.kdl.data(); }},
+      {"km", 0, "kg s/m", [](GainKnot& k) { return &k.gains.km; }},
+  };
+  return keys;
 }
 
 GainKnot ReadKnot(const ConfigReader& k) {
-  k.ExpectKeys({"mass", "kpq", "kdq", "kpl", "kdl", "km"});
+  std::vector<std::string> names;
+  for (const KnotKey& key : KnotKeys()) names.emplace_back(key.name);
+  k.ExpectKeys(names);
   GainKnot knot;
-  k.Require("mass", "a finite number >= 0, kg");
-  knot.mass = k.GetDouble("mass", 0.0, 0.0, kInf, "kg");
-  knot.gains.kpq = GetGains<3>(k, "kpq");
-  knot.gains.kdq = GetGains<3>(k, "kdq");
-  knot.gains.kpl = GetGains<2>(k, "kpl");
-  knot.gains.kdl = GetGains<2>(k, "kdl");
-  k.Require("km", "a finite number >= 0, kg s/m");
-  knot.gains.km = k.GetDouble("km", 0.0, 0.0, kInf, "kg s/m");
+  for (const KnotKey& key : KnotKeys()) {
+    double* value = key.value(knot);
+    if (key.size == 0) {
+      k.Require(key.name, std::string("a finite number >= 0, ") + key.unit);
+      *value = k.GetDouble(key.name, 0.0, 0.0, kInf, key.unit);
+      continue;
+    }
+    k.Require(key.name, "a list of " + std::to_string(key.size) + " finite numbers >= 0");
+    Eigen::Map<Eigen::VectorXd>(value, key.size) =
+        k.GetVector(key.name, Eigen::VectorXd::Zero(key.size), 0.0);
+  }
   return knot;
 }
 
@@ -79,11 +98,20 @@ std::unique_ptr<GainSchedule> Read(const ConfigReader& root) {
   }
 }
 
-template <class V>
-void EmitVector(YAML::Emitter* out, const char* key, const V& v) {
-  *out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (int i = 0; i < v.size(); ++i) *out << v(i);
-  *out << YAML::EndSeq;
+void EmitKnot(YAML::Emitter* out, GainKnot knot) {
+  *out << YAML::Flow << YAML::BeginMap;
+  for (const KnotKey& key : KnotKeys()) {
+    const double* value = key.value(knot);
+    *out << YAML::Key << key.name << YAML::Value;
+    if (key.size == 0) {
+      *out << *value;
+      continue;
+    }
+    *out << YAML::Flow << YAML::BeginSeq;
+    for (int i = 0; i < key.size; ++i) *out << value[i];
+    *out << YAML::EndSeq;
+  }
+  *out << YAML::EndMap;
 }
 
 }  // namespace
@@ -110,16 +138,7 @@ std::string EmitGainSchedule(const GainSchedule& schedule) {
                 ? "linear"
                 : "monotone_cubic");
     out << YAML::Key << "knots" << YAML::Value << YAML::BeginSeq;
-    for (const GainKnot& knot : k->knots()) {
-      out << YAML::Flow << YAML::BeginMap;
-      out << YAML::Key << "mass" << YAML::Value << knot.mass;
-      EmitVector(&out, "kpq", knot.gains.kpq);
-      EmitVector(&out, "kdq", knot.gains.kdq);
-      EmitVector(&out, "kpl", knot.gains.kpl);
-      EmitVector(&out, "kdl", knot.gains.kdl);
-      out << YAML::Key << "km" << YAML::Value << knot.gains.km;
-      out << YAML::EndMap;
-    }
+    for (const GainKnot& knot : k->knots()) EmitKnot(&out, knot);
     out << YAML::EndSeq;
   } else {
     throw std::invalid_argument("EmitGainSchedule: cannot write a '" + schedule.description() +

@@ -159,8 +159,9 @@ std::uint64_t ReadSeed(const ConfigReader& r) {
 }
 
 SweepConfig Read(const ConfigReader& r, const std::string& text, const std::string& base) {
-  r.ExpectKeys({"scenario", "seed", "mode", "flights", "repeats", "parameters", "overrides",
-                "metrics", "failure"});
+  std::vector<std::string> keys;
+  for (const SweepKey& k : SweepKeys()) keys.emplace_back(k.name);
+  r.ExpectKeys(keys);
   SweepConfig c;
   c.source = r.source();
   if (!r.Has("scenario")) r.Fail("scenario", "missing: the scenario file every flight starts from");
@@ -285,6 +286,35 @@ std::string SweepValue::ToYaml(int broadcast) const {
   YAML::Node list(YAML::NodeType::Sequence);
   for (int k = 0; k < broadcast; ++k) list.push_back(scalar);
   return EmitYaml(list);
+}
+
+const std::vector<SweepKey>& SweepKeys() {
+  static const std::vector<SweepKey> keys = {
+      {"scenario", "required",
+       "the scenario file every flight starts from, relative to the sweep file"},
+      {"seed", "0", "campaign seed, an integer in [0, 2⁶⁴ − 1]"},
+      {"mode", "`monte_carlo`", "`monte_carlo` (random samples) or `grid` (every combination)"},
+      {"flights", "required (Monte Carlo)", "number of flights; not allowed with `grid`"},
+      {"repeats", "1 (grid)",
+       "flights per grid point, each with its own seed (e.g. several turbulence realisations)"},
+      {"parameters", "none", "list of swept keys, below"},
+      {"overrides", "none",
+       "mapping of dotted scenario keys to values set for every flight, e.g. "
+       "`{simulation.duration: 10, wind.mean: [2, 0, 0]}`"},
+      {"metrics", "all", "which metrics to record, from the list below, in that column order"},
+      {"failure", "none",
+       "mapping metric → largest value of a successful flight, e.g. "
+       "`{steady_state_position_error: 0.05}`"},
+  };
+  return keys;
+}
+
+std::string SweepKeysMarkdown() {
+  std::string md = "| key | default | meaning |\n|---|---|---|\n";
+  for (const SweepKey& k : SweepKeys()) {
+    md += std::string("| `") + k.name + "` | " + k.default_text + " | " + k.meaning + " |\n";
+  }
+  return md;
 }
 
 const std::vector<std::string>& SweepMetricNames() {

@@ -69,6 +69,18 @@ struct SweepConfig {
   std::string hash;
 };
 
+/// One top-level key of a sweep file, as docs/sweeps.md lists it.
+struct SweepKey {
+  const char* name;
+  const char* default_text;
+  const char* meaning;
+};
+/// Every top-level key of a sweep file, in the order of docs/sweeps.md; the reader accepts
+/// exactly these.
+const std::vector<SweepKey>& SweepKeys();
+/// The key table of docs/sweeps.md (header included).
+std::string SweepKeysMarkdown();
+
 /// Every metric a campaign can record per flight, in the default output order.
 const std::vector<std::string>& SweepMetricNames();
 

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "config/config_error.h"
@@ -151,6 +152,15 @@ TEST(GainScheduleYamlTest, MissingFileNamesThePath) {
   } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), HasSubstr("/nonexistent/dir/gains.yaml"));
   }
+}
+
+TEST(GainScheduleYamlTest, EmitsTheDesignedExampleByteForByte) {
+  // examples/schedules/designed.yaml was written by `slung design` (SaveGainSchedule).
+  const std::string path = std::string(SLUNG_SOURCE_DIR) + "/examples/schedules/designed.yaml";
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(EmitGainSchedule(*LoadGainSchedule(path)), text.str());
 }
 
 TEST(GainScheduleYamlTest, UnsupportedScheduleTypeIsRejectedOnSave) {

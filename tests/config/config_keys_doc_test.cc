@@ -1,5 +1,5 @@
-// docs/scenarios.md's key table is the one ScenarioKeys() generates, and the defaults the table
-// documents are the ones Scenario has.
+// The key tables of docs/scenarios.md and docs/sweeps.md are the ones the readers' key tables
+// generate, and the defaults the scenario table documents are the ones Scenario has.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -12,6 +12,7 @@
 
 #include "config/scenario.h"
 #include "config/scenario_keys.h"
+#include "config/sweep_config.h"
 
 namespace slung {
 namespace {
@@ -35,16 +36,24 @@ std::string TableAt(const std::string& markdown, const std::string& header) {
   return markdown.substr(start, end - start);
 }
 
+// Checks the table of docs/`doc` against `expected`; on a difference writes the generated
+// table to the build directory, to paste into the page.
+void ExpectDocTable(const std::string& doc, const std::string& expected) {
+  const std::string header = expected.substr(0, expected.find('\n') + 1);
+  const std::string table =
+      TableAt(ReadText(std::string(SLUNG_SOURCE_DIR) + "/docs/" + doc), header);
+  const std::string generated = std::string(SLUNG_BINARY_DIR) + "/" + doc;
+  if (table != expected) std::ofstream(generated) << expected;
+  EXPECT_EQ(table, expected) << "docs/" << doc << "'s key table differs from the reader's key "
+                             << "table; the generated one is in " << generated;
+}
+
 TEST(ScenarioKeysDocTest, DocsTableIsTheGeneratedOne) {
-  const std::string expected = ScenarioKeysMarkdown();
-  const std::string doc = TableAt(ReadText(std::string(SLUNG_SOURCE_DIR) + "/docs/scenarios.md"),
-                                  "| key | default | unit | source of the default |\n");
-  if (doc != expected) {
-    // The table to paste into docs/scenarios.md.
-    std::ofstream(std::string(SLUNG_BINARY_DIR) + "/scenario_keys.md") << expected;
-  }
-  EXPECT_EQ(doc, expected) << "docs/scenarios.md's key table differs from ScenarioKeys(); the "
-                              "generated table is in build/scenario_keys.md";
+  ExpectDocTable("scenarios.md", ScenarioKeysMarkdown());
+}
+
+TEST(SweepKeysDocTest, DocsTableIsTheGeneratedOne) {
+  ExpectDocTable("sweeps.md", SweepKeysMarkdown());
 }
 
 // The leading number of `text`, or of each entry of "[a, b, c]".
