@@ -38,6 +38,19 @@ std::string NearestMatch(const std::string& word, const std::vector<std::string>
   return best_distance <= limit ? best : "";
 }
 
+std::vector<std::string> ChildNames(const std::vector<std::string>& paths,
+                                    const std::string& section) {
+  std::vector<std::string> names;
+  const std::string prefix = section.empty() ? "" : section + ".";
+  for (const std::string& path : paths) {
+    if (path.rfind(prefix, 0) != 0) continue;
+    const std::string rest = path.substr(prefix.size());
+    const std::string name = rest.substr(0, rest.find('.'));
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  }
+  return names;
+}
+
 ConfigReader ConfigReader::Load(const std::string& path, const std::string& what) {
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open " + what + " (missing or unreadable)");

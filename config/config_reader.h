@@ -77,6 +77,11 @@ class ConfigReader {
   std::string prefix_;
 };
 
+/// The direct child names of `section` ("" for the top level) among dotted `paths`, in order
+/// of first appearance: the keys a key table allows in that section.
+std::vector<std::string> ChildNames(const std::vector<std::string>& paths,
+                                    const std::string& section);
+
 /// Levenshtein distance, for "did you mean" suggestions.
 int EditDistance(const std::string& a, const std::string& b);
 /// The element of `candidates` nearest to `word` ("" if none is close).

@@ -12,6 +12,13 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// The keys DesignKeys() allows in `section` ("" for the top level).
+std::vector<std::string> Keys(const std::string& section) {
+  std::vector<std::string> paths;
+  for (const DesignKey& k : DesignKeys()) paths.emplace_back(k.path);
+  return ChildNames(paths, section);
+}
+
 std::string Num(double x) {
   std::ostringstream out;
   out << x;
@@ -76,8 +83,7 @@ GainRange Range(double min, double max, double initial) {
 DesignConfig Read(const ConfigReader& root, const std::string& base) {
   DesignConfig c;
   c.source = root.source();
-  root.ExpectKeys({"name", "parametrisation", "objective", "constraints", "start", "smooth_stage",
-                   "global_stage", "local_stage", "report"});
+  root.ExpectKeys(Keys(""));
   c.name = root.GetString("name", c.name);
 
   // Defaults bracket Table 2 (K_pq = diag(1, 1, 6), K_dq ≈ 3, 7, K_pL ≈ 3.2 m, K_dL ≈ 2 m).
@@ -91,7 +97,7 @@ DesignConfig Read(const ConfigReader& root, const std::string& base) {
   c.km.min = c.km.max = c.km.initial = 1.0 / 3.0;
 
   const ConfigReader p = root.Child("parametrisation");
-  p.ExpectKeys({"knots", "interpolation", "gains"});
+  p.ExpectKeys(Keys("parametrisation"));
   c.knots = p.GetNumberList("knots", c.knots, 0.0, 100.0, "kg");
   for (size_t i = 1; i < c.knots.size(); ++i) {
     if (!(c.knots[i] > c.knots[i - 1])) {
@@ -104,30 +110,28 @@ DesignConfig Read(const ConfigReader& root, const std::string& base) {
           ? KnotGainSchedule::Interpolation::kPiecewiseLinear
           : KnotGainSchedule::Interpolation::kMonotoneCubic;
   const ConfigReader g = p.Child("gains");
-  std::vector<std::string> gain_keys(kKnotGainNames.begin(), kKnotGainNames.end());
-  gain_keys.push_back("km");
-  g.ExpectKeys(gain_keys);
+  g.ExpectKeys(Keys("parametrisation.gains"));
   for (int i = 0; i < kNumKnotGains; ++i) c.gains[i] = ReadRange(g, kKnotGainNames[i], c.gains[i]);
   c.km = ReadRange(g, "km", c.km);
 
   const ConfigReader o = root.Child("objective");
-  o.ExpectKeys({"scenarios", "masses", "weights", "log_period"});
+  o.ExpectKeys(Keys("objective"));
   c.scenario_files = o.GetStringList("scenarios", "file names");
   if (c.scenario_files.empty()) o.Fail("scenarios", "expected at least one scenario file");
   c.scenarios = LoadScenarios(o, "scenarios", &c.scenario_files, base);
   c.masses = o.GetNumberList("masses", c.masses, 0.0, 100.0, "kg");
   const ConfigReader w = o.Child("weights");
-  w.ExpectKeys({"x", "y", "z", "alpha", "beta"});
+  w.ExpectKeys(Keys("objective.weights"));
   const char* channels[] = {"x", "y", "z", "alpha", "beta"};
   for (int i = 0; i < 5; ++i) c.weights[i] = w.GetDouble(channels[i], 1.0, 0.0, kInf, "(>= 0)");
   if (c.weights.sum() <= 0.0) w.Fail("x", "expected at least one positive weight");
   c.log_period = o.GetDouble("log_period", c.log_period, 1e-4, 1.0, "s");
 
   const ConfigReader k = root.Child("constraints");
-  k.ExpectKeys({"margin", "stability_masses", "max_thrust"});
+  k.ExpectKeys(Keys("constraints"));
   c.margin = k.GetDouble("margin", c.margin, 0.0, 100.0, "1/s");
   const ConfigReader sm = k.Child("stability_masses");
-  sm.ExpectKeys({"min", "max", "step"});
+  sm.ExpectKeys(Keys("constraints.stability_masses"));
   c.stability_mass_min = sm.GetDouble("min", c.stability_mass_min, 0.0, 100.0, "kg");
   c.stability_mass_max =
       sm.GetDouble("max", c.stability_mass_max, c.stability_mass_min, 100.0, "kg (>= min)");
@@ -150,7 +154,7 @@ DesignConfig Read(const ConfigReader& root, const std::string& base) {
   }
 
   const ConfigReader s1 = root.Child("smooth_stage");
-  s1.ExpectKeys({"enabled", "max_iterations", "mass_step"});
+  s1.ExpectKeys(Keys("smooth_stage"));
   c.smooth_enabled = s1.GetBool("enabled", c.smooth_enabled);
   c.smooth_max_iterations = s1.GetInt("max_iterations", c.smooth_max_iterations, 1, 100000);
   c.smooth_mass_step = s1.GetDouble("mass_step", c.smooth_mass_step, 1e-3, 10.0, "kg");
@@ -159,26 +163,77 @@ DesignConfig Read(const ConfigReader& root, const std::string& base) {
   }
 
   const ConfigReader s2 = root.Child("global_stage");
-  s2.ExpectKeys({"enabled", "max_evaluations", "seed"});
+  s2.ExpectKeys(Keys("global_stage"));
   c.global_enabled = s2.GetBool("enabled", c.global_enabled);
   c.global_max_evaluations = s2.GetInt("max_evaluations", c.global_max_evaluations, 1, 10000000);
   c.seed = s2.GetInt("seed", c.seed, 0, 2147483647);
 
   const ConfigReader s3 = root.Child("local_stage");
-  s3.ExpectKeys({"max_evaluations", "initial_step", "xtol_rel"});
+  s3.ExpectKeys(Keys("local_stage"));
   c.local_max_evaluations = s3.GetInt("max_evaluations", c.local_max_evaluations, 0, 10000000);
   c.local_initial_step =
       s3.GetDouble("initial_step", c.local_initial_step, 1e-6, 10.0, "(log-gain units)");
   c.local_xtol_rel = s3.GetDouble("xtol_rel", c.local_xtol_rel, 0.0, 1.0);
 
   const ConfigReader rep = root.Child("report");
-  rep.ExpectKeys({"scenarios"});
+  rep.ExpectKeys(Keys("report"));
   c.report_files = rep.GetStringList("scenarios", "file names");
   c.report_scenarios = LoadScenarios(rep, "scenarios", &c.report_files, base);
   return c;
 }
 
 }  // namespace
+
+const std::vector<DesignKey>& DesignKeys() {
+  static const std::vector<DesignKey> keys = {
+      {"name", "`design`", "names the run in the summaries"},
+      {"parametrisation.knots", "[0, 0.4, 0.8, 1.2]",
+       "payload-mass knots, kg, strictly increasing"},
+      {"parametrisation.interpolation", "`monotone_cubic`", "`monotone_cubic` (PCHIP) or `linear`"},
+      {"parametrisation.gains.kpq_xy", "min 0.2, max 10, initial 1",
+       "K_pq,xy at every knot, 1/s²; each gain is `{min, max, initial}` or `{fixed: value}`"},
+      {"parametrisation.gains.kpq_z", "min 1, max 30, initial 6", "K_pq,z, 1/s²"},
+      {"parametrisation.gains.kdq_xy", "min 0.5, max 15, initial 3", "K_dq,xy, 1/s"},
+      {"parametrisation.gains.kdq_z", "min 1, max 20, initial 7", "K_dq,z, 1/s"},
+      {"parametrisation.gains.kpl", "min 0.1, max 20, initial 2", "K_pL, 1/s²"},
+      {"parametrisation.gains.kdl", "min 0.1, max 15, initial 1.5", "K_dL, 1/s"},
+      {"parametrisation.gains.km", "fixed 1/3", "k_m, kg s/m, one for all masses"},
+      {"objective.scenarios", "required", "scenario files flown per evaluation (var_param)"},
+      {"objective.masses", "[0.1, 0.4, 0.7, 1.0, 1.2]", "true payload masses, kg"},
+      {"objective.weights.x", "1", "weight of the IAE of x (likewise y, z, alpha, beta)"},
+      {"objective.weights.y", "1", ""},
+      {"objective.weights.z", "1", ""},
+      {"objective.weights.alpha", "1", ""},
+      {"objective.weights.beta", "1", ""},
+      {"objective.log_period", "0.01", "s, sampling of the flights for IAE and peak thrust"},
+      {"constraints.margin", "0.1", "σ, 1/s: max Re λ(A2(m)) ≤ −σ on the stability grid"},
+      {"constraints.stability_masses.min", "0", "kg"},
+      {"constraints.stability_masses.max", "1.5", "kg"},
+      {"constraints.stability_masses.step", "0.01", "kg"},
+      {"constraints.max_thrust", "30", "N, over every simulated flight"},
+      {"start", "`smooth`",
+       "`smooth` (the H2 stage), `initial` (the initial gains) or a schedule file"},
+      {"smooth_stage.enabled", "true", "Ipopt on the H2 cost"},
+      {"smooth_stage.max_iterations", "60", ""},
+      {"smooth_stage.mass_step", "0.1", "kg, grid of the H2 cost"},
+      {"global_stage.enabled", "false", "a global search before the local one"},
+      {"global_stage.max_evaluations", "200", ""},
+      {"global_stage.seed", "1", ""},
+      {"local_stage.max_evaluations", "600", "COBYLA evaluations"},
+      {"local_stage.initial_step", "0.3", "COBYLA's initial step in log-gain space"},
+      {"local_stage.xtol_rel", "1e-4", ""},
+      {"report.scenarios", "none", "comparison cases for the summary, flown as written"},
+  };
+  return keys;
+}
+
+std::string DesignKeysMarkdown() {
+  std::string md = "| key | default | meaning |\n|---|---|---|\n";
+  for (const DesignKey& k : DesignKeys()) {
+    md += std::string("| `") + k.path + "` | " + k.default_text + " | " + k.meaning + " |\n";
+  }
+  return md;
+}
 
 std::vector<double> DesignConfig::StabilityMasses() const {
   std::vector<double> masses;

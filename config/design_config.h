@@ -76,6 +76,18 @@ struct DesignConfig {
   std::vector<double> StabilityMasses() const;
 };
 
+/// One key of DESIGN.yaml, as docs/design.md lists it.
+struct DesignKey {
+  const char* path;  ///< dotted, "constraints.stability_masses.step"
+  const char* default_text;
+  const char* meaning;
+};
+/// Every key of DESIGN.yaml, in the order of docs/design.md; each section of the reader
+/// accepts exactly the keys listed under it.
+const std::vector<DesignKey>& DesignKeys();
+/// The key table of docs/design.md (header included).
+std::string DesignKeysMarkdown();
+
 /// Loads DESIGN.yaml. Throws ConfigError naming the file, key and expected value or range.
 /// Relative file names inside resolve against the config file's directory.
 DesignConfig LoadDesignConfig(const std::string& path);

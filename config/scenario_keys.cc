@@ -186,16 +186,9 @@ const std::vector<ScenarioKey>& ScenarioKeys() {
 }
 
 std::vector<std::string> SectionKeys(const std::string& section) {
-  std::vector<std::string> names;
-  const std::string prefix = section.empty() ? "" : section + ".";
-  for (const ScenarioKey& k : ScenarioKeys()) {
-    const std::string path = k.path;
-    if (path.rfind(prefix, 0) != 0) continue;
-    const std::string rest = path.substr(prefix.size());
-    const std::string name = rest.substr(0, rest.find('.'));
-    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
-  }
-  return names;
+  std::vector<std::string> paths;
+  for (const ScenarioKey& k : ScenarioKeys()) paths.emplace_back(k.path);
+  return ChildNames(paths, section);
 }
 
 void ReadPlainKeys(const ConfigReader& r, const std::string& section, Scenario* s) {

@@ -1,5 +1,5 @@
-// The key tables of docs/scenarios.md and docs/sweeps.md are the ones the readers' key tables
-// generate, and the defaults the scenario table documents are the ones Scenario has.
+// The key tables of docs/scenarios.md, docs/design.md and docs/sweeps.md are the ones the readers'
+// key tables generate, and the defaults the scenario table documents are the ones Scenario has.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "config/design_config.h"
 #include "config/scenario.h"
 #include "config/scenario_keys.h"
 #include "config/sweep_config.h"
@@ -50,6 +51,10 @@ void ExpectDocTable(const std::string& doc, const std::string& expected) {
 
 TEST(ScenarioKeysDocTest, DocsTableIsTheGeneratedOne) {
   ExpectDocTable("scenarios.md", ScenarioKeysMarkdown());
+}
+
+TEST(DesignKeysDocTest, DocsTableIsTheGeneratedOne) {
+  ExpectDocTable("design.md", DesignKeysMarkdown());
 }
 
 TEST(SweepKeysDocTest, DocsTableIsTheGeneratedOne) {
