@@ -38,7 +38,8 @@ ScenarioKey Vector(const char* path, int size, const char* default_text, const c
           description, nullptr,       nullptr, vector, size};
 }
 
-std::vector<ScenarioKey> MakeKeys() {
+// Vehicle, payload, initial state and controller.
+std::vector<ScenarioKey> VehicleAndControllerKeys() {
   return {
       Custom("name", "file name without extension", "", ""),
       Positive("vehicle.quadrotor_mass", "1.008", "kg", "paper Sec. IV ($m_q$)",
@@ -96,6 +97,12 @@ std::vector<ScenarioKey> MakeKeys() {
       Custom("controller.smc", "`tuning: match_var_param`", "",
              "the sliding-mode baseline's keys (used with `type: smc`), listed in "
              "[baseline.md](baseline.md) §6"),
+  };
+}
+
+// Drag, seed and the real-conditions sections.
+std::vector<ScenarioKey> DisturbanceKeys() {
+  return {
       Flag("disturbance.drag.enabled", "true", "eq. (94) is on in every paper simulation",
            [](Scenario& s) -> bool& { return s.drag_enabled; }),
       Number("disturbance.drag.mu1", 0.0, kInf, "0.172", "N s/m", "eq. (94)",
@@ -141,6 +148,12 @@ std::vector<ScenarioKey> MakeKeys() {
       Custom("measurement", "absent: the exact state, continuously", "",
              "present: sampled, noisy measurement and digital control "
              "([measurement.md](measurement.md) lists its keys)"),
+  };
+}
+
+// Reference trajectory and integration.
+std::vector<ScenarioKey> TrajectoryAndSimulationKeys() {
+  return {
       Custom("trajectory.type", "`set_point`", "", "`set_point`, `helix` or `minimum_jerk`"),
       Custom("trajectory.position", "[1, 1, 1]", "m", "set point, Sec. IV-A"),
       Custom("trajectory.radius", "1", "m",
@@ -169,6 +182,14 @@ std::vector<ScenarioKey> MakeKeys() {
       Number("simulation.rk4_step_size", 1e-7, 1.0, "0.001", "s", "RK4 only",
              [](Scenario& s) -> double& { return s.integrator.rk4_step_size; }),
   };
+}
+
+std::vector<ScenarioKey> MakeKeys() {
+  std::vector<ScenarioKey> keys = VehicleAndControllerKeys();
+  for (const auto& part : {DisturbanceKeys(), TrajectoryAndSimulationKeys()}) {
+    keys.insert(keys.end(), part.begin(), part.end());
+  }
+  return keys;
 }
 
 std::string SectionOf(const std::string& path) {
