@@ -93,7 +93,7 @@ void AddPositionController(Wiring* w) {
   model.cable_length = s.vehicle.cable_length;
   model.gravity = s.vehicle.gravity;
   model.heading = s.heading;
-  if (s.controller == "smc") {
+  if (s.controller == ControllerType::kSmc) {
     w->position = w->builder.AddSystem<SlidingModeController>(model, ResolveSmcGains(s));
     const ResolvedShaper shaper = ResolveSmcShaper(s);
     // Before t = 0 the reference is taken to be the initial state at rest, so a set point

@@ -45,11 +45,7 @@ const PaperCase* FindPaperCase(const std::string& name) {
   return nullptr;
 }
 
-Scenario MakePaperScenario(const PaperCase& paper_case, const std::string& controller) {
-  if (controller != "var_param" && controller != "smc") {
-    throw std::invalid_argument("MakePaperScenario: controller must be var_param or smc, got '" +
-                                controller + "'");
-  }
+Scenario MakePaperScenario(const PaperCase& paper_case, ControllerType controller) {
   Scenario s;
   const std::string mass = paper_case.payload_mass == 1.0 ? "1kg" : "0.5kg";
   s.name = std::string(paper_case.helix ? "paper-helix-" : "paper-p2p-") + mass;

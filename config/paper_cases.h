@@ -27,10 +27,10 @@ std::string PaperCaseNames();
 /// The case of PaperCases() called `name`, or nullptr.
 const PaperCase* FindPaperCase(const std::string& name);
 
-/// The scenario of `paper_case` flown with `controller` ("var_param" or "smc"): every value the
+/// The scenario of `paper_case` flown with `controller`: every value the
 /// default of Scenario (the paper's where it gives one, docs/scenarios.md) except payload,
 /// trajectory and initial position; identical to examples/scenarios/paper-*.yaml with
 /// controller.type set (tested). Throws std::invalid_argument for another controller.
-Scenario MakePaperScenario(const PaperCase& paper_case, const std::string& controller);
+Scenario MakePaperScenario(const PaperCase& paper_case, ControllerType controller);
 
 }  // namespace slung

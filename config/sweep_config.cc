@@ -9,6 +9,7 @@
 
 #include "common/string_format.h"
 #include "config/config_reader.h"
+#include "config/internal/yaml_node.h"
 
 namespace slung {
 namespace {
@@ -50,7 +51,7 @@ SweepValue ScalarValue(const ConfigReader& r, const std::string& key, const YAML
 }
 
 std::vector<SweepValue> ValueList(const ConfigReader& r, const std::string& key) {
-  const YAML::Node node = r.node()[key];
+  const YAML::Node node = YamlAt(r, key);
   if (!node.IsSequence() || node.size() == 0) {
     r.Fail(key, "expected a non-empty list of values, e.g. [0.5, 1.0]");
   }
@@ -140,7 +141,7 @@ SweepParameter ReadParameter(const ConfigReader& p, SweepConfig::Mode mode) {
 
 std::uint64_t ReadSeed(const ConfigReader& r) {
   if (!r.Has("seed")) return 0;
-  const YAML::Node n = r.node()["seed"];
+  const YAML::Node n = YamlAt(r, "seed");
   std::uint64_t seed = 0;
   const std::string text = n.IsScalar() ? n.Scalar() : "";
   if (!n.IsScalar() || text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
@@ -151,8 +152,9 @@ std::uint64_t ReadSeed(const ConfigReader& r) {
 }
 
 SweepConfig Read(const ConfigReader& r, const std::string& text, const std::string& base) {
-  r.ExpectKeys({"scenario", "seed", "mode", "flights", "repeats", "parameters", "overrides",
-                "metrics", "failure"});
+  std::vector<std::string> keys;
+  for (const SweepKey& k : SweepKeys()) keys.emplace_back(k.name);
+  r.ExpectKeys(keys);
   SweepConfig c;
   c.source = r.source();
   if (!r.Has("scenario")) r.Fail("scenario", "missing: the scenario file every flight starts from");
@@ -192,19 +194,18 @@ SweepConfig Read(const ConfigReader& r, const std::string& text, const std::stri
     c.flights = static_cast<int>(points);
   }
   const ConfigReader overrides = r.Child("overrides");
-  for (const auto& entry : overrides.node()) {
-    const std::string key = entry.first.as<std::string>();
+  for (const std::string& key : overrides.Keys()) {
     if (key.empty() || key == "seed" || key.front() == '.' || key.back() == '.') {
       overrides.Fail(key, "expected a dotted scenario key other than seed");
     }
     for (const SweepParameter& p : c.parameters) {
       if (p.key == key) overrides.Fail(key, "is also a swept parameter");
     }
-    c.overrides.emplace_back(key, YAML::Clone(entry.second));
+    c.overrides.emplace_back(key, EmitYaml(YamlAt(overrides, key)));
   }
   const std::vector<std::string>& names = SweepMetricNames();
   if (r.Has("metrics")) {
-    const YAML::Node m = r.node()["metrics"];
+    const YAML::Node m = YamlAt(r, "metrics");
     if (!m.IsSequence() || m.size() == 0) r.Fail("metrics", "expected a non-empty list of names");
     for (const YAML::Node& n : m) {
       const std::string name = n.IsScalar() ? n.Scalar() : "";
@@ -270,14 +271,43 @@ std::string SweepValue::ToString() const {
   return is_number ? FormatNumber("%.10g", number) : text;
 }
 
-YAML::Node SweepValue::ToYaml(int broadcast) const {
-  if (is_list) return YAML::Load(text);
-  if (!is_number) return YAML::Node(text);
+std::string SweepValue::ToYaml(int broadcast) const {
+  if (is_list) return text;
+  if (!is_number) return EmitYaml(YAML::Node(text));
   const std::string scalar = RoundTrip(number);
-  if (broadcast <= 0) return YAML::Node(scalar);
+  if (broadcast <= 0) return EmitYaml(YAML::Node(scalar));
   YAML::Node list(YAML::NodeType::Sequence);
   for (int k = 0; k < broadcast; ++k) list.push_back(scalar);
-  return list;
+  return EmitYaml(list);
+}
+
+const std::vector<SweepKey>& SweepKeys() {
+  static const std::vector<SweepKey> keys = {
+      {"scenario", "required",
+       "the scenario file every flight starts from, relative to the sweep file"},
+      {"seed", "0", "campaign seed, an integer in [0, 2⁶⁴ − 1]"},
+      {"mode", "`monte_carlo`", "`monte_carlo` (random samples) or `grid` (every combination)"},
+      {"flights", "required (Monte Carlo)", "number of flights; not allowed with `grid`"},
+      {"repeats", "1 (grid)",
+       "flights per grid point, each with its own seed (e.g. several turbulence realisations)"},
+      {"parameters", "none", "list of swept keys, below"},
+      {"overrides", "none",
+       "mapping of dotted scenario keys to values set for every flight, e.g. "
+       "`{simulation.duration: 10, wind.mean: [2, 0, 0]}`"},
+      {"metrics", "all", "which metrics to record, from the list below, in that column order"},
+      {"failure", "none",
+       "mapping metric → largest value of a successful flight, e.g. "
+       "`{steady_state_position_error: 0.05}`"},
+  };
+  return keys;
+}
+
+std::string SweepKeysMarkdown() {
+  std::string md = "| key | default | meaning |\n|---|---|---|\n";
+  for (const SweepKey& k : SweepKeys()) {
+    md += std::string("| `") + k.name + "` | " + k.default_text + " | " + k.meaning + " |\n";
+  }
+  return md;
 }
 
 const std::vector<std::string>& SweepMetricNames() {

@@ -130,8 +130,9 @@ std::vector<ReproductionCase> RunReproduction(const ReproductionOptions& options
   }
   ParallelFor(flights, parallel, [&](int i) {
     ReproductionCase& rc = cases[i / 2];
-    const std::string controller = i % 2 == 0 ? "var_param" : "smc";
-    ReproductionFlight flight = Fly(MakePaperScenario(rc.paper, controller));
+    const ControllerType type = i % 2 == 0 ? ControllerType::kVarParam : ControllerType::kSmc;
+    const std::string controller = ControllerTypeName(type);
+    ReproductionFlight flight = Fly(MakePaperScenario(rc.paper, type));
     messages[i] = rc.paper.name + " " + controller + ": " +
                   StrFormat("%.1f", flight.result.simulated_time) + " s simulated in " +
                   StrFormat("%.2f", flight.result.wall_time) + " s wall (" +

@@ -39,7 +39,7 @@ void WriteTables(const std::vector<ReproductionCase>& cases, const std::string& 
   for (const ReproductionCase& rc : cases) {
     for (const auto* f : {&rc.var_param, &rc.smc}) {
       const std::string file =
-          path("runs/" + rc.paper.name + "-" + f->scenario.controller + ".csv");
+          path("runs/" + rc.paper.name + "-" + ControllerTypeName(f->scenario.controller) + ".csv");
       WriteCsv(file, f->result.log);
       files->runs.push_back(file);
     }
@@ -199,7 +199,7 @@ void AddParametersSection(const std::vector<ReproductionCase>& cases, ReportBuil
   report->Paragraph("The resolved scenario of every flight (every parameter actually used):");
   for (const ReproductionCase& rc : cases) {
     for (const auto* f : {&rc.var_param, &rc.smc}) {
-      report->Code(rc.paper.name + " " + f->scenario.controller,
+      report->Code(rc.paper.name + " " + ControllerTypeName(f->scenario.controller),
                    ScenarioToJson(f->scenario).dump(2));
     }
   }

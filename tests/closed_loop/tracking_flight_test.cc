@@ -10,14 +10,14 @@
 namespace slung {
 namespace {
 
-Scenario Short(const std::string& controller) {
+Scenario Short(ControllerType controller) {
   Scenario s = MakePaperScenario(PaperCases()[0], controller);  // p2p, 0.5 kg
   s.duration = 2.0;
   return s;
 }
 
 TEST(TrackingFlightTest, SamplesAtTheLogInstants) {
-  const TrackingFlight f = RunTrackingFlight(Short("var_param"));
+  const TrackingFlight f = RunTrackingFlight(Short(ControllerType::kVarParam));
   const TimeSeries& log = f.result.log;
   ASSERT_GT(log.size(), 10);
   ASSERT_EQ(f.tracking.size(), log.size());
@@ -41,7 +41,7 @@ TEST(TrackingFlightTest, SamplesAtTheLogInstants) {
 }
 
 TEST(TrackingFlightTest, TheSmcFollowsTheShapedReference) {
-  const TrackingFlight f = RunTrackingFlight(Short("smc"));
+  const TrackingFlight f = RunTrackingFlight(Short(ControllerType::kSmc));
   const TimeSeries& log = f.result.log;
   const int k = log.size() / 4;  // during the shaper's delay
   EXPECT_GT(std::abs(f.tracking.value(k, f.tracking.ColumnIndex("x_c")) -
@@ -50,7 +50,7 @@ TEST(TrackingFlightTest, TheSmcFollowsTheShapedReference) {
 }
 
 TEST(TrackingFlightTest, PayloadChangesAreRejected) {
-  Scenario s = Short("var_param");
+  Scenario s = Short(ControllerType::kVarParam);
   s.payload_changes.push_back({1.0, 0.2});
   EXPECT_THROW(RunTrackingFlight(s), std::invalid_argument);
 }

@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 using PaperFiguresTest = test::ScratchDirectoryTest;
 
-ReproductionFlight ShortFlight(const PaperCase& c, const std::string& controller) {
+ReproductionFlight ShortFlight(const PaperCase& c, ControllerType controller) {
   ReproductionFlight f;
   f.scenario = MakePaperScenario(c, controller);
   f.scenario.duration = 1.0;
@@ -31,8 +31,8 @@ std::vector<ReproductionCase> TwoShortCases() {
   std::vector<ReproductionCase> cases(2);
   for (int i = 0; i < 2; ++i) {
     cases[i].paper = PaperCases()[i == 0 ? 1 : 3];
-    cases[i].var_param = ShortFlight(cases[i].paper, "var_param");
-    cases[i].smc = ShortFlight(cases[i].paper, "smc");
+    cases[i].var_param = ShortFlight(cases[i].paper, ControllerType::kVarParam);
+    cases[i].smc = ShortFlight(cases[i].paper, ControllerType::kSmc);
   }
   return cases;
 }
