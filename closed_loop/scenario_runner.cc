@@ -8,6 +8,18 @@
 
 namespace slung {
 
+FlightResult CollectFlightResult(const ClosedLoop& loop, const Simulator& simulator,
+                                 std::chrono::steady_clock::time_point start) {
+  FlightResult result;
+  result.log = loop.logger->FindLog(simulator.get_context());
+  result.statistics = simulator.statistics();
+  result.integrator = simulator.integrator().description();
+  result.simulated_time = simulator.get_context().get_time();
+  result.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
 FlightResult RunScenario(const Scenario& scenario) {
   const auto start = std::chrono::steady_clock::now();
   ClosedLoop loop = BuildClosedLoop(scenario, /*log=*/true);
@@ -20,14 +32,7 @@ FlightResult RunScenario(const Scenario& scenario) {
         change.mass);
   }
   simulator.AdvanceTo(scenario.duration);
-  FlightResult result;
-  result.log = loop.logger->FindLog(simulator.get_context());
-  result.statistics = simulator.statistics();
-  result.integrator = simulator.integrator().description();
-  result.simulated_time = simulator.get_context().get_time();
-  result.wall_time =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
+  return CollectFlightResult(loop, simulator, start);
 }
 
 nlohmann::json MakeSummary(const Scenario& scenario, const FlightResult& result) {

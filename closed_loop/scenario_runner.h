@@ -1,10 +1,13 @@
 #pragma once
 
+#include <chrono>
 #include <nlohmann/json.hpp>
 
+#include "closed_loop/closed_loop.h"
 #include "config/scenario.h"
 #include "systems/framework/time_series.h"
 #include "systems/simulation/integrator.h"
+#include "systems/simulation/simulator.h"
 
 namespace slung {
 
@@ -16,6 +19,11 @@ struct FlightResult {
   double simulated_time = 0;  // s
   double wall_time = 0;       // s (not part of any deterministic output)
 };
+
+/// What `simulator` flew on `loop` so far: the log, solver statistics and the wall time since
+/// `start`.
+FlightResult CollectFlightResult(const ClosedLoop& loop, const Simulator& simulator,
+                                 std::chrono::steady_clock::time_point start);
 
 /// Builds the scenario's closed loop and flies it for scenario.duration. Throws
 /// SimulationError (with the simulated time) on a numerical or physical failure.

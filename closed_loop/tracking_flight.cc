@@ -48,13 +48,7 @@ TrackingFlight RunTrackingFlight(const Scenario& scenario) {
   if (simulator.get_context().get_time() < scenario.duration) {
     simulator.AdvanceTo(scenario.duration);
   }
-  FlightResult& result = flight.result;
-  result.log = loop.logger->FindLog(simulator.get_context());
-  result.statistics = simulator.statistics();
-  result.integrator = simulator.integrator().description();
-  result.simulated_time = simulator.get_context().get_time();
-  result.wall_time =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  flight.result = CollectFlightResult(loop, simulator, start);
   return flight;
 }
 

@@ -40,6 +40,7 @@ class Simulator {
   /// Replaces the integrator (default: from the config).
   void set_integrator(std::unique_ptr<Integrator> integrator);
   Integrator& integrator() { return *integrator_; }
+  const Integrator& integrator() const { return *integrator_; }
 
   /// Called with the context after every integrator step and after every event.
   void set_monitor(std::function<void(const Context&)> monitor) { monitor_ = std::move(monitor); }

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "config/config_error.h"
+#include "tests/common/scratch_directory.h"
 
 namespace slung {
 namespace {
@@ -16,20 +17,15 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-class SweepCampaignTest : public ::testing::Test {
+class SweepCampaignTest : public slung::test::ScratchDirectoryTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("slung_sweep_campaign_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    ScratchDirectoryTest::SetUp();
     // Short flights keep the test fast; the set point is the paper's.
     std::ofstream(dir_ / "scenario.yaml")
         << "payload: {mass: 0.5}\ntrajectory: {type: set_point, position: [1, 1, 1]}\n"
            "simulation: {duration: 2}\n";
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   SweepCampaign Make(const std::string& yaml) {
     return SweepCampaign(
@@ -44,8 +40,6 @@ class SweepCampaignTest : public ::testing::Test {
     ADD_FAILURE() << "no ConfigError for:\n" << yaml;
     return "";
   }
-
-  fs::path dir_;
 };
 
 TEST_F(SweepCampaignTest, UnknownOrMisspeltScenarioKeyIsRefusedAtStart) {

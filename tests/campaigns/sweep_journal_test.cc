@@ -13,6 +13,7 @@
 
 #include "common/atomic_file.h"
 #include "config/config_error.h"
+#include "tests/common/scratch_directory.h"
 
 namespace slung {
 namespace {
@@ -20,17 +21,12 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-class SweepJournalTest : public ::testing::Test {
+class SweepJournalTest : public slung::test::ScratchDirectoryTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("slung_sweep_journal_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    ScratchDirectoryTest::SetUp();
     std::ofstream(dir_ / "scenario.yaml") << "simulation: {duration: 1}\n";
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   SweepConfig Config(int flights) {
     return ParseSweepConfig("scenario: scenario.yaml\nflights: " + std::to_string(flights) +
@@ -45,8 +41,6 @@ class SweepJournalTest : public ::testing::Test {
     f.metrics = {a, b};
     return f;
   }
-
-  fs::path dir_;
 };
 
 TEST_F(SweepJournalTest, LinesRoundTripEveryDoubleExactly) {

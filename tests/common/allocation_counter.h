@@ -26,6 +26,24 @@ inline std::atomic<long> g_allocation_count{0};
 inline constexpr bool kAllocationCounting = SLUNG_COUNT_ALLOCATIONS != 0;
 /// Number of heap allocations so far in this process.
 inline long AllocationCount() { return g_allocation_count.load(std::memory_order_relaxed); }
+
+/// Counts the heap allocations made between its construction and count().
+class AllocationScope {
+ public:
+  AllocationScope() : start_(AllocationCount()) {}
+  long count() const { return AllocationCount() - start_; }
+
+ private:
+  long start_;
+};
+
+/// The number of heap allocations made while `body` runs.
+template <class F>
+long CountAllocations(F&& body) {
+  const AllocationScope scope;
+  body();
+  return scope.count();
+}
 }  // namespace slung::test
 
 #if SLUNG_COUNT_ALLOCATIONS

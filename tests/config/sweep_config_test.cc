@@ -12,6 +12,7 @@
 
 #include "config/config_error.h"
 #include "campaigns/sweep_campaign.h"
+#include "tests/common/scratch_directory.h"
 
 namespace slung {
 namespace {
@@ -19,17 +20,12 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-class SweepConfigTest : public ::testing::Test {
+class SweepConfigTest : public slung::test::ScratchDirectoryTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("slung_sweep_config_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    ScratchDirectoryTest::SetUp();
     std::ofstream(dir_ / "scenario.yaml") << "payload: {mass: 0.5}\nsimulation: {duration: 1}\n";
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   SweepConfig Parse(const std::string& yaml) {
     return ParseSweepConfig("scenario: scenario.yaml\n" + yaml, "sweep.yaml", dir_.string());
@@ -44,8 +40,6 @@ class SweepConfigTest : public ::testing::Test {
     ADD_FAILURE() << "no ConfigError for:\n" << yaml;
     return "";
   }
-
-  fs::path dir_;
 };
 
 TEST(SweepRandomTest, SplitMix64MatchesTheReferenceGenerator) {

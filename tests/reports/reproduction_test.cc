@@ -19,6 +19,7 @@
 #include "common/atomic_file.h"
 #include "config/scenario.h"
 #include "reports/reproduction_report.h"
+#include "tests/common/scratch_directory.h"
 
 namespace slung {
 namespace {
@@ -39,17 +40,8 @@ std::vector<std::vector<std::string>> ParseCsvRows(const std::string& text) {
   return rows;
 }
 
-class ReproductionTest : public ::testing::Test {
+class ReproductionTest : public slung::test::ScratchDirectoryTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("slung_reproduction_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
 };
 
 TEST(ReproductionOptionsTest, UnknownCaseIsRejectedWithTheValidNames) {

@@ -17,13 +17,14 @@
 #include "common/string_format.h"
 #include "config/gain_schedule_yaml.h"
 #include "stability/closed_loop_matrix.h"
+#include "tests/common/scratch_directory.h"
 
 namespace slung {
 namespace {
 
 namespace fs = std::filesystem;
 
-class ScheduleComparisonTest : public ::testing::Test {
+class ScheduleComparisonTest : public slung::test::ScratchDirectoryTest {
  protected:
   static void SetUpTestSuite() {
     ReproductionOptions options;
@@ -42,19 +43,10 @@ class ScheduleComparisonTest : public ::testing::Test {
     delete flown_;
     designed_.reset();
   }
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("slung_schedule_comparison_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
 
   static std::vector<ReproductionCase>* flown_;
   static std::shared_ptr<const GainSchedule> designed_;
   static ScheduleComparison* comparison_;
-  fs::path dir_;
 };
 
 std::vector<ReproductionCase>* ScheduleComparisonTest::flown_ = nullptr;

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "common/atomic_file.h"
+#include "tests/common/scratch_directory.h"
 
 namespace slung {
 namespace {
@@ -45,18 +46,12 @@ TEST(SweepStatisticsTest, MomentsOverFiniteValuesAndNonFiniteCounted) {
   EXPECT_TRUE(std::isnan(empty.mean));
 }
 
-class SweepReportTest : public ::testing::Test {
+class SweepReportTest : public slung::test::ScratchDirectoryTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("slung_sweep_report_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    ScratchDirectoryTest::SetUp();
     std::ofstream(dir_ / "scenario.yaml") << "simulation: {duration: 1}\n";
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
 };
 
 TEST_F(SweepReportTest, CsvAndSummaryFromGivenFlights) {

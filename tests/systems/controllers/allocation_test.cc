@@ -1,8 +1,8 @@
 // The control hot paths (gain schedules, control laws, every block's output and derivative
 // callbacks inside a full closed loop) do not allocate.
 //
-// malloc/calloc/realloc are interposed (Eigen allocates with malloc) and operator new is
-// replaced; sanitizer builds intercept these themselves, so the counting is disabled there.
+// tests/common/allocation_counter.h counts malloc and operator new; sanitizer builds intercept
+// these themselves, so the counting is disabled there.
 
 #include <gtest/gtest.h>
 
@@ -23,69 +23,12 @@
 #include "systems/primitives/constant_vector_source.h"
 #include "systems/trajectories/helix_trajectory.h"
 #include "systems/trajectories/minimum_jerk_trajectory.h"
-
-#if defined(__SANITIZE_ADDRESS__)
-#define SLUNG_COUNT_ALLOCATIONS 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SLUNG_COUNT_ALLOCATIONS 0
-#endif
-#endif
-#ifndef SLUNG_COUNT_ALLOCATIONS
-#define SLUNG_COUNT_ALLOCATIONS 1
-#endif
-
-namespace {
-bool g_counting = false;
-long g_allocations = 0;
-}  // namespace
-
-#if SLUNG_COUNT_ALLOCATIONS
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void __libc_free(void* pointer);
-
-void* malloc(std::size_t size) noexcept {
-  if (g_counting) ++g_allocations;
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  if (g_counting) ++g_allocations;
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  if (g_counting) ++g_allocations;
-  return __libc_realloc(pointer, size);
-}
-void free(void* pointer) noexcept { __libc_free(pointer); }
-}  // extern "C"
-
-void* operator new(std::size_t size) {
-  if (g_counting) ++g_allocations;
-  if (void* p = __libc_malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
-#endif
+#include "tests/common/allocation_counter.h"
 
 namespace slung {
 namespace {
 
-class CountAllocations {
- public:
-  CountAllocations() {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  ~CountAllocations() { g_counting = false; }
-  long count() const { return g_allocations; }
-};
+using CountAllocations = test::AllocationScope;
 
 // A macro, not a function: GTEST_SKIP() returns from the function it is written in.
 #define SLUNG_SKIP_IF_NOT_COUNTING()                                  \

@@ -17,73 +17,15 @@
 #include "systems/framework/diagram_builder.h"
 #include "systems/framework/leaf_system.h"
 #include "systems/plant/quadrotor_slung_load_plant.h"
-
-#if defined(__SANITIZE_ADDRESS__)
-#define SLUNG_COUNT_ALLOCATIONS 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SLUNG_COUNT_ALLOCATIONS 0
-#endif
-#endif
-#ifndef SLUNG_COUNT_ALLOCATIONS
-#define SLUNG_COUNT_ALLOCATIONS 1
-#endif
-
-namespace {
-bool g_counting = false;
-long g_allocations = 0;
-}  // namespace
-
-#if SLUNG_COUNT_ALLOCATIONS
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void __libc_free(void* pointer);
-
-void* malloc(std::size_t size) noexcept {
-  if (g_counting) ++g_allocations;
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  if (g_counting) ++g_allocations;
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  if (g_counting) ++g_allocations;
-  return __libc_realloc(pointer, size);
-}
-void free(void* pointer) noexcept { __libc_free(pointer); }
-}  // extern "C"
-
-void* operator new(std::size_t size) {
-  if (g_counting) ++g_allocations;
-  void* p = __libc_malloc(size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
-#endif
+#include "tests/common/allocation_counter.h"
 
 namespace slung {
 namespace {
 
+using test::CountAllocations;
+
 using Eigen::Vector3d;
 using Eigen::VectorXd;
-
-// Counts the allocations made while `body` runs.
-template <class F>
-long CountAllocations(F&& body) {
-  g_allocations = 0;
-  g_counting = true;
-  body();
-  g_counting = false;
-  return g_allocations;
-}
 
 // Sanity check of the counter itself: it must see an Eigen heap vector and a `new`.
 TEST(QuadrotorSlungLoadPlantAllocationTest, CounterSeesAllocations) {
