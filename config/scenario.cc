@@ -94,8 +94,6 @@ void ReadSmc(const ConfigReader& r, Scenario* s) {
 
 void ReadController(const ConfigReader& r, const std::string& base, Scenario* s) {
   ReadSection(r, "controller", s);
-  s->controller = *ParseControllerType(
-      r.GetChoice("type", ControllerTypeName(s->controller), ControllerTypeNames()));
   s->initial_mass_estimate = r.GetDouble("initial_mass_estimate", s->initial_mass_estimate, 0.0,
                                          s->max_mass_estimate, "kg (0 to max_mass_estimate)");
   if (s->heading.head<2>().norm() < 1e-6) {
@@ -238,21 +236,18 @@ uint64_t ReadSeed(const ConfigReader& root) {
 
 void ReadTrajectory(const ConfigReader& r, Scenario* s) {
   TrajectorySpec& t = s->trajectory;
-  const std::string type = r.GetChoice("type", "set_point", {"set_point", "helix", "minimum_jerk"});
-  if (type == "set_point") {
+  ReadPlainKeys(r, "trajectory", s);
+  if (t.type == TrajectorySpec::Type::kSetPoint) {
     r.ExpectKeys({"type", "position"});
-    t.type = TrajectorySpec::Type::kSetPoint;
     t.set_point = r.GetVector("position", t.set_point);
-  } else if (type == "helix") {
+  } else if (t.type == TrajectorySpec::Type::kHelix) {
     r.ExpectKeys({"type", "radius", "angular_rate", "climb_rate", "center"});
-    t.type = TrajectorySpec::Type::kHelix;
     t.helix.radius = r.GetPositive("radius", t.helix.radius, "m");
     t.helix.angular_rate = r.GetDouble("angular_rate", t.helix.angular_rate, -kInf, kInf, "rad/s");
     t.helix.climb_rate = r.GetDouble("climb_rate", t.helix.climb_rate, -kInf, kInf, "m/s");
     t.helix.center = r.GetVector("center", t.helix.center);
   } else {
     r.ExpectKeys({"type", "waypoints"});
-    t.type = TrajectorySpec::Type::kMinimumJerk;
     t.waypoints.clear();
     for (const ConfigReader& w : r.Sequence("waypoints")) {
       w.ExpectKeys({"time", "position"});
@@ -272,13 +267,6 @@ void ReadTrajectory(const ConfigReader& r, Scenario* s) {
 void ReadSimulation(const ConfigReader& r, Scenario* s) {
   ReadSection(r, "simulation", s);
   if (s->log_period > s->duration) r.Fail("log_period", "expected log_period <= duration");
-  SimulatorConfig& c = s->integrator;
-  const std::string method =
-      r.GetChoice("integrator", "cvode_adams", {"cvode_adams", "cvode_bdf", "rk4"});
-  c.integrator = method == "cvode_bdf" ? SimulatorConfig::Integrator::kCvodeBdf
-                 : method == "rk4"     ? SimulatorConfig::Integrator::kRungeKutta4
-                                       : SimulatorConfig::Integrator::kCvodeAdams;
-  c.max_steps = r.GetInt("max_steps", static_cast<int>(c.max_steps), 1, 100000000);
 }
 
 Scenario Read(const ConfigReader& root, const std::string& base) {
@@ -361,7 +349,6 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
   }
   j["initial_state"]["quaternion"] = Vec(s.initial_quaternion);
   j["controller"] = {
-      {"type", ControllerTypeName(s.controller)},
       {"gain_schedule", s.gain_schedule_file.empty() ? "paper" : s.gain_schedule_file},
       {"gain_schedule_description", s.gain_schedule ? s.gain_schedule->description() : ""},
       {"initial_mass_estimate", s.initial_mass_estimate}};
@@ -450,11 +437,10 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
   json t;
   switch (s.trajectory.type) {
     case TrajectorySpec::Type::kSetPoint:
-      t = {{"type", "set_point"}, {"position", Vec(s.trajectory.set_point)}};
+      t = {{"position", Vec(s.trajectory.set_point)}};
       break;
     case TrajectorySpec::Type::kHelix:
-      t = {{"type", "helix"},
-           {"radius", s.trajectory.helix.radius},
+      t = {{"radius", s.trajectory.helix.radius},
            {"angular_rate", s.trajectory.helix.angular_rate},
            {"climb_rate", s.trajectory.helix.climb_rate},
            {"center", Vec(s.trajectory.helix.center)}};
@@ -464,16 +450,11 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
       for (const auto& p : s.trajectory.waypoints) {
         w.push_back({{"time", p.time}, {"position", Vec(p.position)}});
       }
-      t = {{"type", "minimum_jerk"}, {"waypoints", w}};
+      t = {{"waypoints", w}};
       break;
     }
   }
   j["trajectory"] = t;
-  const auto& c = s.integrator;
-  const char* method = c.integrator == SimulatorConfig::Integrator::kCvodeBdf      ? "cvode_bdf"
-                       : c.integrator == SimulatorConfig::Integrator::kRungeKutta4 ? "rk4"
-                                                                                   : "cvode_adams";
-  j["simulation"] = {{"integrator", method}, {"max_steps", c.max_steps}};
   WritePlainKeys(s, &j);
   return j;
 }

@@ -12,30 +12,88 @@ using Kind = ScenarioKey::Kind;
 
 ScenarioKey Custom(const char* path, const char* default_text, const char* unit,
                    const char* description) {
-  return {path, Kind::kCustom, 0, 0, default_text, unit, description, nullptr, nullptr, nullptr, 0};
+  return {.path = path,
+          .kind = Kind::kCustom,
+          .default_text = default_text,
+          .unit = unit,
+          .description = description};
 }
 
 ScenarioKey Number(const char* path, double min, double max, const char* default_text,
                    const char* unit, const char* description, double& (*number)(Scenario&)) {
-  return {path,   Kind::kNumber, min,     max, default_text, unit, description,
-          number, nullptr,       nullptr, 0};
+  return {.path = path,
+          .kind = Kind::kNumber,
+          .min = min,
+          .max = max,
+          .default_text = default_text,
+          .unit = unit,
+          .description = description,
+          .number = number};
 }
 
 ScenarioKey Positive(const char* path, const char* default_text, const char* unit,
                      const char* description, double& (*number)(Scenario&)) {
-  return {path,   Kind::kPositive, 0,       kInf, default_text, unit, description,
-          number, nullptr,         nullptr, 0};
+  return {.path = path,
+          .kind = Kind::kPositive,
+          .max = kInf,
+          .default_text = default_text,
+          .unit = unit,
+          .description = description,
+          .number = number};
 }
 
 ScenarioKey Flag(const char* path, const char* default_text, const char* description,
                  bool& (*flag)(Scenario&)) {
-  return {path, Kind::kBool, 0, 0, default_text, "", description, nullptr, flag, nullptr, 0};
+  return {.path = path,
+          .kind = Kind::kBool,
+          .default_text = default_text,
+          .description = description,
+          .flag = flag};
 }
 
 ScenarioKey Vector(const char* path, int size, const char* default_text, const char* unit,
                    const char* description, double* (*vector)(Scenario&)) {
-  return {path,        Kind::kVector, 0,       0,      default_text, unit,
-          description, nullptr,       nullptr, vector, size};
+  return {.path = path,
+          .kind = Kind::kVector,
+          .default_text = default_text,
+          .unit = unit,
+          .description = description,
+          .vector = vector,
+          .size = size};
+}
+
+ScenarioKey Int(const char* path, double min, double max, const char* default_text,
+                const char* description, long& (*integer)(Scenario&)) {
+  return {.path = path,
+          .kind = Kind::kInt,
+          .min = min,
+          .max = max,
+          .default_text = default_text,
+          .description = description,
+          .integer = integer};
+}
+
+// `choices` lists the names in the order of the enum that get/set convert to an index.
+ScenarioKey Choice(const char* path, const char* default_text, const char* description,
+                   const std::vector<std::string>& (*choices)(), int (*get)(const Scenario&),
+                   void (*set)(Scenario&, int)) {
+  return {.path = path,
+          .kind = Kind::kChoice,
+          .default_text = default_text,
+          .description = description,
+          .choices = choices,
+          .get_choice = get,
+          .set_choice = set};
+}
+
+const std::vector<std::string>& TrajectoryTypeNames() {
+  static const std::vector<std::string> names = {"set_point", "helix", "minimum_jerk"};
+  return names;
+}
+
+const std::vector<std::string>& IntegratorNames() {
+  static const std::vector<std::string> names = {"cvode_adams", "cvode_bdf", "rk4"};
+  return names;
 }
 
 // Vehicle, payload, initial state and controller.
@@ -75,9 +133,12 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
              "$R_0 = I$ (Sec. IV); normalised on reading"),
       Vector("initial_state.body_rates", 3, "[0, 0, 0]", "rad/s", "",
              [](Scenario& s) { return s.initial_body_rates.data(); }),
-      Custom("controller.type", "`var_param`", "",
-             "the paper's parameter-adaptive controller (eq. 50–52, 67–69), or `smc`: the "
-             "sliding-mode + input-shaping baseline"),
+      Choice(
+          "controller.type", "`var_param`",
+          "the paper's parameter-adaptive controller (eq. 50–52, 67–69), or `smc`: the "
+          "sliding-mode + input-shaping baseline",
+          ControllerTypeNames, [](const Scenario& s) { return static_cast<int>(s.controller); },
+          [](Scenario& s, int i) { s.controller = static_cast<ControllerType>(i); }),
       Custom("controller.gain_schedule", "`paper`", "",
              "Table 2; or a schedule YAML file (relative to the scenario file)"),
       Custom("controller.initial_mass_estimate", "0", "kg",
@@ -154,7 +215,11 @@ std::vector<ScenarioKey> DisturbanceKeys() {
 // Reference trajectory and integration.
 std::vector<ScenarioKey> TrajectoryAndSimulationKeys() {
   return {
-      Custom("trajectory.type", "`set_point`", "", "`set_point`, `helix` or `minimum_jerk`"),
+      Choice(
+          "trajectory.type", "`set_point`", "`set_point`, `helix` or `minimum_jerk`",
+          TrajectoryTypeNames,
+          [](const Scenario& s) { return static_cast<int>(s.trajectory.type); },
+          [](Scenario& s, int i) { s.trajectory.type = static_cast<TrajectorySpec::Type>(i); }),
       Custom("trajectory.position", "[1, 1, 1]", "m", "set point, Sec. IV-A"),
       Custom("trajectory.radius", "1", "m",
              "helix $p_d = [\\cos 0.3t, \\sin 0.3t, 0.3t]$, Sec. IV-B"),
@@ -170,13 +235,20 @@ std::vector<ScenarioKey> TrajectoryAndSimulationKeys() {
                "rows of `trajectory.csv`; logging does not change the integration; at most "
                "`duration`",
                [](Scenario& s) -> double& { return s.log_period; }),
-      Custom("simulation.integrator", "`cvode_adams`", "", "`cvode_adams`, `cvode_bdf` or `rk4`"),
+      Choice(
+          "simulation.integrator", "`cvode_adams`", "`cvode_adams`, `cvode_bdf` or `rk4`",
+          IntegratorNames,
+          [](const Scenario& s) { return static_cast<int>(s.integrator.integrator); },
+          [](Scenario& s, int i) {
+            s.integrator.integrator = static_cast<SimulatorConfig::Integrator>(i);
+          }),
       Number("simulation.relative_tolerance", 1e-14, 1e-1, "1e-6", "", "CVODE",
              [](Scenario& s) -> double& { return s.integrator.relative_tolerance; }),
       Number("simulation.absolute_tolerance", 1e-16, 1.0, "1e-8", "", "CVODE",
              [](Scenario& s) -> double& { return s.integrator.absolute_tolerance; }),
-      Custom("simulation.max_steps", "100000", "",
-             "steps allowed between two outputs before \"too much work\""),
+      Int("simulation.max_steps", 1, 100000000, "100000",
+          "steps allowed between two outputs before \"too much work\"",
+          [](Scenario& s) -> long& { return s.integrator.max_steps; }),
       Number("simulation.max_step_size", 0.0, kInf, "0 (unlimited)", "s", "CVODE",
              [](Scenario& s) -> double& { return s.integrator.max_step_size; }),
       Number("simulation.rk4_step_size", 1e-7, 1.0, "0.001", "s", "RK4 only",
@@ -232,6 +304,17 @@ void ReadPlainKeys(const ConfigReader& r, const std::string& section, Scenario* 
         Eigen::Map<Eigen::VectorXd>(data, k.size) = v;
         break;
       }
+      case Kind::kInt:
+        k.integer(*s) = r.GetInt(leaf, static_cast<int>(k.integer(*s)), static_cast<int>(k.min),
+                                 static_cast<int>(k.max));
+        break;
+      case Kind::kChoice: {
+        const std::vector<std::string>& names = k.choices();
+        const std::string name = r.GetChoice(leaf, names[k.get_choice(*s)], names);
+        k.set_choice(*s,
+                     static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin()));
+        break;
+      }
       case Kind::kCustom:
         break;
     }
@@ -259,6 +342,12 @@ void WritePlainKeys(const Scenario& scenario, nlohmann::json* j) {
         slot = std::vector<double>(data, data + k.size);
         break;
       }
+      case Kind::kInt:
+        slot = k.integer(s);
+        break;
+      case Kind::kChoice:
+        slot = k.choices()[k.get_choice(s)];
+        break;
       case Kind::kCustom:
         break;
     }

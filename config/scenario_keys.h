@@ -9,34 +9,43 @@
 
 namespace slung {
 
-/// One key of a scenario file: what docs/scenarios.md lists for it and, for a plain value,
-/// how it is read, checked and written to summary.json. Keys with their own reading logic
-/// (choices, lists, cross-checks) have kind kCustom: the function named in `description`'s
-/// section reads and writes them, the table still holds their name, default and doc.
+/// One key of a scenario file: what docs/scenarios.md lists for it and, for a value of one
+/// of the common kinds, how it is read, checked and written to summary.json. Keys with their
+/// own reading logic (lists, optional sections, cross-checks) have kind kCustom: the table
+/// still holds their name, default and doc, and `read`/`write` when the key is read whole.
 struct ScenarioKey {
-  enum class Kind { kNumber, kPositive, kBool, kVector, kCustom };
-  const char* path;              ///< dotted key, "vehicle.quadrotor_mass"
-  Kind kind;                     ///< how a plain key is read
-  double min;                    ///< kNumber: range
-  double max;                    ///< kNumber: range
-  const char* default_text;      ///< as docs/scenarios.md shows it
-  const char* unit;              ///< SI unit, also used in messages
-  const char* description;       ///< where the default comes from / what the key does
-  double& (*number)(Scenario&);  ///< kNumber, kPositive
-  bool& (*flag)(Scenario&);      ///< kBool
-  double* (*vector)(Scenario&);  ///< kVector: the first of `size` entries
-  int size;                      ///< kVector
+  enum class Kind { kNumber, kPositive, kBool, kVector, kInt, kChoice, kCustom };
+  const char* path;                        ///< dotted key, "vehicle.quadrotor_mass"
+  Kind kind;                               ///< how the key is read
+  double min = 0.0;                        ///< kNumber, kInt: range
+  double max = 0.0;                        ///< kNumber, kInt: range
+  const char* default_text = "";           ///< as docs/scenarios.md shows it
+  const char* unit = "";                   ///< SI unit, also used in messages
+  const char* description = "";            ///< where the default comes from / what the key does
+  double& (*number)(Scenario&) = nullptr;  ///< kNumber, kPositive
+  bool& (*flag)(Scenario&) = nullptr;      ///< kBool
+  double* (*vector)(Scenario&) = nullptr;  ///< kVector: the first of `size` entries
+  int size = 0;                            ///< kVector
+  long& (*integer)(Scenario&) = nullptr;   ///< kInt
+  /// kChoice: the names, in the order of the enum's values.
+  const std::vector<std::string>& (*choices)() = nullptr;
+  int (*get_choice)(const Scenario&) = nullptr;  ///< kChoice: the enum value as an index
+  void (*set_choice)(Scenario&, int) = nullptr;  ///< kChoice
+  /// kCustom, optional: reads the key from the reader of its section.
+  void (*read)(const ConfigReader&, Scenario*) = nullptr;
+  /// kCustom, optional: writes the key into summary.json's root object.
+  void (*write)(const Scenario&, nlohmann::json*) = nullptr;
 };
 
 /// Every documented scenario key, in the order of docs/scenarios.md.
 const std::vector<ScenarioKey>& ScenarioKeys();
 
-/// Reads the plain keys whose section (path without the last name) is `section` from `r`
-/// (the reader of that section) into `s`; absent keys keep their value in `s`.
+/// Reads the keys of the common kinds (not kCustom) whose section (path without the last name) is
+/// `section` from `r` (the reader of that section) into `s`; absent keys keep their value in `s`.
 void ReadPlainKeys(const ConfigReader& r, const std::string& section, Scenario* s);
 /// The direct child names of `section` among the table's keys ("" for the top level).
 std::vector<std::string> SectionKeys(const std::string& section);
-/// Writes every plain key of `s` into `j` at its path.
+/// Writes every key of a common kind of `s` into `j` at its path.
 void WritePlainKeys(const Scenario& s, nlohmann::json* j);
 /// The key table of docs/scenarios.md (header included), one row per key.
 std::string ScenarioKeysMarkdown();

@@ -93,6 +93,14 @@ TEST(ScenarioKeysDocTest, DocumentedDefaultsAreTheScenarioDefaults) {
         EXPECT_EQ(Numbers(k.default_text), std::vector<double>(v, v + k.size)) << k.path;
         break;
       }
+      case ScenarioKey::Kind::kInt:
+        EXPECT_THAT(Numbers(k.default_text),
+                    ::testing::ElementsAre(static_cast<double>(k.integer(s))))
+            << k.path;
+        break;
+      case ScenarioKey::Kind::kChoice:
+        EXPECT_EQ(std::string(k.default_text), "`" + k.choices()[k.get_choice(s)] + "`") << k.path;
+        break;
       case ScenarioKey::Kind::kCustom:
         continue;
     }
@@ -113,12 +121,20 @@ TEST(ScenarioKeysDocTest, EveryPlainKeyIsReadAndWritten) {
       close += "}";
       start = dot + 1;
     }
-    const std::string value = k.kind == ScenarioKey::Kind::kBool ? "false"
-                              : k.kind != ScenarioKey::Kind::kVector
-                                  ? "0.0123"
-                                  : (k.size == 2 ? "[0.01, 0.02]" : "[0.01, 0.02, 0.03]");
+    // A choice takes its last name (never the default); a value is the JSON it is written as.
+    std::string value = k.kind == ScenarioKey::Kind::kBool     ? "false"
+                        : k.kind == ScenarioKey::Kind::kInt    ? "7"
+                        : k.kind == ScenarioKey::Kind::kChoice ? "\"" + k.choices().back() + "\""
+                        : k.kind != ScenarioKey::Kind::kVector
+                            ? "0.0123"
+                            : (k.size == 2 ? "[0.01, 0.02]" : "[0.01, 0.02, 0.03]");
+    // Other keys the chosen value needs: minimum_jerk needs waypoints, smc a schedule design.
+    std::string extra;
+    if (path == "trajectory.type") {
+      extra = ", waypoints: [{time: 0, position: [0, 0, 0]}, {time: 1, position: [1, 0, 0]}]";
+    }
     const Scenario s =
-        ParseScenario(yaml + path.substr(start) + ": " + value + close + "\n", "key.yaml");
+        ParseScenario(yaml + path.substr(start) + ": " + value + extra + close + "\n", "key.yaml");
     std::string pointer = "/" + path;
     std::replace(pointer.begin(), pointer.end(), '.', '/');
     EXPECT_EQ(ScenarioToJson(s)[nlohmann::json::json_pointer(pointer)],
