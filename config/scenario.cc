@@ -1,10 +1,9 @@
 #include "config/scenario.h"
 
-#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "config/config_reader.h"
-#include "config/gain_schedule_yaml.h"
 #include "config/scenario_keys.h"
 #include "config/smc_setup.h"
 #include "systems/controllers/paper_gain_schedule.h"
@@ -12,289 +11,56 @@
 namespace slung {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// A section whose keys are all in ScenarioKeys(): checks them and reads the plain ones.
-void ReadSection(const ConfigReader& r, const std::string& section, Scenario* s) {
+// A section whose keys are all in ScenarioKeys(): checks them and reads them.
+void ReadSection(const ConfigReader& r, const std::string& section, const std::string& base,
+                 Scenario* s) {
   r.ExpectKeys(SectionKeys(section));
-  ReadPlainKeys(r, section, s);
+  ReadKeys(r, section, base, s);
 }
 
 void ReadVehicle(const ConfigReader& r, Scenario* s) {
-  ReadSection(r, "vehicle", s);
+  ReadSection(r, "vehicle", "", s);
   if ((s->vehicle.inertia_diagonal.array() <= 0.0).any()) {
     r.Fail("inertia", "expected 3 positive principal moments (kg m^2)");
   }
 }
 
 void ReadInitialState(const ConfigReader& r, Scenario* s) {
-  ReadSection(r, "initial_state", s);
-  const Eigen::VectorXd q = r.GetVector("quaternion", s->initial_quaternion);
-  if (q.norm() < 1e-9) r.Fail("quaternion", "expected a non-zero quaternion [w, x, y, z]");
-  s->initial_quaternion = q.normalized();
+  ReadSection(r, "initial_state", "", s);
   if (std::abs(s->initial_swing[1]) >= 1.5) {
     r.Fail("swing", "expected |beta| < 1.5 rad (the payload below the quadrotor, Assumption 2)");
   }
 }
 
-// A number, or the word "auto" (kept as NaN: derived from the design, docs/baseline.md §4).
-double GetAutoDouble(const ConfigReader& r, const std::string& key, double fallback, double min,
-                     double max, const std::string& unit) {
-  if (r.ScalarText(key) == "auto") return std::numeric_limits<double>::quiet_NaN();
-  return r.GetDouble(key, fallback, min, max, unit);
-}
-
-void ReadSmc(const ConfigReader& r, Scenario* s) {
-  const std::vector<std::string> manual_keys = {"position_bandwidth", "swing_frequency",
-                                                "swing_damping",      "horizontal_reaching_rate",
-                                                "vertical_bandwidth", "vertical_reaching_rate"};
-  std::vector<std::string> keys = {"tuning", "design_mass", "switching_gain", "shaper"};
-  keys.insert(keys.end(), manual_keys.begin(), manual_keys.end());
-  r.ExpectKeys(keys);
-  SmcSpec& smc = s->smc;
-  smc.match_var_param = r.GetChoice("tuning", smc.match_var_param ? "match_var_param" : "manual",
-                                    {"match_var_param", "manual"}) == "match_var_param";
-  SlidingModeDesign& d = smc.design;
-  if (smc.match_var_param) {
-    for (const std::string& key : manual_keys) {
-      if (r.Has(key)) r.Fail(key, "only used with tuning: manual");
-    }
-    smc.design_mass = r.GetPositive("design_mass", smc.design_mass, "kg");
-  } else {
-    if (r.Has("design_mass")) r.Fail("design_mass", "only used with tuning: match_var_param");
-    d.position_bandwidth = r.GetPositive("position_bandwidth", d.position_bandwidth, "rad/s");
-    d.swing_frequency = r.GetPositive("swing_frequency", d.swing_frequency, "rad/s");
-    d.swing_damping =
-        r.GetDouble("swing_damping", d.swing_damping, 0.0, 0.99, "(0 to 0.99, a damping ratio)");
-    d.horizontal_reaching_rate =
-        r.GetPositive("horizontal_reaching_rate", d.horizontal_reaching_rate, "1/s");
-    d.vertical_bandwidth = r.GetPositive("vertical_bandwidth", d.vertical_bandwidth, "rad/s");
-    d.vertical_reaching_rate =
-        r.GetPositive("vertical_reaching_rate", d.vertical_reaching_rate, "1/s");
-  }
-  const Eigen::VectorXd k = r.GetVector("switching_gain", d.switching_gain);
-  if ((k.array() <= 0.0).any()) {
-    r.Fail("switching_gain", "expected 3 positive switching gains [K_x, K_y, K_z] (m/s^2)");
-  }
-  d.switching_gain = k;
-  const ConfigReader h = r.Child("shaper");
-  h.ExpectKeys({"type", "frequency", "damping", "max_sample_period"});
-  const std::string type = h.GetChoice("type", "zvd", {"none", "zv", "zvd", "zvdd"});
-  s->smc.shaper = type == "none"   ? SmcSpec::Shaper::kNone
-                  : type == "zv"   ? SmcSpec::Shaper::kZv
-                  : type == "zvdd" ? SmcSpec::Shaper::kZvdd
-                                   : SmcSpec::Shaper::kZvd;
-  s->smc.shaper_frequency = GetAutoDouble(h, "frequency", s->smc.shaper_frequency, 1e-3, 1e3,
-                                          "rad/s (or auto: sqrt(g/L))");
-  s->smc.shaper_damping = GetAutoDouble(h, "damping", s->smc.shaper_damping, 0.0, 0.99,
-                                        "(0 to 0.99, or auto: swing_damping)");
-  s->smc.shaper_max_sample_period =
-      h.GetDouble("max_sample_period", s->smc.shaper_max_sample_period, 1e-4, 0.1, "s");
-}
-
 void ReadController(const ConfigReader& r, const std::string& base, Scenario* s) {
-  ReadSection(r, "controller", s);
-  s->initial_mass_estimate = r.GetDouble("initial_mass_estimate", s->initial_mass_estimate, 0.0,
-                                         s->max_mass_estimate, "kg (0 to max_mass_estimate)");
+  ReadSection(r, "controller", base, s);
   if (s->heading.head<2>().norm() < 1e-6) {
     r.Fail("heading", "expected a heading b_1d with a horizontal component");
   }
-  const std::string schedule = r.GetString("gain_schedule", "paper");
-  if (schedule != "paper") {
-    std::filesystem::path path(schedule);
-    if (path.is_relative()) path = std::filesystem::path(base) / path;
-    s->gain_schedule_file = path.lexically_normal().string();
-    try {
-      s->gain_schedule = LoadGainSchedule(s->gain_schedule_file);
-    } catch (const ConfigError& e) {
-      r.Fail("gain_schedule", std::string("cannot load the schedule: ") + e.what());
-    }
-  }
-  ReadSection(r.Child("attitude"), "controller.attitude", s);
-  ReadSmc(r.Child("smc"), s);
+  ReadSection(r.Child("attitude"), "controller.attitude", base, s);
 }
 
 void ReadDisturbance(const ConfigReader& r, Scenario* s) {
   r.ExpectKeys(SectionKeys("disturbance"));
-  ReadSection(r.Child("drag"), "disturbance.drag", s);
-}
-
-void ReadRotors(const ConfigReader& root, Scenario* s) {
-  if (!root.Has("rotors")) return;
-  const ConfigReader r = root.Child("rotors");
-  r.ExpectKeys({"frame", "arm_length", "yaw_coefficient", "min_thrust", "max_thrust",
-                "time_constant", "freeze_estimator_when_saturated"});
-  RotorSpec& spec = s->rotors;
-  spec.enabled = true;
-  RotorConfiguration& c = spec.configuration;
-  c.frame = r.GetChoice("frame", "x", {"x", "plus"}) == "plus" ? RotorConfiguration::Frame::kPlus
-                                                               : RotorConfiguration::Frame::kX;
-  c.arm_length = r.GetPositive("arm_length", c.arm_length, "m");
-  c.yaw_coefficient = r.GetPositive("yaw_coefficient", c.yaw_coefficient, "m");
-  c.max_thrust = r.GetPositive("max_thrust", c.max_thrust, "N per rotor");
-  c.min_thrust =
-      r.GetDouble("min_thrust", c.min_thrust, 0.0, c.max_thrust, "N per rotor (0 to max_thrust)");
-  if (c.min_thrust >= c.max_thrust) r.Fail("min_thrust", "expected min_thrust < max_thrust");
-  c.time_constant = r.GetDouble("time_constant", c.time_constant, 0.0, 1.0, "s (0: no lag)");
-  spec.freeze_estimator_when_saturated =
-      r.GetBool("freeze_estimator_when_saturated", spec.freeze_estimator_when_saturated);
-}
-
-void ReadWind(const ConfigReader& root, Scenario* s) {
-  if (!root.Has("wind")) return;
-  const ConfigReader r = root.Child("wind");
-  r.ExpectKeys({"mean", "turbulence", "gusts", "payload_drag"});
-  WindSpec& w = s->wind;
-  w.enabled = true;
-  w.mean = r.GetVector("mean", w.mean);
-  const ConfigReader t = r.Child("turbulence");
-  t.ExpectKeys({"sigma", "scale_length", "airspeed", "sample_period"});
-  const Eigen::VectorXd sigma = t.GetVector("sigma", w.dryden.sigma);
-  if ((sigma.array() < 0.0).any()) {
-    t.Fail("sigma", "expected 3 intensities [sigma_u, sigma_v, sigma_w] >= 0 (m/s)");
-  }
-  w.dryden.sigma = sigma;
-  const Eigen::VectorXd scale = t.GetVector("scale_length", w.dryden.scale_length);
-  if ((scale.array() <= 0.0).any()) {
-    t.Fail("scale_length", "expected 3 positive scale lengths [L_u, L_v, L_w] (m)");
-  }
-  w.dryden.scale_length = scale;
-  // Default V: the mean wind speed that carries the frozen field, at least 1 m/s
-  // (docs/real-conditions.md).
-  w.dryden.airspeed = t.GetPositive("airspeed", std::max(1.0, w.mean.norm()), "m/s");
-  w.dryden.sample_period =
-      t.GetDouble("sample_period", w.dryden.sample_period, 1e-4, 1.0, "s (1e-4 to 1)");
-  for (const ConfigReader& g : r.Sequence("gusts")) {
-    g.ExpectKeys({"start", "duration", "amplitude", "direction"});
-    Gust gust;
-    gust.start = g.GetDouble("start", gust.start, 0.0, kInf, "s");
-    gust.duration = g.GetPositive("duration", gust.duration, "s");
-    gust.amplitude = g.GetDouble("amplitude", gust.amplitude, -kInf, kInf, "m/s");
-    const Eigen::VectorXd direction = g.GetVector("direction", gust.direction);
-    if (direction.norm() < 1e-9) g.Fail("direction", "expected a non-zero direction");
-    gust.direction = direction.normalized();
-    w.gusts.push_back(gust);
-  }
-  const ConfigReader p = r.Child("payload_drag");
-  p.ExpectKeys({"enabled", "mu1", "mu2"});
-  w.payload_drag = p.GetBool("enabled", w.payload_drag);
-  w.payload_mu1 = p.GetDouble("mu1", w.payload_mu1, 0.0, kInf, "N s/m");
-  w.payload_mu2 = p.GetDouble("mu2", w.payload_mu2, 0.0, kInf, "N s^2/m^2");
-}
-
-void ReadMeasurement(const ConfigReader& root, Scenario* s) {
-  if (!root.Has("measurement")) return;
-  const ConfigReader r = root.Child("measurement");
-  r.ExpectKeys({"sample_period", "noise", "swing_estimator", "hold_controls"});
-  MeasurementSpec& m = s->measurement;
-  m.enabled = true;
-  StateSensorParameters& p = m.sensor;
-  p.sample_period = r.GetDouble("sample_period", 0.005, 1e-4, 0.1, "s (1e-4 to 0.1)");
-  const ConfigReader n = r.Child("noise");
-  n.ExpectKeys({"position", "velocity", "attitude", "body_rates", "swing", "swing_rate"});
-  p.position_std = n.GetDouble("position", 0.0, 0.0, 1.0, "m (std dev, 0 to 1)");
-  p.velocity_std = n.GetDouble("velocity", 0.0, 0.0, 1.0, "m/s (std dev, 0 to 1)");
-  p.attitude_std = n.GetDouble("attitude", 0.0, 0.0, 0.2, "rad (std dev, 0 to 0.2)");
-  p.angular_velocity_std = n.GetDouble("body_rates", 0.0, 0.0, 1.0, "rad/s (std dev, 0 to 1)");
-  p.swing_angle_std = n.GetDouble("swing", 0.0, 0.0, 0.2, "rad (std dev, 0 to 0.2)");
-  p.swing_rate_std = n.GetDouble("swing_rate", 0.0, 0.0, 1.0, "rad/s (std dev, 0 to 1)");
-  m.hold_controls = r.GetBool("hold_controls", m.hold_controls);
-  const ConfigReader e = r.Child("swing_estimator");
-  e.ExpectKeys({"type", "process_noise", "initial_angle_std", "initial_rate_std"});
-  m.swing_kalman_filter = e.GetChoice("type", "none", {"none", "kalman"}) == "kalman";
-  if (!m.swing_kalman_filter) {
-    for (const char* key : {"process_noise", "initial_angle_std", "initial_rate_std"}) {
-      if (e.Has(key)) e.Fail(key, "only used with type: kalman");
-    }
-    return;
-  }
-  if (p.swing_angle_std <= 0.0) {
-    n.Fail("swing", "the kalman swing estimator needs a positive angle noise std dev (rad)");
-  }
-  if (n.Has("swing_rate")) {
-    n.Fail("swing_rate", "not used with the kalman swing estimator (it estimates the rates)");
-  }
-  m.process_noise =
-      e.GetDouble("process_noise", m.process_noise, 0.0, 100.0, "rad^2/s^3 (0 to 100)");
-  m.initial_angle_std = e.GetPositive("initial_angle_std", m.initial_angle_std, "rad");
-  m.initial_rate_std = e.GetPositive("initial_rate_std", m.initial_rate_std, "rad/s");
-}
-
-uint64_t ReadSeed(const ConfigReader& root) {
-  if (!root.Has("seed")) return 1;
-  const std::string text = root.ScalarText("seed");
-  const bool digits = !text.empty() && text.size() <= 20 &&
-                      text.find_first_not_of("0123456789") == std::string::npos;
-  const std::string expected = "expected an integer from 0 to 18446744073709551615";
-  if (!digits) root.Fail("seed", expected + ", got '" + text + "'");
-  try {
-    return std::stoull(text);
-  } catch (const std::exception&) {
-    root.Fail("seed", expected + ", got '" + text + "'");
-  }
-}
-
-void ReadTrajectory(const ConfigReader& r, Scenario* s) {
-  TrajectorySpec& t = s->trajectory;
-  ReadPlainKeys(r, "trajectory", s);
-  if (t.type == TrajectorySpec::Type::kSetPoint) {
-    r.ExpectKeys({"type", "position"});
-    t.set_point = r.GetVector("position", t.set_point);
-  } else if (t.type == TrajectorySpec::Type::kHelix) {
-    r.ExpectKeys({"type", "radius", "angular_rate", "climb_rate", "center"});
-    t.helix.radius = r.GetPositive("radius", t.helix.radius, "m");
-    t.helix.angular_rate = r.GetDouble("angular_rate", t.helix.angular_rate, -kInf, kInf, "rad/s");
-    t.helix.climb_rate = r.GetDouble("climb_rate", t.helix.climb_rate, -kInf, kInf, "m/s");
-    t.helix.center = r.GetVector("center", t.helix.center);
-  } else {
-    r.ExpectKeys({"type", "waypoints"});
-    t.waypoints.clear();
-    for (const ConfigReader& w : r.Sequence("waypoints")) {
-      w.ExpectKeys({"time", "position"});
-      Waypoint p;
-      p.time = w.GetDouble("time", 0.0, 0.0, kInf, "s");
-      if (!w.Has("position")) w.Fail("position", "missing");
-      p.position = w.GetVector("position", Eigen::Vector3d::Zero());
-      if (!t.waypoints.empty() && p.time <= t.waypoints.back().time) {
-        w.Fail("time", "expected waypoint times strictly increasing");
-      }
-      t.waypoints.push_back(p);
-    }
-    if (t.waypoints.size() < 2) r.Fail("waypoints", "expected at least 2 waypoints");
-  }
+  ReadSection(r.Child("drag"), "disturbance.drag", "", s);
 }
 
 void ReadSimulation(const ConfigReader& r, Scenario* s) {
-  ReadSection(r, "simulation", s);
+  ReadSection(r, "simulation", "", s);
   if (s->log_period > s->duration) r.Fail("log_period", "expected log_period <= duration");
 }
 
 Scenario Read(const ConfigReader& root, const std::string& base) {
   root.ExpectKeys(SectionKeys(""));
   Scenario s;
-  s.name = root.GetString("name", std::filesystem::path(root.source()).stem().string());
   ReadVehicle(root.Child("vehicle"), &s);
   const ConfigReader payload = root.Child("payload");
-  ReadSection(payload, "payload", &s);
-  for (const ConfigReader& c : payload.Sequence("changes")) {
-    c.ExpectKeys({"time", "mass"});
-    if (!c.Has("time")) c.Fail("time", "missing (s)");
-    if (!c.Has("mass")) c.Fail("mass", "missing (kg)");
-    Scenario::PayloadChange change;
-    change.time = c.GetPositive("time", 0.0, "s");
-    change.mass = c.GetPositive("mass", 0.0, "kg; a release leaves a light hook, not zero");
-    if (!s.payload_changes.empty() && change.time <= s.payload_changes.back().time) {
-      c.Fail("time", "expected change times strictly increasing");
-    }
-    s.payload_changes.push_back(change);
-  }
+  ReadSection(payload, "payload", base, &s);
   ReadInitialState(root.Child("initial_state"), &s);
   ReadController(root.Child("controller"), base, &s);
   ReadDisturbance(root.Child("disturbance"), &s);
-  s.seed = ReadSeed(root);
-  ReadRotors(root, &s);
-  ReadWind(root, &s);
-  ReadMeasurement(root, &s);
+  // The top level: name, seed and the optional real-conditions sections.
+  ReadKeys(root, "", base, &s);
   if (s.wind.enabled && !s.drag_enabled) {
     root.Fail("wind", "wind acts through the drag law: needs disturbance.drag.enabled: true");
   }
@@ -303,7 +69,8 @@ Scenario Read(const ConfigReader& root, const std::string& base) {
       root.Child("wind").Fail("gusts", "expected every gust to start before simulation.duration");
     }
   }
-  ReadTrajectory(root.Child("trajectory"), &s);
+  // trajectory.type first, then the keys of that type: not every key of the section is allowed.
+  ReadKeys(root.Child("trajectory"), "trajectory", base, &s);
   ReadSimulation(root.Child("simulation"), &s);
   if (!s.payload_changes.empty() && s.payload_changes.back().time >= s.duration) {
     payload.Fail("changes", "expected every change time before simulation.duration (" +
@@ -322,10 +89,6 @@ Scenario Read(const ConfigReader& root, const std::string& base) {
   return s;
 }
 
-nlohmann::json Vec(const Eigen::VectorXd& v) {
-  return std::vector<double>(v.data(), v.data() + v.size());
-}
-
 }  // namespace
 
 Scenario LoadScenario(const std::string& path) {
@@ -339,123 +102,8 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source,
 }
 
 nlohmann::json ScenarioToJson(const Scenario& s) {
-  using nlohmann::json;
-  json j;
-  j["name"] = s.name;
-  if (!s.payload_changes.empty()) {
-    nlohmann::json changes = nlohmann::json::array();
-    for (const auto& c : s.payload_changes) changes.push_back({{"time", c.time}, {"mass", c.mass}});
-    j["payload"]["changes"] = changes;
-  }
-  j["initial_state"]["quaternion"] = Vec(s.initial_quaternion);
-  j["controller"] = {
-      {"gain_schedule", s.gain_schedule_file.empty() ? "paper" : s.gain_schedule_file},
-      {"gain_schedule_description", s.gain_schedule ? s.gain_schedule->description() : ""},
-      {"initial_mass_estimate", s.initial_mass_estimate}};
-  if (s.controller == ControllerType::kSmc) {
-    const SlidingModeDesign d = ResolveSmcDesign(s);
-    const SlidingModeGains g = ResolveSmcGains(s);
-    const ResolvedShaper shaper = ResolveSmcShaper(s);
-    j["controller"]["smc"] = {
-        {"tuning", s.smc.match_var_param ? "match_var_param" : "manual"},
-        {"design_mass",
-         s.smc.match_var_param ? nlohmann::json(s.smc.design_mass) : nlohmann::json(nullptr)},
-        {"position_bandwidth", d.position_bandwidth},
-        {"swing_frequency", d.swing_frequency},
-        {"swing_damping", d.swing_damping},
-        {"horizontal_reaching_rate", d.horizontal_reaching_rate},
-        {"vertical_bandwidth", d.vertical_bandwidth},
-        {"vertical_reaching_rate", d.vertical_reaching_rate},
-        {"switching_gain", Vec(d.switching_gain)},
-        {"surface",
-         {{"lambda_horizontal", g.lambda_horizontal},
-          {"swing_rate_c1", g.swing_rate},
-          {"swing_angle_c0", g.swing_angle},
-          {"lambda_vertical", g.lambda_vertical},
-          {"boundary_layer", Vec(g.boundary_layer)}}},
-        {"shaper",
-         {{"type", shaper.type},
-          {"frequency", shaper.frequency},
-          {"damping", shaper.damping},
-          {"amplitudes", shaper.impulses.amplitudes},
-          {"times", shaper.impulses.times},
-          {"sample_period", shaper.sample_period}}}};
-  }
-  j["seed"] = s.seed;
-  if (s.rotors.enabled) {
-    const RotorConfiguration& c = s.rotors.configuration;
-    const double weight = (s.vehicle.quadrotor_mass + s.vehicle.payload_mass) * s.vehicle.gravity;
-    j["rotors"] = {{"frame", c.frame == RotorConfiguration::Frame::kPlus ? "plus" : "x"},
-                   {"arm_length", c.arm_length},
-                   {"yaw_coefficient", c.yaw_coefficient},
-                   {"min_thrust", c.min_thrust},
-                   {"max_thrust", c.max_thrust},
-                   {"time_constant", c.time_constant},
-                   {"freeze_estimator_when_saturated", s.rotors.freeze_estimator_when_saturated},
-                   {"thrust_to_weight", 4.0 * c.max_thrust / weight}};
-  }
-  if (s.measurement.enabled) {
-    const MeasurementSpec& m = s.measurement;
-    const StateSensorParameters& p = m.sensor;
-    j["measurement"] = {{"sample_period", p.sample_period},
-                        {"hold_controls", m.hold_controls},
-                        {"noise",
-                         {{"position", p.position_std},
-                          {"velocity", p.velocity_std},
-                          {"attitude", p.attitude_std},
-                          {"body_rates", p.angular_velocity_std},
-                          {"swing", p.swing_angle_std}}}};
-    if (m.swing_kalman_filter) {
-      j["measurement"]["swing_estimator"] = {{"type", "kalman"},
-                                             {"process_noise", m.process_noise},
-                                             {"initial_angle_std", m.initial_angle_std},
-                                             {"initial_rate_std", m.initial_rate_std}};
-    } else {
-      j["measurement"]["noise"]["swing_rate"] = p.swing_rate_std;
-      j["measurement"]["swing_estimator"] = {{"type", "none"}};
-    }
-  }
-  if (s.wind.enabled) {
-    const WindSpec& w = s.wind;
-    json gusts = json::array();
-    for (const Gust& g : w.gusts) {
-      gusts.push_back({{"start", g.start},
-                       {"duration", g.duration},
-                       {"amplitude", g.amplitude},
-                       {"direction", Vec(g.direction)}});
-    }
-    j["wind"] = {{"mean", Vec(w.mean)},
-                 {"turbulence",
-                  {{"sigma", Vec(w.dryden.sigma)},
-                   {"scale_length", Vec(w.dryden.scale_length)},
-                   {"airspeed", w.dryden.airspeed},
-                   {"sample_period", w.dryden.sample_period}}},
-                 {"gusts", gusts},
-                 {"payload_drag",
-                  {{"enabled", w.payload_drag}, {"mu1", w.payload_mu1}, {"mu2", w.payload_mu2}}}};
-  }
-  json t;
-  switch (s.trajectory.type) {
-    case TrajectorySpec::Type::kSetPoint:
-      t = {{"position", Vec(s.trajectory.set_point)}};
-      break;
-    case TrajectorySpec::Type::kHelix:
-      t = {{"radius", s.trajectory.helix.radius},
-           {"angular_rate", s.trajectory.helix.angular_rate},
-           {"climb_rate", s.trajectory.helix.climb_rate},
-           {"center", Vec(s.trajectory.helix.center)}};
-      break;
-    case TrajectorySpec::Type::kMinimumJerk: {
-      json w = json::array();
-      for (const auto& p : s.trajectory.waypoints) {
-        w.push_back({{"time", p.time}, {"position", Vec(p.position)}});
-      }
-      t = {{"waypoints", w}};
-      break;
-    }
-  }
-  j["trajectory"] = t;
-  WritePlainKeys(s, &j);
+  nlohmann::json j;
+  WriteKeys(s, &j);
   return j;
 }
 

@@ -4,19 +4,28 @@
 #include <limits>
 #include <sstream>
 
+#include "config/internal/scenario_sections.h"
+
 namespace slung {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using Kind = ScenarioKey::Kind;
+namespace sec = scenario_sections;
 
+using Reader = void (*)(const ConfigReader&, const std::string&, Scenario*);
+using Writer = void (*)(const Scenario&, nlohmann::json*);
+
+// Without `read`/`write` the key is read and written by the one of its section that has them.
 ScenarioKey Custom(const char* path, const char* default_text, const char* unit,
-                   const char* description) {
+                   const char* description, Reader read = nullptr, Writer write = nullptr) {
   return {.path = path,
           .kind = Kind::kCustom,
           .default_text = default_text,
           .unit = unit,
-          .description = description};
+          .description = description,
+          .read = read,
+          .write = write};
 }
 
 ScenarioKey Number(const char* path, double min, double max, const char* default_text,
@@ -99,7 +108,7 @@ const std::vector<std::string>& IntegratorNames() {
 // Vehicle, payload, initial state and controller.
 std::vector<ScenarioKey> VehicleAndControllerKeys() {
   return {
-      Custom("name", "file name without extension", "", ""),
+      Custom("name", "file name without extension", "", "", sec::ReadName, sec::WriteName),
       Positive("vehicle.quadrotor_mass", "1.008", "kg", "paper Sec. IV ($m_q$)",
                [](Scenario& s) -> double& { return s.vehicle.quadrotor_mass; }),
       Vector("vehicle.inertia", 3, "[11.9e-3, 11.9e-3, 20.8e-3]", "kg m²",
@@ -117,7 +126,8 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
              "before `duration`; the payload keeps its position and velocity, and the simulator "
              "restarts the integrator at each change. A release leaves a light hook (mass > 0): "
              "the slung-load model needs a cable with a mass on it. Example: "
-             "`examples/scenarios/payload-pickup-release.yaml`"),
+             "`examples/scenarios/payload-pickup-release.yaml`",
+             sec::ReadPayloadChanges, sec::WritePayloadChanges),
       Vector("initial_state.position", 3, "[0, 0, 0]", "m",
              "Sec. IV-A $p_0$ (the helix files set [1, 0, 0], Sec. IV-B)",
              [](Scenario& s) { return s.initial_position.data(); }),
@@ -130,7 +140,8 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
       Vector("initial_state.swing_rate", 2, "[0, 0]", "rad/s", "at rest",
              [](Scenario& s) { return s.initial_swing_rate.data(); }),
       Custom("initial_state.quaternion", "[1, 0, 0, 0]", "",
-             "$R_0 = I$ (Sec. IV); normalised on reading"),
+             "$R_0 = I$ (Sec. IV); normalised on reading", sec::ReadQuaternion,
+             sec::WriteQuaternion),
       Vector("initial_state.body_rates", 3, "[0, 0, 0]", "rad/s", "",
              [](Scenario& s) { return s.initial_body_rates.data(); }),
       Choice(
@@ -140,10 +151,12 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
           ControllerTypeNames, [](const Scenario& s) { return static_cast<int>(s.controller); },
           [](Scenario& s, int i) { s.controller = static_cast<ControllerType>(i); }),
       Custom("controller.gain_schedule", "`paper`", "",
-             "Table 2; or a schedule YAML file (relative to the scenario file)"),
+             "Table 2; or a schedule YAML file (relative to the scenario file)",
+             sec::ReadGainSchedule, sec::WriteGainSchedule),
       Custom("controller.initial_mass_estimate", "0", "kg",
              "not given by the paper: the payload is unknown at take-off; at most "
-             "`max_mass_estimate`"),
+             "`max_mass_estimate`",
+             sec::ReadInitialMassEstimate, sec::WriteInitialMassEstimate),
       Positive("controller.max_mass_estimate", "2.0", "kg", "clamp of the estimate, $[0, m_{max}]$",
                [](Scenario& s) -> double& { return s.max_mass_estimate; }),
       Vector("controller.heading", 3, "[1, 0, 0]", "",
@@ -157,7 +170,8 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
                [](Scenario& s) -> double& { return s.attitude_damping_ratio; }),
       Custom("controller.smc", "`tuning: match_var_param`", "",
              "the sliding-mode baseline's keys (used with `type: smc`), listed in "
-             "[baseline.md](baseline.md) §6"),
+             "[baseline.md](baseline.md) §6",
+             sec::ReadSmc, sec::WriteSmc),
   };
 }
 
@@ -173,11 +187,13 @@ std::vector<ScenarioKey> DisturbanceKeys() {
              [](Scenario& s) -> double& { return s.drag_mu2; }),
       Custom("seed", "1", "",
              "integer 0 … 2⁶⁴−1; seeds every random part of the flight (wind turbulence, sensor "
-             "noise): the same seed gives the same bytes; `slung sweep` sets it per flight"),
+             "noise): the same seed gives the same bytes; `slung sweep` sets it per flight",
+             sec::ReadSeed, sec::WriteSeed),
       Custom("rotors", "absent: ideal actuators", "",
              "present: a `RotorMixer` between the controllers and the plant "
              "([real-conditions.md](real-conditions.md)); `summary.json` adds the "
-             "thrust-to-weight ratio $4t_{max}/((m_q+m_p)g)$"),
+             "thrust-to-weight ratio $4t_{max}/((m_q+m_p)g)$",
+             sec::ReadRotors, sec::WriteRotors),
       Custom("rotors.frame", "`x`", "", "`x` or `plus`"),
       Custom("rotors.arm_length", "0.17", "m",
              "typical 0.35-m-diagonal frame (the paper gives none)"),
@@ -190,7 +206,8 @@ std::vector<ScenarioKey> DisturbanceKeys() {
       Custom("rotors.freeze_estimator_when_saturated", "true", "",
              "the mass estimate is held while any rotor command is clipped"),
       Custom("wind", "absent: calm air", "",
-             "present: a `WindModel`; the drag law acts on the velocity relative to the air"),
+             "present: a `WindModel`; the drag law acts on the velocity relative to the air",
+             sec::ReadWind, sec::WriteWind),
       Custom("wind.mean", "[0, 0, 0]", "m/s", "inertial"),
       Custom("wind.turbulence.sigma", "[0, 0, 0]", "m/s",
              "Dryden intensities $\\sigma_{u,v,w}$ (zero: no turbulence)"),
@@ -208,7 +225,8 @@ std::vector<ScenarioKey> DisturbanceKeys() {
              "a 0.2-m sphere: $\\tfrac12\\rho C_d A$ with ρ = 1.225 kg/m³, $C_d$ = 0.47"),
       Custom("measurement", "absent: the exact state, continuously", "",
              "present: sampled, noisy measurement and digital control "
-             "([measurement.md](measurement.md) lists its keys)"),
+             "([measurement.md](measurement.md) lists its keys)",
+             sec::ReadMeasurement, sec::WriteMeasurement),
   };
 }
 
@@ -220,7 +238,8 @@ std::vector<ScenarioKey> TrajectoryAndSimulationKeys() {
           TrajectoryTypeNames,
           [](const Scenario& s) { return static_cast<int>(s.trajectory.type); },
           [](Scenario& s, int i) { s.trajectory.type = static_cast<TrajectorySpec::Type>(i); }),
-      Custom("trajectory.position", "[1, 1, 1]", "m", "set point, Sec. IV-A"),
+      Custom("trajectory.position", "[1, 1, 1]", "m", "set point, Sec. IV-A",
+             sec::ReadTrajectoryShape, sec::WriteTrajectoryShape),
       Custom("trajectory.radius", "1", "m",
              "helix $p_d = [\\cos 0.3t, \\sin 0.3t, 0.3t]$, Sec. IV-B"),
       Custom("trajectory.angular_rate", "0.3", "rad/s", "helix, Sec. IV-B"),
@@ -271,6 +290,68 @@ std::string SectionOf(const std::string& path) {
 
 std::string LeafOf(const std::string& path) { return path.substr(path.rfind('.') + 1); }
 
+void ReadPlainKey(const ScenarioKey& k, const ConfigReader& r, Scenario* s) {
+  const std::string leaf = LeafOf(k.path);
+  switch (k.kind) {
+    case Kind::kNumber:
+      k.number(*s) = r.GetDouble(leaf, k.number(*s), k.min, k.max, k.unit);
+      break;
+    case Kind::kPositive:
+      k.number(*s) = r.GetPositive(leaf, k.number(*s), k.unit);
+      break;
+    case Kind::kBool:
+      k.flag(*s) = r.GetBool(leaf, k.flag(*s));
+      break;
+    case Kind::kVector: {
+      double* data = k.vector(*s);
+      const Eigen::VectorXd v = r.GetVector(leaf, Eigen::Map<Eigen::VectorXd>(data, k.size));
+      Eigen::Map<Eigen::VectorXd>(data, k.size) = v;
+      break;
+    }
+    case Kind::kInt:
+      k.integer(*s) = r.GetInt(leaf, static_cast<int>(k.integer(*s)), static_cast<int>(k.min),
+                               static_cast<int>(k.max));
+      break;
+    case Kind::kChoice: {
+      const std::vector<std::string>& names = k.choices();
+      const std::string name = r.GetChoice(leaf, names[k.get_choice(*s)], names);
+      k.set_choice(*s,
+                   static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin()));
+      break;
+    }
+    case Kind::kCustom:
+      break;
+  }
+}
+
+void WritePlainKey(const ScenarioKey& k, Scenario& s, nlohmann::json* j) {
+  std::string pointer = std::string("/") + k.path;
+  std::replace(pointer.begin(), pointer.end(), '.', '/');
+  nlohmann::json& slot = (*j)[nlohmann::json::json_pointer(pointer)];
+  switch (k.kind) {
+    case Kind::kNumber:
+    case Kind::kPositive:
+      slot = k.number(s);
+      break;
+    case Kind::kBool:
+      slot = k.flag(s);
+      break;
+    case Kind::kVector: {
+      const double* data = k.vector(s);
+      slot = std::vector<double>(data, data + k.size);
+      break;
+    }
+    case Kind::kInt:
+      slot = k.integer(s);
+      break;
+    case Kind::kChoice:
+      slot = k.choices()[k.get_choice(s)];
+      break;
+    case Kind::kCustom:
+      break;
+  }
+}
+
 }  // namespace
 
 const std::vector<ScenarioKey>& ScenarioKeys() {
@@ -284,73 +365,25 @@ std::vector<std::string> SectionKeys(const std::string& section) {
   return ChildNames(paths, section);
 }
 
-void ReadPlainKeys(const ConfigReader& r, const std::string& section, Scenario* s) {
+void ReadKeys(const ConfigReader& r, const std::string& section, const std::string& base,
+              Scenario* s) {
+  // The common kinds first: a custom key's checks may use them (initial_mass_estimate).
   for (const ScenarioKey& k : ScenarioKeys()) {
-    if (k.kind == Kind::kCustom || SectionOf(k.path) != section) continue;
-    const std::string leaf = LeafOf(k.path);
-    switch (k.kind) {
-      case Kind::kNumber:
-        k.number(*s) = r.GetDouble(leaf, k.number(*s), k.min, k.max, k.unit);
-        break;
-      case Kind::kPositive:
-        k.number(*s) = r.GetPositive(leaf, k.number(*s), k.unit);
-        break;
-      case Kind::kBool:
-        k.flag(*s) = r.GetBool(leaf, k.flag(*s));
-        break;
-      case Kind::kVector: {
-        double* data = k.vector(*s);
-        const Eigen::VectorXd v = r.GetVector(leaf, Eigen::Map<Eigen::VectorXd>(data, k.size));
-        Eigen::Map<Eigen::VectorXd>(data, k.size) = v;
-        break;
-      }
-      case Kind::kInt:
-        k.integer(*s) = r.GetInt(leaf, static_cast<int>(k.integer(*s)), static_cast<int>(k.min),
-                                 static_cast<int>(k.max));
-        break;
-      case Kind::kChoice: {
-        const std::vector<std::string>& names = k.choices();
-        const std::string name = r.GetChoice(leaf, names[k.get_choice(*s)], names);
-        k.set_choice(*s,
-                     static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin()));
-        break;
-      }
-      case Kind::kCustom:
-        break;
-    }
+    if (k.kind != Kind::kCustom && SectionOf(k.path) == section) ReadPlainKey(k, r, s);
+  }
+  for (const ScenarioKey& k : ScenarioKeys()) {
+    if (k.read != nullptr && SectionOf(k.path) == section) k.read(r, base, s);
   }
 }
 
-void WritePlainKeys(const Scenario& scenario, nlohmann::json* j) {
+void WriteKeys(const Scenario& scenario, nlohmann::json* j) {
+  for (const ScenarioKey& k : ScenarioKeys()) {
+    if (k.write != nullptr) k.write(scenario, j);
+  }
   // The accessors take a mutable scenario; writing reads only, from a copy.
   Scenario s = scenario;
   for (const ScenarioKey& k : ScenarioKeys()) {
-    if (k.kind == Kind::kCustom) continue;
-    std::string pointer = std::string("/") + k.path;
-    std::replace(pointer.begin(), pointer.end(), '.', '/');
-    nlohmann::json& slot = (*j)[nlohmann::json::json_pointer(pointer)];
-    switch (k.kind) {
-      case Kind::kNumber:
-      case Kind::kPositive:
-        slot = k.number(s);
-        break;
-      case Kind::kBool:
-        slot = k.flag(s);
-        break;
-      case Kind::kVector: {
-        const double* data = k.vector(s);
-        slot = std::vector<double>(data, data + k.size);
-        break;
-      }
-      case Kind::kInt:
-        slot = k.integer(s);
-        break;
-      case Kind::kChoice:
-        slot = k.choices()[k.get_choice(s)];
-        break;
-      case Kind::kCustom:
-        break;
-    }
+    if (k.kind != Kind::kCustom) WritePlainKey(k, s, j);
   }
 }
 

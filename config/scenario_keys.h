@@ -32,7 +32,7 @@ struct ScenarioKey {
   int (*get_choice)(const Scenario&) = nullptr;  ///< kChoice: the enum value as an index
   void (*set_choice)(Scenario&, int) = nullptr;  ///< kChoice
   /// kCustom, optional: reads the key from the reader of its section.
-  void (*read)(const ConfigReader&, Scenario*) = nullptr;
+  void (*read)(const ConfigReader&, const std::string& base, Scenario*) = nullptr;
   /// kCustom, optional: writes the key into summary.json's root object.
   void (*write)(const Scenario&, nlohmann::json*) = nullptr;
 };
@@ -42,11 +42,15 @@ const std::vector<ScenarioKey>& ScenarioKeys();
 
 /// Reads the keys of the common kinds (not kCustom) whose section (path without the last name) is
 /// `section` from `r` (the reader of that section) into `s`; absent keys keep their value in `s`.
-void ReadPlainKeys(const ConfigReader& r, const std::string& section, Scenario* s);
+/// Then calls the `read` of the section's custom keys, in table order; `base` is the directory
+/// relative file names are resolved against.
+void ReadKeys(const ConfigReader& r, const std::string& section, const std::string& base,
+              Scenario* s);
 /// The direct child names of `section` among the table's keys ("" for the top level).
 std::vector<std::string> SectionKeys(const std::string& section);
-/// Writes every key of a common kind of `s` into `j` at its path.
-void WritePlainKeys(const Scenario& s, nlohmann::json* j);
+/// Writes every key of `s` into `j`: the custom keys' `write`, then each key of a common kind
+/// at its path.
+void WriteKeys(const Scenario& s, nlohmann::json* j);
 /// The key table of docs/scenarios.md (header included), one row per key.
 std::string ScenarioKeysMarkdown();
 
