@@ -1,6 +1,5 @@
 #include "config/scenario.h"
 
-#include <cmath>
 #include <filesystem>
 
 #include "config/config_reader.h"
@@ -18,25 +17,8 @@ void ReadSection(const ConfigReader& r, const std::string& section, const std::s
   ReadKeys(r, section, base, s);
 }
 
-void ReadVehicle(const ConfigReader& r, Scenario* s) {
-  ReadSection(r, "vehicle", "", s);
-  if ((s->vehicle.inertia_diagonal.array() <= 0.0).any()) {
-    r.Fail("inertia", "expected 3 positive principal moments (kg m^2)");
-  }
-}
-
-void ReadInitialState(const ConfigReader& r, Scenario* s) {
-  ReadSection(r, "initial_state", "", s);
-  if (std::abs(s->initial_swing[1]) >= 1.5) {
-    r.Fail("swing", "expected |beta| < 1.5 rad (the payload below the quadrotor, Assumption 2)");
-  }
-}
-
 void ReadController(const ConfigReader& r, const std::string& base, Scenario* s) {
   ReadSection(r, "controller", base, s);
-  if (s->heading.head<2>().norm() < 1e-6) {
-    r.Fail("heading", "expected a heading b_1d with a horizontal component");
-  }
   ReadSection(r.Child("attitude"), "controller.attitude", base, s);
 }
 
@@ -45,18 +27,13 @@ void ReadDisturbance(const ConfigReader& r, Scenario* s) {
   ReadSection(r.Child("drag"), "disturbance.drag", "", s);
 }
 
-void ReadSimulation(const ConfigReader& r, Scenario* s) {
-  ReadSection(r, "simulation", "", s);
-  if (s->log_period > s->duration) r.Fail("log_period", "expected log_period <= duration");
-}
-
 Scenario Read(const ConfigReader& root, const std::string& base) {
   root.ExpectKeys(SectionKeys(""));
   Scenario s;
-  ReadVehicle(root.Child("vehicle"), &s);
+  ReadSection(root.Child("vehicle"), "vehicle", base, &s);
   const ConfigReader payload = root.Child("payload");
   ReadSection(payload, "payload", base, &s);
-  ReadInitialState(root.Child("initial_state"), &s);
+  ReadSection(root.Child("initial_state"), "initial_state", base, &s);
   ReadController(root.Child("controller"), base, &s);
   ReadDisturbance(root.Child("disturbance"), &s);
   // The top level: name, seed and the optional real-conditions sections.
@@ -71,7 +48,7 @@ Scenario Read(const ConfigReader& root, const std::string& base) {
   }
   // trajectory.type first, then the keys of that type: not every key of the section is allowed.
   ReadKeys(root.Child("trajectory"), "trajectory", base, &s);
-  ReadSimulation(root.Child("simulation"), &s);
+  ReadSection(root.Child("simulation"), "simulation", base, &s);
   if (!s.payload_changes.empty() && s.payload_changes.back().time >= s.duration) {
     payload.Fail("changes", "expected every change time before simulation.duration (" +
                                 std::to_string(s.duration) + " s)");

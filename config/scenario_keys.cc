@@ -1,6 +1,7 @@
 #include "config/scenario_keys.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <sstream>
 
@@ -95,6 +96,13 @@ ScenarioKey Choice(const char* path, const char* default_text, const char* descr
           .set_choice = set};
 }
 
+// `key` with a check run after its section is read.
+ScenarioKey Checked(ScenarioKey key,
+                    void (*check)(const ConfigReader&, const std::string&, const Scenario&)) {
+  key.check = check;
+  return key;
+}
+
 const std::vector<std::string>& TrajectoryTypeNames() {
   static const std::vector<std::string> names = {"set_point", "helix", "minimum_jerk"};
   return names;
@@ -111,9 +119,14 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
       Custom("name", "file name without extension", "", "", sec::ReadName, sec::WriteName),
       Positive("vehicle.quadrotor_mass", "1.008", "kg", "paper Sec. IV ($m_q$)",
                [](Scenario& s) -> double& { return s.vehicle.quadrotor_mass; }),
-      Vector("vehicle.inertia", 3, "[11.9e-3, 11.9e-3, 20.8e-3]", "kg m²",
-             "paper Sec. IV ($J$); positive principal moments",
-             [](Scenario& s) { return s.vehicle.inertia_diagonal.data(); }),
+      Checked(Vector("vehicle.inertia", 3, "[11.9e-3, 11.9e-3, 20.8e-3]", "kg m²",
+                     "paper Sec. IV ($J$); positive principal moments",
+                     [](Scenario& s) { return s.vehicle.inertia_diagonal.data(); }),
+              [](const ConfigReader& r, const std::string& leaf, const Scenario& s) {
+                if ((s.vehicle.inertia_diagonal.array() <= 0.0).any()) {
+                  r.Fail(leaf, "expected 3 positive principal moments (kg m^2)");
+                }
+              }),
       Positive("vehicle.cable_length", "1.0", "m", "paper Sec. IV ($L$)",
                [](Scenario& s) -> double& { return s.vehicle.cable_length; }),
       Positive("vehicle.gravity", "9.81", "m/s²", "",
@@ -133,10 +146,17 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
              [](Scenario& s) { return s.initial_position.data(); }),
       Vector("initial_state.velocity", 3, "[0, 0, 0]", "m/s", "at rest",
              [](Scenario& s) { return s.initial_velocity.data(); }),
-      Vector("initial_state.swing", 2, "[0, 0]", "rad",
-             "$(\\alpha, \\beta)$; not given by the paper: payload hanging straight down; "
-             "$|\\beta| < 1.5$ (Assumption 2)",
-             [](Scenario& s) { return s.initial_swing.data(); }),
+      Checked(Vector("initial_state.swing", 2, "[0, 0]", "rad",
+                     "$(\\alpha, \\beta)$; not given by the paper: payload hanging straight "
+                     "down; $|\\beta| < 1.5$ (Assumption 2)",
+                     [](Scenario& s) { return s.initial_swing.data(); }),
+              [](const ConfigReader& r, const std::string& leaf, const Scenario& s) {
+                if (std::abs(s.initial_swing[1]) >= 1.5) {
+                  r.Fail(leaf,
+                         "expected |beta| < 1.5 rad (the payload below the quadrotor, "
+                         "Assumption 2)");
+                }
+              }),
       Vector("initial_state.swing_rate", 2, "[0, 0]", "rad/s", "at rest",
              [](Scenario& s) { return s.initial_swing_rate.data(); }),
       Custom("initial_state.quaternion", "[1, 0, 0, 0]", "",
@@ -159,9 +179,14 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
              sec::ReadInitialMassEstimate, sec::WriteInitialMassEstimate),
       Positive("controller.max_mass_estimate", "2.0", "kg", "clamp of the estimate, $[0, m_{max}]$",
                [](Scenario& s) -> double& { return s.max_mass_estimate; }),
-      Vector("controller.heading", 3, "[1, 0, 0]", "",
-             "$b_{1d}$ (Sec. IV); needs a horizontal component",
-             [](Scenario& s) { return s.heading.data(); }),
+      Checked(Vector("controller.heading", 3, "[1, 0, 0]", "",
+                     "$b_{1d}$ (Sec. IV); needs a horizontal component",
+                     [](Scenario& s) { return s.heading.data(); }),
+              [](const ConfigReader& r, const std::string& leaf, const Scenario& s) {
+                if (s.heading.head<2>().norm() < 1e-6) {
+                  r.Fail(leaf, "expected a heading b_1d with a horizontal component");
+                }
+              }),
       Positive("controller.attitude.natural_frequency", "30", "rad/s",
                "not given by the paper; attitude loop several times faster than the position "
                "loop ([controllers.md](controllers.md))",
@@ -250,10 +275,13 @@ std::vector<ScenarioKey> TrajectoryAndSimulationKeys() {
       Positive("simulation.duration", "20", "s",
                "not given by the paper (its figures span about 20 s)",
                [](Scenario& s) -> double& { return s.duration; }),
-      Positive("simulation.log_period", "0.01", "s",
-               "rows of `trajectory.csv`; logging does not change the integration; at most "
-               "`duration`",
-               [](Scenario& s) -> double& { return s.log_period; }),
+      Checked(Positive("simulation.log_period", "0.01", "s",
+                       "rows of `trajectory.csv`; logging does not change the integration; at "
+                       "most `duration`",
+                       [](Scenario& s) -> double& { return s.log_period; }),
+              [](const ConfigReader& r, const std::string& leaf, const Scenario& s) {
+                if (s.log_period > s.duration) r.Fail(leaf, "expected log_period <= duration");
+              }),
       Choice(
           "simulation.integrator", "`cvode_adams`", "`cvode_adams`, `cvode_bdf` or `rk4`",
           IntegratorNames,
@@ -373,6 +401,9 @@ void ReadKeys(const ConfigReader& r, const std::string& section, const std::stri
   }
   for (const ScenarioKey& k : ScenarioKeys()) {
     if (k.read != nullptr && SectionOf(k.path) == section) k.read(r, base, s);
+  }
+  for (const ScenarioKey& k : ScenarioKeys()) {
+    if (k.check != nullptr && SectionOf(k.path) == section) k.check(r, LeafOf(k.path), *s);
   }
 }
 

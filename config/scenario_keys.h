@@ -35,6 +35,9 @@ struct ScenarioKey {
   void (*read)(const ConfigReader&, const std::string& base, Scenario*) = nullptr;
   /// kCustom, optional: writes the key into summary.json's root object.
   void (*write)(const Scenario&, nlohmann::json*) = nullptr;
+  /// Optional: a check of the value once its section is read; fails through the section's
+  /// reader at `leaf` (the key's last name).
+  void (*check)(const ConfigReader& section, const std::string& leaf, const Scenario&) = nullptr;
 };
 
 /// Every documented scenario key, in the order of docs/scenarios.md.
@@ -42,8 +45,8 @@ const std::vector<ScenarioKey>& ScenarioKeys();
 
 /// Reads the keys of the common kinds (not kCustom) whose section (path without the last name) is
 /// `section` from `r` (the reader of that section) into `s`; absent keys keep their value in `s`.
-/// Then calls the `read` of the section's custom keys, in table order; `base` is the directory
-/// relative file names are resolved against.
+/// Then calls the `read` of the section's custom keys and the `check`s, in table order; `base` is
+/// the directory relative file names are resolved against.
 void ReadKeys(const ConfigReader& r, const std::string& section, const std::string& base,
               Scenario* s);
 /// The direct child names of `section` among the table's keys ("" for the top level).
