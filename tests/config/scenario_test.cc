@@ -54,6 +54,29 @@ trajectory:
   }
 }
 
+// The message of the ConfigError `yaml` raises ("" if none).
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    ParseScenario(yaml, "c.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioTest, KeyChecksNameTheirKey) {
+  // The checks the key table runs once a section is read, each failing at its own key.
+  EXPECT_THAT(ErrorOf("vehicle: {inertia: [0.01, 0, 0.02]}\n"),
+              ::testing::HasSubstr("key 'vehicle.inertia': expected 3 positive"));
+  EXPECT_THAT(ErrorOf("initial_state: {swing: [0, 1.5]}\n"),
+              ::testing::HasSubstr("key 'initial_state.swing': expected |beta| < 1.5"));
+  EXPECT_THAT(ErrorOf("controller: {heading: [0, 0, 1]}\n"),
+              ::testing::HasSubstr("key 'controller.heading': expected a heading"));
+  EXPECT_THAT(ErrorOf("simulation: {duration: 1, log_period: 2}\n"),
+              ::testing::HasSubstr("key 'simulation.log_period': expected log_period <= duration"));
+  EXPECT_EQ(ErrorOf("simulation: {duration: 2, log_period: 2}\n"), "");
+}
+
 TEST(ConfigReaderTest, NearestMatch) {
   EXPECT_EQ(EditDistance("kitten", "sitting"), 3);
   EXPECT_EQ(NearestMatch("duraton", {"duration", "log_period"}), "duration");
