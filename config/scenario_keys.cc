@@ -103,6 +103,31 @@ ScenarioKey Checked(ScenarioKey key,
   return key;
 }
 
+// The checks of single keys, run once their section is read.
+void CheckInertia(const ConfigReader& r, const std::string& leaf, const Scenario& s) {
+  if ((s.vehicle.inertia_diagonal.array() <= 0.0).any()) {
+    r.Fail(leaf, "expected 3 positive principal moments (kg m^2)");
+  }
+}
+
+void CheckSwing(const ConfigReader& r, const std::string& leaf, const Scenario& s) {
+  if (std::abs(s.initial_swing[1]) >= 1.5) {
+    r.Fail(leaf,
+           "expected |beta| < 1.5 rad (the payload below the quadrotor, "
+           "Assumption 2)");
+  }
+}
+
+void CheckHeading(const ConfigReader& r, const std::string& leaf, const Scenario& s) {
+  if (s.heading.head<2>().norm() < 1e-6) {
+    r.Fail(leaf, "expected a heading b_1d with a horizontal component");
+  }
+}
+
+void CheckLogPeriod(const ConfigReader& r, const std::string& leaf, const Scenario& s) {
+  if (s.log_period > s.duration) r.Fail(leaf, "expected log_period <= duration");
+}
+
 const std::vector<std::string>& TrajectoryTypeNames() {
   static const std::vector<std::string> names = {"set_point", "helix", "minimum_jerk"};
   return names;
@@ -122,11 +147,7 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
       Checked(Vector("vehicle.inertia", 3, "[11.9e-3, 11.9e-3, 20.8e-3]", "kg m²",
                      "paper Sec. IV ($J$); positive principal moments",
                      [](Scenario& s) { return s.vehicle.inertia_diagonal.data(); }),
-              [](const ConfigReader& r, const std::string& leaf, const Scenario& s) {
-                if ((s.vehicle.inertia_diagonal.array() <= 0.0).any()) {
-                  r.Fail(leaf, "expected 3 positive principal moments (kg m^2)");
-                }
-              }),
+              CheckInertia),
       Positive("vehicle.cable_length", "1.0", "m", "paper Sec. IV ($L$)",
                [](Scenario& s) -> double& { return s.vehicle.cable_length; }),
       Positive("vehicle.gravity", "9.81", "m/s²", "",
@@ -150,13 +171,7 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
                      "$(\\alpha, \\beta)$; not given by the paper: payload hanging straight "
                      "down; $|\\beta| < 1.5$ (Assumption 2)",
                      [](Scenario& s) { return s.initial_swing.data(); }),
-              [](const ConfigReader& r, const std::string& leaf, const Scenario& s) {
-                if (std::abs(s.initial_swing[1]) >= 1.5) {
-                  r.Fail(leaf,
-                         "expected |beta| < 1.5 rad (the payload below the quadrotor, "
-                         "Assumption 2)");
-                }
-              }),
+              CheckSwing),
       Vector("initial_state.swing_rate", 2, "[0, 0]", "rad/s", "at rest",
              [](Scenario& s) { return s.initial_swing_rate.data(); }),
       Custom("initial_state.quaternion", "[1, 0, 0, 0]", "",
@@ -182,11 +197,7 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
       Checked(Vector("controller.heading", 3, "[1, 0, 0]", "",
                      "$b_{1d}$ (Sec. IV); needs a horizontal component",
                      [](Scenario& s) { return s.heading.data(); }),
-              [](const ConfigReader& r, const std::string& leaf, const Scenario& s) {
-                if (s.heading.head<2>().norm() < 1e-6) {
-                  r.Fail(leaf, "expected a heading b_1d with a horizontal component");
-                }
-              }),
+              CheckHeading),
       Positive("controller.attitude.natural_frequency", "30", "rad/s",
                "not given by the paper; attitude loop several times faster than the position "
                "loop ([controllers.md](controllers.md))",
@@ -279,9 +290,7 @@ std::vector<ScenarioKey> TrajectoryAndSimulationKeys() {
                        "rows of `trajectory.csv`; logging does not change the integration; at "
                        "most `duration`",
                        [](Scenario& s) -> double& { return s.log_period; }),
-              [](const ConfigReader& r, const std::string& leaf, const Scenario& s) {
-                if (s.log_period > s.duration) r.Fail(leaf, "expected log_period <= duration");
-              }),
+              CheckLogPeriod),
       Choice(
           "simulation.integrator", "`cvode_adams`", "`cvode_adams`, `cvode_bdf` or `rk4`",
           IntegratorNames,
