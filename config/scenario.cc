@@ -41,14 +41,15 @@ Scenario Read(const ConfigReader& root, const std::string& base) {
   if (s.wind.enabled && !s.drag_enabled) {
     root.Fail("wind", "wind acts through the drag law: needs disturbance.drag.enabled: true");
   }
+  // trajectory.type first, then the keys of that type: not every key of the section is allowed.
+  ReadKeys(root.Child("trajectory"), "trajectory", base, &s);
+  ReadSection(root.Child("simulation"), "simulation", base, &s);
+  // Times are checked against the file's simulation.duration, so only after it is read.
   for (const Gust& g : s.wind.gusts) {
     if (g.start >= s.duration) {
       root.Child("wind").Fail("gusts", "expected every gust to start before simulation.duration");
     }
   }
-  // trajectory.type first, then the keys of that type: not every key of the section is allowed.
-  ReadKeys(root.Child("trajectory"), "trajectory", base, &s);
-  ReadSection(root.Child("simulation"), "simulation", base, &s);
   if (!s.payload_changes.empty() && s.payload_changes.back().time >= s.duration) {
     payload.Fail("changes", "expected every change time before simulation.duration (" +
                                 std::to_string(s.duration) + " s)");

@@ -77,6 +77,19 @@ TEST(ScenarioTest, KeyChecksNameTheirKey) {
   EXPECT_EQ(ErrorOf("simulation: {duration: 2, log_period: 2}\n"), "");
 }
 
+TEST(ScenarioTest, TimesAreCheckedAgainstTheFilesDuration) {
+  // Gusts and payload changes must start before the file's own simulation.duration, whatever
+  // the default duration (20 s) is.
+  const std::string wind = "disturbance: {drag: {enabled: true}}\n";
+  EXPECT_EQ(ErrorOf(wind + "wind: {gusts: [{start: 30}]}\nsimulation: {duration: 40}\n"), "");
+  EXPECT_THAT(ErrorOf(wind + "wind: {gusts: [{start: 15}]}\nsimulation: {duration: 10}\n"),
+              ::testing::HasSubstr("key 'wind.gusts'"));
+  EXPECT_EQ(ErrorOf("payload: {changes: [{time: 30, mass: 1}]}\nsimulation: {duration: 40}\n"),
+            "");
+  EXPECT_THAT(ErrorOf("payload: {changes: [{time: 15, mass: 1}]}\nsimulation: {duration: 10}\n"),
+              ::testing::HasSubstr("key 'payload.changes'"));
+}
+
 TEST(ConfigReaderTest, NearestMatch) {
   EXPECT_EQ(EditDistance("kitten", "sitting"), 3);
   EXPECT_EQ(NearestMatch("duraton", {"duration", "log_period"}), "duration");
