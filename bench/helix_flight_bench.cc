@@ -3,10 +3,10 @@
 // the same dynamics and control fused into one hand-written right-hand side, both integrated by
 // the same CVODE settings. Reports wall time per flight, steps, RHS evaluations and the
 // real-time factor (simulated seconds per wall second).
+#include <benchmark/benchmark.h>
+
 #include <algorithm>
 #include <chrono>
-
-#include <benchmark/benchmark.h>
 
 #include "closed_loop/closed_loop.h"
 #include "config/scenario.h"
@@ -33,9 +33,8 @@ class FusedHelixFlight final : public LeafSystem {
         law_(Model(s), *s.gain_schedule),
         schedule_(s.gain_schedule),
         helix_(s.trajectory.helix),
-        attitude_(AttitudeGains::FromBandwidth(s.vehicle.inertia_diagonal,
-                                               s.attitude_natural_frequency,
-                                               s.attitude_damping_ratio)),
+        attitude_(AttitudeGains::FromBandwidth(
+            s.vehicle.inertia_diagonal, s.attitude_natural_frequency, s.attitude_damping_ratio)),
         max_estimate_(s.max_mass_estimate) {
     drag_.linear = s.drag_mu1;
     drag_.quadratic = s.drag_mu2;

@@ -1,13 +1,12 @@
 // slung: simulate, control and design controllers for a quadrotor with a slung payload.
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 #include <map>
 
-#include <CLI/CLI.hpp>
-
-#include "common/atomic_file.h"
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
+#include "common/atomic_file.h"
 #include "config/config_error.h"
 #include "systems/simulation/simulation_error.h"
 

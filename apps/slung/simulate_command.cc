@@ -4,11 +4,11 @@
 #include <memory>
 
 #include "analysis/time_series_csv.h"
-#include "common/atomic_file.h"
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
-#include "config/scenario.h"
 #include "closed_loop/scenario_runner.h"
+#include "common/atomic_file.h"
+#include "config/scenario.h"
 
 namespace slung::cli {
 

@@ -17,13 +17,13 @@
 #include <mpi.h>
 #endif
 
-#include "common/atomic_file.h"
-#include "common/parallel_for.h"
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
 #include "campaigns/sweep_campaign.h"
-#include "config/sweep_config.h"
 #include "campaigns/sweep_journal.h"
+#include "common/atomic_file.h"
+#include "common/parallel_for.h"
+#include "config/sweep_config.h"
 #include "reports/sweep_report.h"
 
 namespace slung::cli {

@@ -10,9 +10,9 @@
 
 #include "config/gain_schedule_yaml.h"
 #include "systems/controllers/geometric_attitude_controller.h"
-#include "systems/estimators/mass_estimator.h"
 #include "systems/controllers/parameter_adaptive_position_controller.h"
 #include "systems/disturbances/drag_disturbance.h"
+#include "systems/estimators/mass_estimator.h"
 #include "systems/framework/diagram_builder.h"
 #include "systems/plant/quadrotor_slung_load_plant.h"
 #include "systems/primitives/constant_vector_source.h"

@@ -1,9 +1,6 @@
 // Runs `slung design` as a user would: exit codes, messages, outputs, determinism.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include "tests/common/cli_runner.h"
-#include "tests/common/scratch_directory.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,8 +11,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "stability/stability_certificate.h"
 #include "config/gain_schedule_yaml.h"
+#include "stability/stability_certificate.h"
+#include "tests/common/cli_runner.h"
+#include "tests/common/scratch_directory.h"
 
 namespace {
 
@@ -28,7 +27,6 @@ using ::slung::test::Slurp;
 
 class SlungDesignTest : public slung::test::ScratchDirectoryTest {
  protected:
-
   // A tiny design: one scenario at two masses, a handful of COBYLA evaluations.
   std::string Config(const std::string& extra = "", int evaluations = 6) {
     const std::string scenario =

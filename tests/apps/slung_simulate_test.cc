@@ -1,18 +1,17 @@
 // Runs the slung executable as a user would and checks exit codes, messages and outputs.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "tests/common/cli_runner.h"
 #include "tests/common/scratch_directory.h"
-#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -25,7 +24,6 @@ using ::slung::test::Slurp;
 
 class SlungSimulateTest : public slung::test::ScratchDirectoryTest {
  protected:
-
   // Writes a scenario file and returns its path.
   std::string Scenario(const std::string& yaml) {
     const fs::path path = dir_ / "scenario.yaml";
@@ -88,8 +86,8 @@ TEST_F(SlungSimulateTest, WrongTypeAndOutOfRange) {
 }
 
 TEST_F(SlungSimulateTest, NumericalFailureExitsWith3AndTheTime) {
-  const CommandResult run = Slung("simulate " + Scenario("simulation: {max_steps: 3, log_period: 5}\n") +
-                        " --out " + Out());
+  const CommandResult run = Slung(
+      "simulate " + Scenario("simulation: {max_steps: 3, log_period: 5}\n") + " --out " + Out());
   EXPECT_EQ(run.exit_code, 3) << run.output;
   EXPECT_THAT(run.output, HasSubstr("simulation failed at t = "));
   EXPECT_FALSE(fs::exists(fs::path(Out()) / "trajectory.csv"));
@@ -101,13 +99,14 @@ TEST_F(SlungSimulateTest, PaperCaseWritesCsvAndSummaryDeterministically) {
   const CommandResult first = Slung("simulate " + scenario + " --no-timing --out " + Out());
   ASSERT_EQ(first.exit_code, 0) << first.output;
   const std::string csv = Slurp(fs::path(Out()) / "trajectory.csv");
-  EXPECT_EQ(csv.substr(0, csv.find('\n')).rfind(
-                "t,x,y,z,vx,vy,vz,alpha,beta,alpha_dot,beta_dot,qw,qx,qy,qz,wx,wy,wz,thrust,"
-                "tau_x,tau_y,tau_z,fe_x,fe_y,fe_z,xl,yl,zl,tension,m_hat,x_d,y_d,z_d",
-                0),
+  EXPECT_EQ(csv.substr(0, csv.find('\n'))
+                .rfind("t,x,y,z,vx,vy,vz,alpha,beta,alpha_dot,beta_dot,qw,qx,qy,qz,wx,wy,wz,thrust,"
+                       "tau_x,tau_y,tau_z,fe_x,fe_y,fe_z,xl,yl,zl,tension,m_hat,x_d,y_d,z_d",
+                       0),
             0u);
   const auto summary = nlohmann::json::parse(Slurp(fs::path(Out()) / "summary.json"));
-  for (const char* key : {"x", "y", "z", "alpha", "beta"}) EXPECT_TRUE(summary["iae"].contains(key));
+  for (const char* key : {"x", "y", "z", "alpha", "beta"})
+    EXPECT_TRUE(summary["iae"].contains(key));
   EXPECT_EQ(summary["scenario"]["payload"]["mass"], 1.0);
   EXPECT_EQ(summary["scenario"]["vehicle"]["quadrotor_mass"], 1.008);
   EXPECT_GT(summary["solver"]["steps"].get<int>(), 0);
@@ -122,7 +121,8 @@ TEST_F(SlungSimulateTest, PaperCaseWritesCsvAndSummaryDeterministically) {
 TEST_F(SlungSimulateTest, UnwritableOutputDirectory) {
   const fs::path blocker = dir_ / "file";
   std::ofstream(blocker) << "x";
-  const CommandResult run = Slung("simulate " + Scenario("") + " --out " + (blocker / "sub").string());
+  const CommandResult run =
+      Slung("simulate " + Scenario("") + " --out " + (blocker / "sub").string());
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_THAT(run.output, HasSubstr("cannot create output directory"));
 }

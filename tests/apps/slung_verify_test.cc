@@ -1,9 +1,6 @@
 // Runs `slung verify` as a user would: exit codes, the certificate text and JSON, bad input.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include "tests/common/cli_runner.h"
-#include "tests/common/scratch_directory.h"
 #include <sys/wait.h>
 
 #include <array>
@@ -13,9 +10,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "stability/closed_loop_matrix.h"
 #include "config/gain_schedule_yaml.h"
+#include "stability/closed_loop_matrix.h"
 #include "systems/controllers/paper_gain_schedule.h"
+#include "tests/common/cli_runner.h"
+#include "tests/common/scratch_directory.h"
 
 namespace slung {
 namespace {
@@ -42,7 +41,6 @@ double Abscissa(const GainSchedule& schedule, double mass) {
 
 class SlungVerifyTest : public slung::test::ScratchDirectoryTest {
  protected:
-
   std::string Json() const { return (dir_ / "cert.json").string(); }
   // Runs verify with `args` and checks it was rejected as bad input without writing a file.
   std::string ExpectBadInput(const std::string& args) {

@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "analysis/time_series_math.h"
+#include "closed_loop/scenario_runner.h"
 #include "config/config_error.h"
 #include "config/scenario.h"
-#include "closed_loop/scenario_runner.h"
 
 namespace slung {
 namespace {

@@ -8,9 +8,9 @@
 
 #include "analysis/time_series_math.h"
 #include "closed_loop/closed_loop.h"
+#include "closed_loop/scenario_runner.h"
 #include "config/config_error.h"
 #include "config/scenario.h"
-#include "closed_loop/scenario_runner.h"
 #include "systems/disturbances/drag_disturbance.h"
 
 namespace slung {

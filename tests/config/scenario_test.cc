@@ -84,8 +84,7 @@ TEST(ScenarioTest, TimesAreCheckedAgainstTheFilesDuration) {
   EXPECT_EQ(ErrorOf(wind + "wind: {gusts: [{start: 30}]}\nsimulation: {duration: 40}\n"), "");
   EXPECT_THAT(ErrorOf(wind + "wind: {gusts: [{start: 15}]}\nsimulation: {duration: 10}\n"),
               ::testing::HasSubstr("key 'wind.gusts'"));
-  EXPECT_EQ(ErrorOf("payload: {changes: [{time: 30, mass: 1}]}\nsimulation: {duration: 40}\n"),
-            "");
+  EXPECT_EQ(ErrorOf("payload: {changes: [{time: 30, mass: 1}]}\nsimulation: {duration: 40}\n"), "");
   EXPECT_THAT(ErrorOf("payload: {changes: [{time: 15, mass: 1}]}\nsimulation: {duration: 10}\n"),
               ::testing::HasSubstr("key 'payload.changes'"));
 }

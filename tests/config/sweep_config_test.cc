@@ -10,8 +10,8 @@
 #include <map>
 #include <set>
 
-#include "config/config_error.h"
 #include "campaigns/sweep_campaign.h"
+#include "config/config_error.h"
 #include "tests/common/scratch_directory.h"
 
 namespace slung {

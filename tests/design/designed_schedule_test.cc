@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include "config/design_config.h"
+#include "config/gain_schedule_yaml.h"
 #include "design/gain_schedule_design.h"
 #include "stability/stability_certificate.h"
-#include "config/gain_schedule_yaml.h"
 #include "systems/controllers/paper_gain_schedule.h"
 
 namespace slung {

@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "stability/closed_loop_matrix.h"
 #include "config/design_config.h"
-#include "stability/stability_certificate.h"
 #include "config/gain_schedule_yaml.h"
+#include "stability/closed_loop_matrix.h"
+#include "stability/stability_certificate.h"
 #include "systems/controllers/paper_gain_schedule.h"
 
 namespace slung {

@@ -11,11 +11,11 @@
 #include <memory>
 #include <vector>
 
+#include "closed_loop/closed_loop.h"
+#include "config/scenario.h"
 #include "stability/augmented_closed_loop.h"
 #include "stability/closed_loop_matrix.h"
 #include "stability/linearization.h"
-#include "closed_loop/closed_loop.h"
-#include "config/scenario.h"
 #include "systems/controllers/geometric_attitude_controller.h"
 #include "systems/controllers/paper_gain_schedule.h"
 #include "systems/plant/slung_load_state.h"

@@ -13,7 +13,7 @@ TEST(ZeroOrderHoldTest, HoldsBetweenSamplesAndIsNotFeedthrough) {
   Simulator sim(zoh);
   zoh.get_input_port().FixValue(&sim.get_mutable_context(), 3.0);
   EXPECT_EQ(zoh.get_output_port().Eval(sim.get_context())[0], -1.0);  // before the first sample
-  sim.Initialize();                                                  // samples at t = 0
+  sim.Initialize();                                                   // samples at t = 0
   EXPECT_EQ(zoh.get_output_port().Eval(sim.get_context())[0], 3.0);
   zoh.get_input_port().FixValue(&sim.get_mutable_context(), 4.0);
   sim.AdvanceTo(0.49);

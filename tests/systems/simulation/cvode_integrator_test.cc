@@ -1,9 +1,9 @@
 #include "systems/simulation/cvode_integrator.h"
 
-#include <cmath>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "systems/framework/diagram_builder.h"
 #include "systems/primitives/gain.h"

@@ -1,8 +1,8 @@
 #include "systems/simulation/runge_kutta4_integrator.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "systems/simulation/simulator.h"
 #include "tests/common/test_systems.h"

@@ -1,17 +1,16 @@
 #include "systems/simulation/simulator.h"
 
-#include <cmath>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "systems/framework/diagram_builder.h"
 #include "systems/primitives/gain.h"
 #include "systems/primitives/vector_log_sink.h"
 #include "systems/primitives/zero_order_hold.h"
-#include "tests/common/test_systems.h"
-
 #include "tests/common/allocation_counter.h"
+#include "tests/common/test_systems.h"
 
 namespace slung {
 namespace {
@@ -78,8 +77,8 @@ TEST(SimulatorTest, ZeroOrderHoldSamplesAndHolds) {
   config.absolute_tolerance = 1e-12;
   Simulator sim(*diagram, nullptr, config);
   sim.AdvanceTo(1.2);
-  const double held = zoh->get_output_port().Eval(
-      diagram->GetSubsystemContext(*zoh, sim.get_context()))[0];
+  const double held =
+      zoh->get_output_port().Eval(diagram->GetSubsystemContext(*zoh, sim.get_context()))[0];
   EXPECT_NEAR(held, std::cos(1.0), 1e-8);
 }
 
