@@ -95,24 +95,20 @@ std::string FormatCertificateText(const StabilityCertificate& cert) {
       << " m, g = " << StrFormat("%.6g", cert.options.gravity)
       << " m/s^2, margin sigma = " << StrFormat("%.6g", cert.options.margin) << " 1/s\n"
       << "  pass = all 14 Routh-Hurwitz conditions > 0 and max Re(lambda) <= -sigma\n\n";
-  char line[256];
-  std::snprintf(line, sizeof(line), "%10s %12s %6s %12s %12s %12s %14s  %s\n", "m_p [kg]",
-                "max Re(lam)", "RH", "min eig P2", "max eig P2", "residual", "est. loop abs.",
-                "result");
-  out << line;
+  out << StrFormat("%10s %12s %6s %12s %12s %12s %14s  %s\n", "m_p [kg]", "max Re(lam)", "RH",
+                   "min eig P2", "max eig P2", "residual", "est. loop abs.", "result");
   for (const auto& c : cert.masses) {
     const char* rh = c.routh_hurwitz_pass ? "ok" : "FAIL";
     if (c.lyapunov.unique) {
-      std::snprintf(line, sizeof(line), "%10.4g %12.5g %6s %12.5g %12.5g %12.3g %14.5g  %s\n",
-                    c.payload_mass, c.spectral_abscissa, rh, c.lyapunov.min_eigenvalue,
-                    c.lyapunov.max_eigenvalue, c.lyapunov.residual_norm,
-                    c.estimator_spectral_abscissa, c.pass ? "PASS" : "FAIL");
+      out << StrFormat("%10.4g %12.5g %6s %12.5g %12.5g %12.3g %14.5g  %s\n", c.payload_mass,
+                       c.spectral_abscissa, rh, c.lyapunov.min_eigenvalue,
+                       c.lyapunov.max_eigenvalue, c.lyapunov.residual_norm,
+                       c.estimator_spectral_abscissa, c.pass ? "PASS" : "FAIL");
     } else {
-      std::snprintf(line, sizeof(line), "%10.4g %12.5g %6s %38s %14.5g  %s\n", c.payload_mass,
-                    c.spectral_abscissa, rh, "P2 not unique (lambda_i + lambda_j = 0)",
-                    c.estimator_spectral_abscissa, c.pass ? "PASS" : "FAIL");
+      out << StrFormat("%10.4g %12.5g %6s %38s %14.5g  %s\n", c.payload_mass, c.spectral_abscissa,
+                       rh, "P2 not unique (lambda_i + lambda_j = 0)", c.estimator_spectral_abscissa,
+                       c.pass ? "PASS" : "FAIL");
     }
-    out << line;
   }
   bool any_failed_condition = false;
   for (const auto& c : cert.masses) {

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "common/string_format.h"
 #include "systems/simulation/simulation_error.h"
 
 namespace slung {
@@ -112,11 +113,9 @@ CvodeIntegrator::CvodeIntegrator(const System& system, Context* context, CvodeOp
 CvodeIntegrator::~CvodeIntegrator() = default;
 
 std::string CvodeIntegrator::description() const {
-  char buffer[128];
-  std::snprintf(buffer, sizeof(buffer), "CVODE %s, rtol %g, atol %g",
-                options_.method == CvodeOptions::Method::kAdams ? "Adams" : "BDF",
-                options_.relative_tolerance, options_.absolute_tolerance);
-  return buffer;
+  return StrFormat("CVODE %s, rtol %g, atol %g",
+                   options_.method == CvodeOptions::Method::kAdams ? "Adams" : "BDF",
+                   options_.relative_tolerance, options_.absolute_tolerance);
 }
 
 void CvodeIntegrator::DoReset() {
@@ -164,9 +163,10 @@ double CvodeIntegrator::DoStep(double t_target, double t_stop) {
     if (flag == CV_TSTOP_RETURN) s.stop_time = NAN;  // CVODE disables a reached stop time
     s.t_internal = t_ret;
     if (++s.steps_towards_target > options_.max_steps) {
-      throw SimulationError(t_ret, "CVODE error CV_TOO_MUCH_WORK: more than " + std::to_string(options_.max_steps) +
-                                       " steps without reaching t = " +
-                                       std::to_string(t_target) + " (too much work)");
+      throw SimulationError(t_ret, "CVODE error CV_TOO_MUCH_WORK: more than " +
+                                       std::to_string(options_.max_steps) +
+                                       " steps without reaching t = " + std::to_string(t_target) +
+                                       " (too much work)");
     }
     long steps = 0, etf = 0;
     CVodeGetNumSteps(s.mem, &steps);

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "common/string_format.h"
 #include "systems/simulation/simulation_error.h"
 
 namespace slung {
@@ -11,7 +12,8 @@ namespace slung {
 RungeKutta4Integrator::RungeKutta4Integrator(const System& system, Context* context,
                                              double step_size)
     : Integrator(system, context), h_(step_size) {
-  if (!(step_size > 0.0)) throw std::invalid_argument("RungeKutta4Integrator: step size must be > 0");
+  if (!(step_size > 0.0))
+    throw std::invalid_argument("RungeKutta4Integrator: step size must be > 0");
   const int n = system.num_continuous_states();
   x0_.resize(n);
   k1_.resize(n);
@@ -22,9 +24,7 @@ RungeKutta4Integrator::RungeKutta4Integrator(const System& system, Context* cont
 }
 
 std::string RungeKutta4Integrator::description() const {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "RK4, fixed step %g s", h_);
-  return buffer;
+  return StrFormat("RK4, fixed step %g s", h_);
 }
 
 void RungeKutta4Integrator::DoReset() {}
