@@ -346,7 +346,7 @@ void WriteResult(const ScheduleComparison& c, std::ostringstream& md) {
      << (std::isfinite(reduction)
              ? Cell("%.1f", std::abs(reduction)) + (reduction >= 0.0 ? " % lower" : " % higher")
              : std::string("not comparable: a designed flight failed"))
-     << "** with the designed schedule (issue 5 asks for at least 40 % lower).\n";
+     << "** with the designed schedule (the design target is at least 40 % lower).\n";
   md << "- " << StabilityText("Designed", c.designed_stability, c.masses, c.options.margin) << "\n";
   md << "- " << StabilityText("Table 2", c.reference_stability, c.masses, c.options.margin)
      << "\n\n";

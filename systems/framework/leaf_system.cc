@@ -96,8 +96,7 @@ const Eigen::VectorXd& LeafSystem::EvalCached(const Context& context, const Vect
                                               Eigen::VectorXd* value, int64_t* epoch) {
   if (*epoch != context.root_->epoch_) {
     calc(context, value);
-    // A callback that itself changes the context would make the cache stale; read the epoch
-    // after the call only if nothing moved it.
+    // Callbacks only read the context, so the epoch after the call is the one the value is for.
     *epoch = context.root_->epoch_;
   }
   return *value;
