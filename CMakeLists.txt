@@ -12,6 +12,12 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(SLUNG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SLUNG_BUILD_TESTS "Build the tests" ON)
 option(SLUNG_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# Precompiled Eigen, JSON and standard headers: every layer and test parses them, and parsing
+# them once per target instead of once per file cuts the build's CPU time. With ccache, set
+# CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime.
+option(SLUNG_PRECOMPILE_HEADERS "Precompile the common headers of each layer and the tests" ON)
+set(SLUNG_PCH_HEADERS <Eigen/Dense> <nlohmann/json.hpp> <algorithm> <cmath> <functional> <map>
+    <memory> <string> <vector>)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense
@@ -57,6 +63,13 @@ function(slung_add_layer name)
   target_compile_features(slung_${name} PUBLIC cxx_std_20)
   set_target_properties(slung_${name} PROPERTIES EXPORT_NAME ${name}
                         POSITION_INDEPENDENT_CODE ON)
+  if(SLUNG_PRECOMPILE_HEADERS)
+    set(pch ${SLUNG_PCH_HEADERS})
+    if(name STREQUAL "common")
+      list(REMOVE_ITEM pch <Eigen/Dense>)  # common/ sits below Eigen
+    endif()
+    target_precompile_headers(slung_${name} PRIVATE ${pch})
+  endif()
   string(REPLACE ";" "," layers "${L_LAYERS}")
   string(REPLACE ";" "," headers "${L_HEADERS}")
   set_property(GLOBAL APPEND PROPERTY SLUNG_LAYERS "${name}:${layers}:${headers}")

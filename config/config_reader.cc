@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "config/internal/yaml_node.h"
@@ -51,7 +53,94 @@ std::vector<std::string> ChildNames(const std::vector<std::string>& paths,
   return names;
 }
 
+namespace {
+
+// Nesting deeper, or trees larger (aliases expanded: "billion laughs"), than any format of
+// slung needs are refused before anything is read.
+constexpr int kMaxDepth = 32;
+constexpr long kMaxNodes = 1000000;
+
+// 1-based line of byte `offset` of `text`.
+long LineAt(const std::string& text, size_t offset) {
+  return 1 + std::count(text.begin(), text.begin() + static_cast<long>(offset), '\n');
+}
+
+// The offset of the first byte of `text` that is not part of well-formed UTF-8 (overlong forms,
+// surrogates and code points above U+10FFFF included), or npos.
+size_t InvalidUtf8(const std::string& text) {
+  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
+  const size_t n = text.size();
+  for (size_t i = 0; i < n;) {
+    const unsigned c = b[i];
+    int extra = 0;
+    unsigned min = 0, code = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      extra = 1, min = 0x80, code = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      extra = 2, min = 0x800, code = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      extra = 3, min = 0x10000, code = c & 0x07;
+    } else {
+      return i;
+    }
+    for (int k = 1; k <= extra; ++k) {
+      if (i + k >= n || (b[i + k] & 0xC0) != 0x80) return i;
+      code = (code << 6) | (b[i + k] & 0x3F);
+    }
+    if (code < min || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return i;
+    i += extra + 1;
+  }
+  return std::string::npos;
+}
+
+std::string LineOf(const YAML::Node& n) {
+  return n.Mark().line >= 0 ? "line " + std::to_string(n.Mark().line + 1) : "a line";
+}
+
+// Every mapping key a plain scalar, no key twice in one mapping, bounded nesting: yaml-cpp
+// accepts all three, and its first-match lookup would silently take the first of two keys.
+void CheckTree(const YAML::Node& node, const std::string& source, int depth, long* nodes) {
+  if (++*nodes > kMaxNodes) {
+    throw ConfigError(source + ": more than " + std::to_string(kMaxNodes) +
+                      " YAML nodes (aliases expanded); not a configuration file");
+  }
+  if (depth > kMaxDepth) {
+    throw ConfigError(source + ": " + LineOf(node) + ": nesting deeper than " +
+                      std::to_string(kMaxDepth) + " levels");
+  }
+  if (node.IsSequence()) {
+    for (const YAML::Node& child : node) CheckTree(child, source, depth + 1, nodes);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, YAML::Node> seen;
+  for (const auto& entry : node) {
+    const YAML::Node& key = entry.first;
+    if (!key.IsScalar()) {
+      throw ConfigError(source + ": " + LineOf(key) + ": expected a plain name as key, got " +
+                        (key.IsSequence() ? "a list"
+                         : key.IsMap()    ? "a mapping"
+                                          : "nothing"));
+    }
+    const auto [first, inserted] = seen.emplace(key.Scalar(), key);
+    if (!inserted) {
+      throw ConfigError(source + ": " + LineOf(key) + ": key '" + key.Scalar() +
+                        "' given twice in one mapping (first at " + LineOf(first->second) + ")");
+    }
+    CheckTree(entry.second, source, depth + 1, nodes);
+  }
+}
+
+}  // namespace
+
 ConfigReader ConfigReader::Load(const std::string& path, const std::string& what) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    throw ConfigError(path + ": is a directory; expected " + what + " (a YAML file)");
+  }
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open " + what + " (missing or unreadable)");
   std::stringstream text;
@@ -60,13 +149,26 @@ ConfigReader ConfigReader::Load(const std::string& path, const std::string& what
 }
 
 ConfigReader ConfigReader::Parse(const std::string& text, const std::string& source) {
-  YAML::Node node;
+  const size_t bad = InvalidUtf8(text);
+  if (bad != std::string::npos) {
+    throw ConfigError(source + ": line " + std::to_string(LineAt(text, bad)) +
+                      ": invalid UTF-8 (byte " + std::to_string(bad + 1) +
+                      "); save the file as UTF-8");
+  }
+  std::vector<YAML::Node> documents;
   try {
-    node = YAML::Load(text);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(source + ": malformed YAML at line " + std::to_string(e.mark.line + 1) +
                       ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
+  if (documents.size() > 1) {
+    throw ConfigError(source + ": expected one YAML document, found " +
+                      std::to_string(documents.size()) + " (separated by ---)");
+  }
+  YAML::Node node = documents.empty() ? YAML::Node() : documents.front();
+  long nodes = 0;
+  CheckTree(node, source, 0, &nodes);
   if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
   if (!node.IsMap()) throw ConfigError(source + ": expected a YAML mapping at the top level");
   return MakeConfigReader(node, source, "");

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "config/key_table.h"
 #include "config/scenario.h"
 #include "systems/controllers/knot_gain_schedule.h"
 
@@ -35,8 +36,13 @@ struct DesignConfig {
   // Parametrisation.
   std::vector<double> knots = {0.0, 0.4, 0.8, 1.2};  ///< payload-mass knots, kg
   KnotGainSchedule::Interpolation interpolation = KnotGainSchedule::Interpolation::kMonotoneCubic;
-  std::array<GainRange, kNumKnotGains> gains;  ///< per-knot gains, KnotGain order
-  GainRange km;                                ///< the estimator gain (one for all masses)
+  /// Per-knot gains, KnotGain order; the defaults bracket Table 2 (K_pq = diag(1, 1, 6),
+  /// K_dq ≈ 3, 7, K_pL ≈ 3.2, K_dL ≈ 2).
+  std::array<GainRange, kNumKnotGains> gains = {
+      GainRange{0.2, 10.0, 1.0}, GainRange{1.0, 30.0, 6.0}, GainRange{0.5, 15.0, 3.0},
+      GainRange{1.0, 20.0, 7.0}, GainRange{0.1, 20.0, 2.0}, GainRange{0.1, 15.0, 1.5}};
+  /// The estimator gain (one for all masses), fixed at Table 2's 1/3 by default.
+  GainRange km = {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0, true};
 
   // Objective: Σ over scenarios × masses of Σ_channel weight · IAE (x, y, z, α, β).
   std::vector<std::string> scenario_files;
@@ -59,12 +65,12 @@ struct DesignConfig {
 
   // Stages.
   bool smooth_enabled = true;
-  int smooth_max_iterations = 60;
+  long smooth_max_iterations = 60;
   double smooth_mass_step = 0.1;  ///< kg, grid of the H2 cost
   bool global_enabled = false;
-  int global_max_evaluations = 200;
-  int seed = 1;
-  int local_max_evaluations = 600;
+  long global_max_evaluations = 200;
+  long seed = 1;
+  long local_max_evaluations = 600;
   double local_initial_step = 0.3;  ///< COBYLA's initial step in log-gain space
   double local_xtol_rel = 1e-4;
 
@@ -76,15 +82,11 @@ struct DesignConfig {
   std::vector<double> StabilityMasses() const;
 };
 
-/// One key of DESIGN.yaml, as docs/design.md lists it.
-struct DesignKey {
-  const char* path;  ///< dotted, "constraints.stability_masses.step"
-  const char* default_text;
-  const char* meaning;
-};
+/// One key of DESIGN.yaml (config/key_table.h).
+using DesignKey = ConfigKey<DesignConfig>;
 /// Every key of DESIGN.yaml, in the order of docs/design.md; each section of the reader
 /// accepts exactly the keys listed under it.
-const std::vector<DesignKey>& DesignKeys();
+const KeyTable<DesignConfig>& DesignKeys();
 /// The key table of docs/design.md (header included).
 std::string DesignKeysMarkdown();
 

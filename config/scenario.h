@@ -74,8 +74,9 @@ struct WindSpec {
 /// docs/measurement.md.
 struct MeasurementSpec {
   bool enabled = false;
-  /// Sample period, noise standard deviations (zero by default: sample-and-hold only).
-  StateSensorParameters sensor;
+  /// Sample period (5 ms by default, a 200-Hz flight controller), noise standard deviations
+  /// (zero by default: sample-and-hold only).
+  StateSensorParameters sensor = {.sample_period = 0.005};
   /// kalman: the swing angles and rates the controllers see come from a SwingKalmanFilter
   /// on the measured angles (the measured rates are not used); none: the measured ones.
   bool swing_kalman_filter = false;

@@ -5,102 +5,32 @@
 #include <limits>
 #include <sstream>
 
+#include "common/string_format.h"
 #include "config/internal/scenario_sections.h"
 
 namespace slung {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-using Kind = ScenarioKey::Kind;
 namespace sec = scenario_sections;
 
-using Reader = void (*)(const ConfigReader&, const std::string&, Scenario*);
-using Writer = void (*)(const Scenario&, nlohmann::json*);
+using key::Checked;
+using key::Derived;
+using key::UsedIf;
+// The row builders, for scenario keys (a lambda converts to the accessor's function pointer).
+constexpr auto* Number = &key::Number<Scenario>;
+constexpr auto* Positive = &key::Positive<Scenario>;
+constexpr auto* Flag = &key::Flag<Scenario>;
+constexpr auto* Vector = &key::Vector<Scenario>;
+constexpr auto* Int = &key::Int<Scenario>;
+constexpr auto* Choice = &key::Choice<Scenario>;
+constexpr auto* Section = &key::Section<Scenario>;
 
-// Without `read`/`write` the key is read and written by the one of its section that has them.
 ScenarioKey Custom(const char* path, const char* default_text, const char* unit,
-                   const char* description, Reader read = nullptr, Writer write = nullptr) {
-  return {.path = path,
-          .kind = Kind::kCustom,
-          .default_text = default_text,
-          .unit = unit,
-          .description = description,
-          .read = read,
-          .write = write};
-}
-
-ScenarioKey Number(const char* path, double min, double max, const char* default_text,
-                   const char* unit, const char* description, double& (*number)(Scenario&)) {
-  return {.path = path,
-          .kind = Kind::kNumber,
-          .min = min,
-          .max = max,
-          .default_text = default_text,
-          .unit = unit,
-          .description = description,
-          .number = number};
-}
-
-ScenarioKey Positive(const char* path, const char* default_text, const char* unit,
-                     const char* description, double& (*number)(Scenario&)) {
-  return {.path = path,
-          .kind = Kind::kPositive,
-          .max = kInf,
-          .default_text = default_text,
-          .unit = unit,
-          .description = description,
-          .number = number};
-}
-
-ScenarioKey Flag(const char* path, const char* default_text, const char* description,
-                 bool& (*flag)(Scenario&)) {
-  return {.path = path,
-          .kind = Kind::kBool,
-          .default_text = default_text,
-          .description = description,
-          .flag = flag};
-}
-
-ScenarioKey Vector(const char* path, int size, const char* default_text, const char* unit,
-                   const char* description, double* (*vector)(Scenario&)) {
-  return {.path = path,
-          .kind = Kind::kVector,
-          .default_text = default_text,
-          .unit = unit,
-          .description = description,
-          .vector = vector,
-          .size = size};
-}
-
-ScenarioKey Int(const char* path, double min, double max, const char* default_text,
-                const char* description, long& (*integer)(Scenario&)) {
-  return {.path = path,
-          .kind = Kind::kInt,
-          .min = min,
-          .max = max,
-          .default_text = default_text,
-          .description = description,
-          .integer = integer};
-}
-
-// `choices` lists the names in the order of the enum that get/set convert to an index.
-ScenarioKey Choice(const char* path, const char* default_text, const char* description,
-                   const std::vector<std::string>& (*choices)(), int (*get)(const Scenario&),
-                   void (*set)(Scenario&, int)) {
-  return {.path = path,
-          .kind = Kind::kChoice,
-          .default_text = default_text,
-          .description = description,
-          .choices = choices,
-          .get_choice = get,
-          .set_choice = set};
-}
-
-// `key` with a check run after its section is read.
-ScenarioKey Checked(ScenarioKey key,
-                    void (*check)(const ConfigReader&, const std::string&, const Scenario&)) {
-  key.check = check;
-  return key;
+                   const char* description,
+                   void (*read)(const ConfigReader&, const std::string&, Scenario*) = nullptr,
+                   void (*write)(const Scenario&, nlohmann::json*) = nullptr) {
+  return key::Custom<Scenario>(path, default_text, unit, description, read, write);
 }
 
 // The checks of single keys, run once their section is read.
@@ -126,6 +56,44 @@ void CheckHeading(const ConfigReader& r, const std::string& leaf, const Scenario
 
 void CheckLogPeriod(const ConfigReader& r, const std::string& leaf, const Scenario& s) {
   if (s.log_period > s.duration) r.Fail(leaf, "expected log_period <= duration");
+}
+
+void CheckMinThrust(const ConfigReader& r, const std::string& leaf, const Scenario& s) {
+  const RotorConfiguration& c = s.rotors.configuration;
+  if (c.min_thrust >= c.max_thrust) {
+    r.Fail(leaf, StrFormat("expected min_thrust < max_thrust (%g N)", c.max_thrust));
+  }
+}
+
+void CheckTurbulenceSigma(const ConfigReader& r, const std::string& leaf, const Scenario& s) {
+  if ((s.wind.dryden.sigma.array() < 0.0).any()) {
+    r.Fail(leaf, "expected 3 intensities [sigma_u, sigma_v, sigma_w] >= 0 (m/s)");
+  }
+}
+
+void CheckScaleLength(const ConfigReader& r, const std::string& leaf, const Scenario& s) {
+  if ((s.wind.dryden.scale_length.array() <= 0.0).any()) {
+    r.Fail(leaf, "expected 3 positive scale lengths [L_u, L_v, L_w] (m)");
+  }
+}
+
+void CheckKalmanSwingNoise(const ConfigReader& r, const std::string& leaf, const Scenario& s) {
+  if (s.measurement.swing_kalman_filter && s.measurement.sensor.swing_angle_std <= 0.0) {
+    r.Fail(leaf, "the kalman swing estimator needs a positive angle noise std dev (rad)");
+  }
+}
+
+bool KalmanSwingEstimator(const Scenario& s) { return s.measurement.swing_kalman_filter; }
+bool MeasuredSwingRates(const Scenario& s) { return !s.measurement.swing_kalman_filter; }
+
+const std::vector<std::string>& FrameNames() {
+  static const std::vector<std::string> names = {"x", "plus"};
+  return names;
+}
+
+const std::vector<std::string>& SwingEstimatorNames() {
+  static const std::vector<std::string> names = {"none", "kalman"};
+  return names;
 }
 
 const std::vector<std::string>& TrajectoryTypeNames() {
@@ -211,7 +179,7 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
   };
 }
 
-// Drag, seed and the real-conditions sections.
+// Drag and seed.
 std::vector<ScenarioKey> DisturbanceKeys() {
   return {
       Flag("disturbance.drag.enabled", "true", "eq. (94) is on in every paper simulation",
@@ -225,44 +193,135 @@ std::vector<ScenarioKey> DisturbanceKeys() {
              "integer 0 … 2⁶⁴−1; seeds every random part of the flight (wind turbulence, sensor "
              "noise): the same seed gives the same bytes; `slung sweep` sets it per flight",
              sec::ReadSeed, sec::WriteSeed),
-      Custom("rotors", "absent: ideal actuators", "",
-             "present: a `RotorMixer` between the controllers and the plant "
-             "([real-conditions.md](real-conditions.md)); `summary.json` adds the "
-             "thrust-to-weight ratio $4t_{max}/((m_q+m_p)g)$",
-             sec::ReadRotors, sec::WriteRotors),
-      Custom("rotors.frame", "`x`", "", "`x` or `plus`"),
-      Custom("rotors.arm_length", "0.17", "m",
-             "typical 0.35-m-diagonal frame (the paper gives none)"),
-      Custom("rotors.yaw_coefficient", "0.016", "m",
-             "reaction torque per unit thrust, typical for 10-in. propellers"),
-      Custom("rotors.min_thrust", "0", "N per rotor", "$t_{min}$, below `max_thrust`"),
-      Custom("rotors.max_thrust", "6", "N per rotor",
-             "$t_{max}$; 6 N per rotor gives T/W 1.22 with 1 kg"),
-      Custom("rotors.time_constant", "0", "s", "first-order motor lag (0: none; at most 1)"),
-      Custom("rotors.freeze_estimator_when_saturated", "true", "",
-             "the mass estimate is held while any rotor command is clipped"),
-      Custom("wind", "absent: calm air", "",
-             "present: a `WindModel`; the drag law acts on the velocity relative to the air",
-             sec::ReadWind, sec::WriteWind),
-      Custom("wind.mean", "[0, 0, 0]", "m/s", "inertial"),
-      Custom("wind.turbulence.sigma", "[0, 0, 0]", "m/s",
-             "Dryden intensities $\\sigma_{u,v,w}$ (zero: no turbulence)"),
-      Custom("wind.turbulence.scale_length", "[200, 200, 50]", "m", "$L_{u,v,w}$"),
-      Custom("wind.turbulence.airspeed", "max(1, \\|mean\\|)", "m/s",
-             "$V$ of the frozen-field (Taylor) hypothesis"),
-      Custom("wind.turbulence.sample_period", "0.01", "s", "white-noise samples"),
+  };
+}
+
+// The rotors between the controllers and the plant.
+std::vector<ScenarioKey> RotorKeys() {
+  return {
+      Section(
+          "rotors", "absent: ideal actuators",
+          "present: a `RotorMixer` between the controllers and the plant "
+          "([real-conditions.md](real-conditions.md)); `summary.json` adds the "
+          "thrust-to-weight ratio $4t_{max}/((m_q+m_p)g)$",
+          [](Scenario& s) -> bool& { return s.rotors.enabled; }, sec::WriteThrustToWeight),
+      Choice(
+          "rotors.frame", "`x`", "`x` or `plus`", FrameNames,
+          [](const Scenario& s) { return static_cast<int>(s.rotors.configuration.frame); },
+          [](Scenario& s, int i) {
+            s.rotors.configuration.frame = static_cast<RotorConfiguration::Frame>(i);
+          }),
+      Positive("rotors.arm_length", "0.17", "m",
+               "typical 0.35-m-diagonal frame (the paper gives none)",
+               [](Scenario& s) -> double& { return s.rotors.configuration.arm_length; }),
+      Positive("rotors.yaw_coefficient", "0.016", "m",
+               "reaction torque per unit thrust, typical for 10-in. propellers",
+               [](Scenario& s) -> double& { return s.rotors.configuration.yaw_coefficient; }),
+      Checked(Number("rotors.min_thrust", 0.0, kInf, "0", "N per rotor",
+                     "$t_{min}$, below `max_thrust`",
+                     [](Scenario& s) -> double& { return s.rotors.configuration.min_thrust; }),
+              CheckMinThrust),
+      Positive("rotors.max_thrust", "6", "N per rotor",
+               "$t_{max}$; 6 N per rotor gives T/W 1.22 with 1 kg",
+               [](Scenario& s) -> double& { return s.rotors.configuration.max_thrust; }),
+      Number("rotors.time_constant", 0.0, 1.0, "0", "s",
+             "first-order motor lag (0: none; at most 1)",
+             [](Scenario& s) -> double& { return s.rotors.configuration.time_constant; }),
+      Flag("rotors.freeze_estimator_when_saturated", "true",
+           "the mass estimate is held while any rotor command is clipped",
+           [](Scenario& s) -> bool& { return s.rotors.freeze_estimator_when_saturated; }),
+  };
+}
+
+// Wind through the drag law.
+std::vector<ScenarioKey> WindKeys() {
+  return {
+      Section(
+          "wind", "absent: calm air",
+          "present: a `WindModel`; the drag law acts on the velocity relative to the air",
+          [](Scenario& s) -> bool& { return s.wind.enabled; }, nullptr),
+      Vector("wind.mean", 3, "[0, 0, 0]", "m/s", "inertial",
+             [](Scenario& s) { return s.wind.mean.data(); }),
+      Checked(Vector("wind.turbulence.sigma", 3, "[0, 0, 0]", "m/s",
+                     "Dryden intensities $\\sigma_{u,v,w}$ (zero: no turbulence)",
+                     [](Scenario& s) { return s.wind.dryden.sigma.data(); }),
+              CheckTurbulenceSigma),
+      Checked(Vector("wind.turbulence.scale_length", 3, "[200, 200, 50]", "m", "$L_{u,v,w}$",
+                     [](Scenario& s) { return s.wind.dryden.scale_length.data(); }),
+              CheckScaleLength),
+      // The mean wind carries the frozen field; at least 1 m/s (docs/real-conditions.md).
+      Derived(Positive("wind.turbulence.airspeed", "max(1, \\|mean\\|)", "m/s",
+                       "$V$ of the frozen-field (Taylor) hypothesis",
+                       [](Scenario& s) -> double& { return s.wind.dryden.airspeed; }),
+              [](const Scenario& s) { return std::max(1.0, s.wind.mean.norm()); }),
+      Number("wind.turbulence.sample_period", 1e-4, 1.0, "0.01", "s", "white-noise samples",
+             [](Scenario& s) -> double& { return s.wind.dryden.sample_period; }),
       Custom("wind.gusts", "none", "",
              "list of 1-cosine gusts `{start, duration, amplitude, direction}` (s, s, m/s, "
-             "vector), starting before `duration`"),
-      Custom("wind.payload_drag.enabled", "false", "",
-             "drag on the payload too, relative to the air"),
-      Custom("wind.payload_drag.mu1", "0", "N s/m", "linear payload drag"),
-      Custom("wind.payload_drag.mu2", "0.009", "N s²/m²",
-             "a 0.2-m sphere: $\\tfrac12\\rho C_d A$ with ρ = 1.225 kg/m³, $C_d$ = 0.47"),
-      Custom("measurement", "absent: the exact state, continuously", "",
-             "present: sampled, noisy measurement and digital control "
-             "([measurement.md](measurement.md) lists its keys)",
-             sec::ReadMeasurement, sec::WriteMeasurement),
+             "vector), starting before `duration`",
+             sec::ReadGusts, sec::WriteGusts),
+      Flag("wind.payload_drag.enabled", "false", "drag on the payload too, relative to the air",
+           [](Scenario& s) -> bool& { return s.wind.payload_drag; }),
+      Number("wind.payload_drag.mu1", 0.0, kInf, "0", "N s/m", "linear payload drag",
+             [](Scenario& s) -> double& { return s.wind.payload_mu1; }),
+      Number("wind.payload_drag.mu2", 0.0, kInf, "0.009", "N s²/m²",
+             "a 0.2-m sphere: $\\tfrac12\\rho C_d A$ with ρ = 1.225 kg/m³, $C_d$ = 0.47",
+             [](Scenario& s) -> double& { return s.wind.payload_mu2; }),
+  };
+}
+
+// Sampled, noisy measurement and digital control.
+std::vector<ScenarioKey> MeasurementKeys() {
+  const char* kKalmanOnly = "only used with type: kalman";
+  return {
+      Section(
+          "measurement", "absent: the exact state, continuously",
+          "present: sampled, noisy measurement and digital control "
+          "([measurement.md](measurement.md))",
+          [](Scenario& s) -> bool& { return s.measurement.enabled; }, nullptr),
+      Number("measurement.sample_period", 1e-4, 0.1, "0.005", "s",
+             "sensor and controller period $h$ (1e-4 to 0.1)",
+             [](Scenario& s) -> double& { return s.measurement.sensor.sample_period; }),
+      Flag("measurement.hold_controls", "true",
+           "thrust and torque held over a period (one period of computation delay)",
+           [](Scenario& s) -> bool& { return s.measurement.hold_controls; }),
+      Number("measurement.noise.position", 0.0, 1.0, "0", "m", "std dev per axis",
+             [](Scenario& s) -> double& { return s.measurement.sensor.position_std; }),
+      Number("measurement.noise.velocity", 0.0, 1.0, "0", "m/s", "std dev per axis",
+             [](Scenario& s) -> double& { return s.measurement.sensor.velocity_std; }),
+      Number("measurement.noise.attitude", 0.0, 0.2, "0", "rad",
+             "std dev per component of the body-frame error rotation",
+             [](Scenario& s) -> double& { return s.measurement.sensor.attitude_std; }),
+      Number("measurement.noise.body_rates", 0.0, 1.0, "0", "rad/s", "std dev per body axis",
+             [](Scenario& s) -> double& { return s.measurement.sensor.angular_velocity_std; }),
+      Checked(Number("measurement.noise.swing", 0.0, 0.2, "0", "rad",
+                     "std dev on α and β each; positive with the kalman swing estimator",
+                     [](Scenario& s) -> double& { return s.measurement.sensor.swing_angle_std; }),
+              CheckKalmanSwingNoise),
+      UsedIf(Number("measurement.noise.swing_rate", 0.0, 1.0, "0", "rad/s",
+                    "std dev on α̇ and β̇ each; not with the kalman swing estimator",
+                    [](Scenario& s) -> double& { return s.measurement.sensor.swing_rate_std; }),
+             MeasuredSwingRates,
+             "not used with the kalman swing estimator (it estimates the rates)"),
+      Choice(
+          "measurement.swing_estimator.type", "`none`",
+          "`none`: the measured swing angles and rates; `kalman`: a `SwingKalmanFilter` on "
+          "the measured angles",
+          SwingEstimatorNames,
+          [](const Scenario& s) { return s.measurement.swing_kalman_filter ? 1 : 0; },
+          [](Scenario& s, int i) { s.measurement.swing_kalman_filter = i == 1; }),
+      UsedIf(Number("measurement.swing_estimator.process_noise", 0.0, 100.0, "0.01", "rad²/s³",
+                    "$q$, white angular-acceleration intensity",
+                    [](Scenario& s) -> double& { return s.measurement.process_noise; }),
+             KalmanSwingEstimator, kKalmanOnly),
+      UsedIf(Positive("measurement.swing_estimator.initial_angle_std", "0.05", "rad",
+                      "prior std dev of α, β",
+                      [](Scenario& s) -> double& { return s.measurement.initial_angle_std; }),
+             KalmanSwingEstimator, kKalmanOnly),
+      UsedIf(Positive("measurement.swing_estimator.initial_rate_std", "0.2", "rad/s",
+                      "prior std dev of α̇, β̇",
+                      [](Scenario& s) -> double& { return s.measurement.initial_rate_std; }),
+             KalmanSwingEstimator, kKalmanOnly),
   };
 }
 
@@ -314,79 +373,11 @@ std::vector<ScenarioKey> TrajectoryAndSimulationKeys() {
 
 std::vector<ScenarioKey> MakeKeys() {
   std::vector<ScenarioKey> keys = VehicleAndControllerKeys();
-  for (const auto& part : {DisturbanceKeys(), TrajectoryAndSimulationKeys()}) {
+  for (const auto& part : {DisturbanceKeys(), RotorKeys(), WindKeys(), MeasurementKeys(),
+                           TrajectoryAndSimulationKeys()}) {
     keys.insert(keys.end(), part.begin(), part.end());
   }
   return keys;
-}
-
-std::string SectionOf(const std::string& path) {
-  const size_t dot = path.rfind('.');
-  return dot == std::string::npos ? "" : path.substr(0, dot);
-}
-
-std::string LeafOf(const std::string& path) { return path.substr(path.rfind('.') + 1); }
-
-void ReadPlainKey(const ScenarioKey& k, const ConfigReader& r, Scenario* s) {
-  const std::string leaf = LeafOf(k.path);
-  switch (k.kind) {
-    case Kind::kNumber:
-      k.number(*s) = r.GetDouble(leaf, k.number(*s), k.min, k.max, k.unit);
-      break;
-    case Kind::kPositive:
-      k.number(*s) = r.GetPositive(leaf, k.number(*s), k.unit);
-      break;
-    case Kind::kBool:
-      k.flag(*s) = r.GetBool(leaf, k.flag(*s));
-      break;
-    case Kind::kVector: {
-      double* data = k.vector(*s);
-      const Eigen::VectorXd v = r.GetVector(leaf, Eigen::Map<Eigen::VectorXd>(data, k.size));
-      Eigen::Map<Eigen::VectorXd>(data, k.size) = v;
-      break;
-    }
-    case Kind::kInt:
-      k.integer(*s) = r.GetInt(leaf, static_cast<int>(k.integer(*s)), static_cast<int>(k.min),
-                               static_cast<int>(k.max));
-      break;
-    case Kind::kChoice: {
-      const std::vector<std::string>& names = k.choices();
-      const std::string name = r.GetChoice(leaf, names[k.get_choice(*s)], names);
-      k.set_choice(*s,
-                   static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin()));
-      break;
-    }
-    case Kind::kCustom:
-      break;
-  }
-}
-
-void WritePlainKey(const ScenarioKey& k, Scenario& s, nlohmann::json* j) {
-  std::string pointer = std::string("/") + k.path;
-  std::replace(pointer.begin(), pointer.end(), '.', '/');
-  nlohmann::json& slot = (*j)[nlohmann::json::json_pointer(pointer)];
-  switch (k.kind) {
-    case Kind::kNumber:
-    case Kind::kPositive:
-      slot = k.number(s);
-      break;
-    case Kind::kBool:
-      slot = k.flag(s);
-      break;
-    case Kind::kVector: {
-      const double* data = k.vector(s);
-      slot = std::vector<double>(data, data + k.size);
-      break;
-    }
-    case Kind::kInt:
-      slot = k.integer(s);
-      break;
-    case Kind::kChoice:
-      slot = k.choices()[k.get_choice(s)];
-      break;
-    case Kind::kCustom:
-      break;
-  }
 }
 
 }  // namespace
@@ -397,35 +388,15 @@ const std::vector<ScenarioKey>& ScenarioKeys() {
 }
 
 std::vector<std::string> SectionKeys(const std::string& section) {
-  std::vector<std::string> paths;
-  for (const ScenarioKey& k : ScenarioKeys()) paths.emplace_back(k.path);
-  return ChildNames(paths, section);
+  return SectionKeys(ScenarioKeys(), section);
 }
 
 void ReadKeys(const ConfigReader& r, const std::string& section, const std::string& base,
               Scenario* s) {
-  // The common kinds first: a custom key's checks may use them (initial_mass_estimate).
-  for (const ScenarioKey& k : ScenarioKeys()) {
-    if (k.kind != Kind::kCustom && SectionOf(k.path) == section) ReadPlainKey(k, r, s);
-  }
-  for (const ScenarioKey& k : ScenarioKeys()) {
-    if (k.read != nullptr && SectionOf(k.path) == section) k.read(r, base, s);
-  }
-  for (const ScenarioKey& k : ScenarioKeys()) {
-    if (k.check != nullptr && SectionOf(k.path) == section) k.check(r, LeafOf(k.path), *s);
-  }
+  ReadKeys(ScenarioKeys(), r, section, base, s);
 }
 
-void WriteKeys(const Scenario& scenario, nlohmann::json* j) {
-  for (const ScenarioKey& k : ScenarioKeys()) {
-    if (k.write != nullptr) k.write(scenario, j);
-  }
-  // The accessors take a mutable scenario; writing reads only, from a copy.
-  Scenario s = scenario;
-  for (const ScenarioKey& k : ScenarioKeys()) {
-    if (k.kind != Kind::kCustom) WritePlainKey(k, s, j);
-  }
-}
+void WriteKeys(const Scenario& s, nlohmann::json* j) { WriteKeys(ScenarioKeys(), s, j); }
 
 std::string ScenarioKeysMarkdown() {
   std::ostringstream md;

@@ -158,52 +158,8 @@ void ReadSeed(const ConfigReader& root, const std::string&, Scenario* s) { s->se
 
 void WriteSeed(const Scenario& s, nlohmann::json* j) { (*j)["seed"] = s.seed; }
 
-void ReadRotors(const ConfigReader& root, const std::string&, Scenario* s) {
-  if (!root.Has("rotors")) return;
-  const ConfigReader r = root.Child("rotors");
-  r.ExpectKeys({"frame", "arm_length", "yaw_coefficient", "min_thrust", "max_thrust",
-                "time_constant", "freeze_estimator_when_saturated"});
-  RotorSpec& spec = s->rotors;
-  spec.enabled = true;
-  RotorConfiguration& c = spec.configuration;
-  c.frame = r.GetChoice("frame", "x", {"x", "plus"}) == "plus" ? RotorConfiguration::Frame::kPlus
-                                                               : RotorConfiguration::Frame::kX;
-  c.arm_length = r.GetPositive("arm_length", c.arm_length, "m");
-  c.yaw_coefficient = r.GetPositive("yaw_coefficient", c.yaw_coefficient, "m");
-  c.max_thrust = r.GetPositive("max_thrust", c.max_thrust, "N per rotor");
-  c.min_thrust =
-      r.GetDouble("min_thrust", c.min_thrust, 0.0, c.max_thrust, "N per rotor (0 to max_thrust)");
-  if (c.min_thrust >= c.max_thrust) r.Fail("min_thrust", "expected min_thrust < max_thrust");
-  c.time_constant = r.GetDouble("time_constant", c.time_constant, 0.0, 1.0, "s (0: no lag)");
-  spec.freeze_estimator_when_saturated =
-      r.GetBool("freeze_estimator_when_saturated", spec.freeze_estimator_when_saturated);
-}
-
-void ReadWind(const ConfigReader& root, const std::string&, Scenario* s) {
-  if (!root.Has("wind")) return;
-  const ConfigReader r = root.Child("wind");
-  r.ExpectKeys({"mean", "turbulence", "gusts", "payload_drag"});
-  WindSpec& w = s->wind;
-  w.enabled = true;
-  w.mean = r.GetVector("mean", w.mean);
-  const ConfigReader t = r.Child("turbulence");
-  t.ExpectKeys({"sigma", "scale_length", "airspeed", "sample_period"});
-  const Eigen::VectorXd sigma = t.GetVector("sigma", w.dryden.sigma);
-  if ((sigma.array() < 0.0).any()) {
-    t.Fail("sigma", "expected 3 intensities [sigma_u, sigma_v, sigma_w] >= 0 (m/s)");
-  }
-  w.dryden.sigma = sigma;
-  const Eigen::VectorXd scale = t.GetVector("scale_length", w.dryden.scale_length);
-  if ((scale.array() <= 0.0).any()) {
-    t.Fail("scale_length", "expected 3 positive scale lengths [L_u, L_v, L_w] (m)");
-  }
-  w.dryden.scale_length = scale;
-  // Default V: the mean wind speed that carries the frozen field, at least 1 m/s
-  // (docs/real-conditions.md).
-  w.dryden.airspeed = t.GetPositive("airspeed", std::max(1.0, w.mean.norm()), "m/s");
-  w.dryden.sample_period =
-      t.GetDouble("sample_period", w.dryden.sample_period, 1e-4, 1.0, "s (1e-4 to 1)");
-  for (const ConfigReader& g : r.Sequence("gusts")) {
+void ReadGusts(const ConfigReader& wind, const std::string&, Scenario* s) {
+  for (const ConfigReader& g : wind.Sequence("gusts")) {
     g.ExpectKeys({"start", "duration", "amplitude", "direction"});
     Gust gust;
     gust.start = g.GetDouble("start", gust.start, 0.0, kInf, "s");
@@ -212,51 +168,8 @@ void ReadWind(const ConfigReader& root, const std::string&, Scenario* s) {
     const Eigen::VectorXd direction = g.GetVector("direction", gust.direction);
     if (direction.norm() < 1e-9) g.Fail("direction", "expected a non-zero direction");
     gust.direction = direction.normalized();
-    w.gusts.push_back(gust);
+    s->wind.gusts.push_back(gust);
   }
-  const ConfigReader p = r.Child("payload_drag");
-  p.ExpectKeys({"enabled", "mu1", "mu2"});
-  w.payload_drag = p.GetBool("enabled", w.payload_drag);
-  w.payload_mu1 = p.GetDouble("mu1", w.payload_mu1, 0.0, kInf, "N s/m");
-  w.payload_mu2 = p.GetDouble("mu2", w.payload_mu2, 0.0, kInf, "N s^2/m^2");
-}
-
-void ReadMeasurement(const ConfigReader& root, const std::string&, Scenario* s) {
-  if (!root.Has("measurement")) return;
-  const ConfigReader r = root.Child("measurement");
-  r.ExpectKeys({"sample_period", "noise", "swing_estimator", "hold_controls"});
-  MeasurementSpec& m = s->measurement;
-  m.enabled = true;
-  StateSensorParameters& p = m.sensor;
-  p.sample_period = r.GetDouble("sample_period", 0.005, 1e-4, 0.1, "s (1e-4 to 0.1)");
-  const ConfigReader n = r.Child("noise");
-  n.ExpectKeys({"position", "velocity", "attitude", "body_rates", "swing", "swing_rate"});
-  p.position_std = n.GetDouble("position", 0.0, 0.0, 1.0, "m (std dev, 0 to 1)");
-  p.velocity_std = n.GetDouble("velocity", 0.0, 0.0, 1.0, "m/s (std dev, 0 to 1)");
-  p.attitude_std = n.GetDouble("attitude", 0.0, 0.0, 0.2, "rad (std dev, 0 to 0.2)");
-  p.angular_velocity_std = n.GetDouble("body_rates", 0.0, 0.0, 1.0, "rad/s (std dev, 0 to 1)");
-  p.swing_angle_std = n.GetDouble("swing", 0.0, 0.0, 0.2, "rad (std dev, 0 to 0.2)");
-  p.swing_rate_std = n.GetDouble("swing_rate", 0.0, 0.0, 1.0, "rad/s (std dev, 0 to 1)");
-  m.hold_controls = r.GetBool("hold_controls", m.hold_controls);
-  const ConfigReader e = r.Child("swing_estimator");
-  e.ExpectKeys({"type", "process_noise", "initial_angle_std", "initial_rate_std"});
-  m.swing_kalman_filter = e.GetChoice("type", "none", {"none", "kalman"}) == "kalman";
-  if (!m.swing_kalman_filter) {
-    for (const char* key : {"process_noise", "initial_angle_std", "initial_rate_std"}) {
-      if (e.Has(key)) e.Fail(key, "only used with type: kalman");
-    }
-    return;
-  }
-  if (p.swing_angle_std <= 0.0) {
-    n.Fail("swing", "the kalman swing estimator needs a positive angle noise std dev (rad)");
-  }
-  if (n.Has("swing_rate")) {
-    n.Fail("swing_rate", "not used with the kalman swing estimator (it estimates the rates)");
-  }
-  m.process_noise =
-      e.GetDouble("process_noise", m.process_noise, 0.0, 100.0, "rad^2/s^3 (0 to 100)");
-  m.initial_angle_std = e.GetPositive("initial_angle_std", m.initial_angle_std, "rad");
-  m.initial_rate_std = e.GetPositive("initial_rate_std", m.initial_rate_std, "rad/s");
 }
 
 void ReadTrajectoryShape(const ConfigReader& r, const std::string&, Scenario* s) {
@@ -319,62 +232,20 @@ void WriteSmc(const Scenario& s, nlohmann::json* j) {
         {"sample_period", shaper.sample_period}}}};
 }
 
-void WriteRotors(const Scenario& s, nlohmann::json* j) {
-  if (!s.rotors.enabled) return;
-  const RotorConfiguration& c = s.rotors.configuration;
+void WriteThrustToWeight(const Scenario& s, nlohmann::json* j) {
   const double weight = (s.vehicle.quadrotor_mass + s.vehicle.payload_mass) * s.vehicle.gravity;
-  (*j)["rotors"] = {{"frame", c.frame == RotorConfiguration::Frame::kPlus ? "plus" : "x"},
-                    {"arm_length", c.arm_length},
-                    {"yaw_coefficient", c.yaw_coefficient},
-                    {"min_thrust", c.min_thrust},
-                    {"max_thrust", c.max_thrust},
-                    {"time_constant", c.time_constant},
-                    {"freeze_estimator_when_saturated", s.rotors.freeze_estimator_when_saturated},
-                    {"thrust_to_weight", 4.0 * c.max_thrust / weight}};
+  (*j)["rotors"]["thrust_to_weight"] = 4.0 * s.rotors.configuration.max_thrust / weight;
 }
 
-void WriteWind(const Scenario& s, nlohmann::json* j) {
-  if (!s.wind.enabled) return;
-  const WindSpec& w = s.wind;
+void WriteGusts(const Scenario& s, nlohmann::json* j) {
   nlohmann::json gusts = nlohmann::json::array();
-  for (const Gust& g : w.gusts) {
+  for (const Gust& g : s.wind.gusts) {
     gusts.push_back({{"start", g.start},
                      {"duration", g.duration},
                      {"amplitude", g.amplitude},
                      {"direction", Vec(g.direction)}});
   }
-  (*j)["wind"] = {{"mean", Vec(w.mean)},
-                  {"turbulence",
-                   {{"sigma", Vec(w.dryden.sigma)},
-                    {"scale_length", Vec(w.dryden.scale_length)},
-                    {"airspeed", w.dryden.airspeed},
-                    {"sample_period", w.dryden.sample_period}}},
-                  {"gusts", gusts},
-                  {"payload_drag",
-                   {{"enabled", w.payload_drag}, {"mu1", w.payload_mu1}, {"mu2", w.payload_mu2}}}};
-}
-
-void WriteMeasurement(const Scenario& s, nlohmann::json* j) {
-  if (!s.measurement.enabled) return;
-  const MeasurementSpec& m = s.measurement;
-  const StateSensorParameters& p = m.sensor;
-  (*j)["measurement"] = {{"sample_period", p.sample_period},
-                         {"hold_controls", m.hold_controls},
-                         {"noise",
-                          {{"position", p.position_std},
-                           {"velocity", p.velocity_std},
-                           {"attitude", p.attitude_std},
-                           {"body_rates", p.angular_velocity_std},
-                           {"swing", p.swing_angle_std}}}};
-  if (m.swing_kalman_filter) {
-    (*j)["measurement"]["swing_estimator"] = {{"type", "kalman"},
-                                              {"process_noise", m.process_noise},
-                                              {"initial_angle_std", m.initial_angle_std},
-                                              {"initial_rate_std", m.initial_rate_std}};
-  } else {
-    (*j)["measurement"]["noise"]["swing_rate"] = p.swing_rate_std;
-    (*j)["measurement"]["swing_estimator"] = {{"type", "none"}};
-  }
+  (*j)["wind"]["gusts"] = gusts;
 }
 
 void WriteTrajectoryShape(const Scenario& s, nlohmann::json* j) {

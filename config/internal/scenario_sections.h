@@ -28,12 +28,10 @@ void ReadSmc(const ConfigReader& controller, const std::string& base, Scenario* 
 void WriteSmc(const Scenario& s, nlohmann::json* j);
 void ReadSeed(const ConfigReader& root, const std::string& base, Scenario* s);
 void WriteSeed(const Scenario& s, nlohmann::json* j);
-void ReadRotors(const ConfigReader& root, const std::string& base, Scenario* s);
-void WriteRotors(const Scenario& s, nlohmann::json* j);
-void ReadWind(const ConfigReader& root, const std::string& base, Scenario* s);
-void WriteWind(const Scenario& s, nlohmann::json* j);
-void ReadMeasurement(const ConfigReader& root, const std::string& base, Scenario* s);
-void WriteMeasurement(const Scenario& s, nlohmann::json* j);
+/// The derived thrust-to-weight ratio 4 t_max / ((m_q + m_p) g), beside the rotor keys.
+void WriteThrustToWeight(const Scenario& s, nlohmann::json* j);
+void ReadGusts(const ConfigReader& wind, const std::string& base, Scenario* s);
+void WriteGusts(const Scenario& s, nlohmann::json* j);
 /// The keys of trajectory.type's kind (position; radius ... center; waypoints), read after it.
 void ReadTrajectoryShape(const ConfigReader& trajectory, const std::string& base, Scenario* s);
 void WriteTrajectoryShape(const Scenario& s, nlohmann::json* j);

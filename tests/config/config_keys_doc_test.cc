@@ -61,6 +61,13 @@ TEST(SweepKeysDocTest, DocsTableIsTheGeneratedOne) {
   ExpectDocTable("sweeps.md", SweepKeysMarkdown());
 }
 
+// `x` as the docs write it: the shortest decimal.
+std::string Text(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
 // The leading number of `text`, or of each entry of "[a, b, c]".
 std::vector<double> Numbers(const std::string& text) {
   std::vector<double> values;
@@ -76,43 +83,127 @@ std::vector<double> Numbers(const std::string& text) {
   return values;
 }
 
-TEST(ScenarioKeysDocTest, DocumentedDefaultsAreTheScenarioDefaults) {
+// The defaults `table` documents are those of a default-constructed Config; returns the
+// number of keys of the common kinds checked.
+template <class Config>
+int ExpectDocumentedDefaults(const KeyTable<Config>& table) {
+  using Kind = typename ConfigKey<Config>::Kind;
   int plain = 0;
-  for (const ScenarioKey& k : ScenarioKeys()) {
-    Scenario s;
+  for (const ConfigKey<Config>& k : table) {
+    Config s;
     switch (k.kind) {
-      case ScenarioKey::Kind::kNumber:
-      case ScenarioKey::Kind::kPositive:
+      case Kind::kNumber:
+      case Kind::kPositive:
+        // A derived default is a formula in the docs (wind.turbulence.airspeed).
+        if (k.fallback != nullptr) continue;
         EXPECT_THAT(Numbers(k.default_text), ::testing::ElementsAre(k.number(s))) << k.path;
         break;
-      case ScenarioKey::Kind::kBool:
+      case Kind::kBool:
         EXPECT_EQ(std::string(k.default_text), k.flag(s) ? "true" : "false") << k.path;
         break;
-      case ScenarioKey::Kind::kVector: {
+      case Kind::kVector: {
         const double* v = k.vector(s);
         EXPECT_EQ(Numbers(k.default_text), std::vector<double>(v, v + k.size)) << k.path;
         break;
       }
-      case ScenarioKey::Kind::kInt:
+      case Kind::kInt:
         EXPECT_THAT(Numbers(k.default_text),
                     ::testing::ElementsAre(static_cast<double>(k.integer(s))))
             << k.path;
         break;
-      case ScenarioKey::Kind::kChoice:
+      case Kind::kChoice:
         EXPECT_EQ(std::string(k.default_text), "`" + k.choices()[k.get_choice(s)] + "`") << k.path;
         break;
-      case ScenarioKey::Kind::kCustom:
+      case Kind::kSection:
+        EXPECT_FALSE(k.flag(s)) << k.path << ": an optional section is off by default";
+        EXPECT_THAT(std::string(k.default_text), ::testing::StartsWith("absent")) << k.path;
+        continue;
+      case Kind::kCustom:
         continue;
     }
     ++plain;
   }
-  EXPECT_GT(plain, 20);
+  return plain;
+}
+
+TEST(ScenarioKeysDocTest, DocumentedDefaultsAreTheScenarioDefaults) {
+  EXPECT_GT(ExpectDocumentedDefaults(ScenarioKeys()), 50);
+}
+
+TEST(DesignKeysDocTest, DocumentedDefaultsAreTheDesignDefaults) {
+  EXPECT_GT(ExpectDocumentedDefaults(DesignKeys()), 20);
+  // The gain ranges are custom keys ({min, max, initial} or {fixed}): their documented text.
+  const DesignConfig c;
+  for (int i = 0; i < kNumKnotGains; ++i) {
+    const GainRange& g = c.gains[i];
+    const std::string text =
+        "min " + Text(g.min) + ", max " + Text(g.max) + ", initial " + Text(g.initial);
+    bool found = false;
+    for (const DesignKey& k : DesignKeys()) {
+      if (k.path == std::string("parametrisation.gains.") + kKnotGainNames[i]) {
+        EXPECT_EQ(k.default_text, text) << k.path;
+        found = true;
+      }
+    }
+    EXPECT_TRUE(found) << kKnotGainNames[i];
+  }
+  EXPECT_TRUE(c.km.fixed);
+  EXPECT_EQ(c.km.initial, 1.0 / 3.0);
+}
+
+// Design keys of the common kinds read what the file says (a non-default value each).
+TEST(DesignKeysDocTest, EveryPlainKeyIsRead) {
+  const std::string scenario =
+      std::string(SLUNG_SOURCE_DIR) + "/examples/scenarios/paper-p2p-1kg.yaml";
+  int checked = 0;
+  for (const DesignKey& k : DesignKeys()) {
+    using Kind = DesignKey::Kind;
+    if (k.kind == Kind::kCustom || k.kind == Kind::kSection) continue;
+    const std::string path = k.path;
+    std::string yaml, close;
+    size_t start = 0;
+    for (size_t dot = path.find('.'); dot != std::string::npos; dot = path.find('.', start)) {
+      yaml += path.substr(start, dot - start) + ": {";
+      close += "}";
+      start = dot + 1;
+    }
+    const std::string value = k.kind == Kind::kBool     ? "false"
+                              : k.kind == Kind::kInt    ? "7"
+                              : k.kind == Kind::kChoice ? k.choices().front()
+                                                        : "0.0123";
+    // start: smooth needs the smooth stage; a file start takes no Ipopt stage.
+    const std::string extra = path == "smooth_stage.enabled" ? "start: initial\n" : "";
+    DesignConfig c = ParseDesignConfig("objective: {scenarios: [" + scenario + "]}\n" + extra +
+                                           yaml + path.substr(start) + ": " + value + close + "\n",
+                                       "key.yaml");
+    DesignConfig defaults;
+    switch (k.kind) {
+      case Kind::kNumber:
+      case Kind::kPositive:
+        EXPECT_EQ(k.number(c), 0.0123) << path;
+        break;
+      case Kind::kBool:
+        EXPECT_FALSE(k.flag(c)) << path;
+        break;
+      case Kind::kInt:
+        EXPECT_EQ(k.integer(c), 7) << path;
+        break;
+      case Kind::kChoice:
+        EXPECT_EQ(k.get_choice(c), 0) << path;
+        EXPECT_NE(k.get_choice(defaults), 0) << path << ": the test needs a non-default value";
+        break;
+      default:
+        break;
+    }
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
 }
 
 TEST(ScenarioKeysDocTest, EveryPlainKeyIsReadAndWritten) {
   // Set each plain key to a non-default value: the reader takes it and summary.json shows it.
   for (const ScenarioKey& k : ScenarioKeys()) {
-    if (k.kind == ScenarioKey::Kind::kCustom) continue;
+    if (k.kind == ScenarioKey::Kind::kCustom || k.kind == ScenarioKey::Kind::kSection) continue;
     const std::string path = k.path;
     std::string yaml, close;
     size_t start = 0;
@@ -129,9 +220,14 @@ TEST(ScenarioKeysDocTest, EveryPlainKeyIsReadAndWritten) {
                             ? "0.0123"
                             : (k.size == 2 ? "[0.01, 0.02]" : "[0.01, 0.02, 0.03]");
     // Other keys the chosen value needs: minimum_jerk needs waypoints, smc a schedule design.
+    // The kalman swing estimator's keys need it, and it needs a swing-angle noise.
     std::string extra;
     if (path == "trajectory.type") {
       extra = ", waypoints: [{time: 0, position: [0, 0, 0]}, {time: 1, position: [1, 0, 0]}]";
+    }
+    if (path.rfind("measurement.swing_estimator.", 0) == 0) {
+      if (path != "measurement.swing_estimator.type") extra = ", type: kalman";
+      yaml = "measurement: {noise: {swing: 0.01}, swing_estimator: {";
     }
     const Scenario s =
         ParseScenario(yaml + path.substr(start) + ": " + value + extra + close + "\n", "key.yaml");

@@ -77,6 +77,54 @@ TEST(ScenarioTest, KeyChecksNameTheirKey) {
   EXPECT_EQ(ErrorOf("simulation: {duration: 2, log_period: 2}\n"), "");
 }
 
+TEST(ScenarioTest, OptionalSectionsAreOnWhilePresent) {
+  // Absent: off and not in summary.json. Present, even empty: on, with every key at its default.
+  const nlohmann::json none = ScenarioToJson(ParseScenario("", "c.yaml"));
+  for (const char* section : {"rotors", "wind", "measurement"}) {
+    EXPECT_FALSE(none.contains(section)) << section;
+  }
+  const Scenario s = ParseScenario("rotors: {}\nwind: {}\nmeasurement: {}\n", "c.yaml");
+  EXPECT_TRUE(s.rotors.enabled && s.wind.enabled && s.measurement.enabled);
+  const nlohmann::json all = ScenarioToJson(s);
+  EXPECT_EQ(all["rotors"]["max_thrust"], RotorConfiguration{}.max_thrust);
+  EXPECT_EQ(all["rotors"]["thrust_to_weight"],
+            4.0 * s.rotors.configuration.max_thrust /
+                ((s.vehicle.quadrotor_mass + s.vehicle.payload_mass) * s.vehicle.gravity));
+  EXPECT_EQ(all["wind"]["gusts"], nlohmann::json::array());
+  EXPECT_EQ(all["measurement"]["sample_period"], 0.005);
+  // Keys of a sub-section that is not used are neither accepted nor written.
+  EXPECT_EQ(all["measurement"]["swing_estimator"], nlohmann::json({{"type", "none"}}));
+  EXPECT_TRUE(all["measurement"]["noise"].contains("swing_rate"));
+}
+
+TEST(ScenarioTest, KeysThatDependOnOthers) {
+  // A derived default: the turbulence's airspeed is the mean wind speed, at least 1 m/s.
+  EXPECT_EQ(ParseScenario("wind: {mean: [3, 4, 0]}\n", "c.yaml").wind.dryden.airspeed, 5.0);
+  EXPECT_EQ(ParseScenario("wind: {mean: [0.3, 0, 0]}\n", "c.yaml").wind.dryden.airspeed, 1.0);
+  EXPECT_EQ(ParseScenario("wind: {mean: [3, 4, 0], turbulence: {airspeed: 2}}\n", "c.yaml")
+                .wind.dryden.airspeed,
+            2.0);
+  // Keys used with one choice only, whichever order the file gives them in.
+  EXPECT_THAT(ErrorOf("measurement: {swing_estimator: {process_noise: 1}}\n"),
+              ::testing::HasSubstr("key 'measurement.swing_estimator.process_noise': only used "
+                                   "with type: kalman"));
+  EXPECT_THAT(ErrorOf("measurement: {noise: {swing: 0.01, swing_rate: 0.1}, "
+                      "swing_estimator: {type: kalman}}\n"),
+              ::testing::HasSubstr("key 'measurement.noise.swing_rate': not used with the kalman"));
+  EXPECT_THAT(ErrorOf("measurement: {swing_estimator: {type: kalman}}\n"),
+              ::testing::HasSubstr("key 'measurement.noise.swing': the kalman swing estimator "
+                                   "needs a positive angle noise"));
+  EXPECT_EQ(ErrorOf("measurement: {swing_estimator: {type: kalman, process_noise: 1}, "
+                    "noise: {swing: 0.01}}\n"),
+            "");
+  // A range given by another key.
+  EXPECT_THAT(ErrorOf("rotors: {min_thrust: 7}\n"),
+              ::testing::HasSubstr("key 'rotors.min_thrust': expected min_thrust < max_thrust"));
+  EXPECT_EQ(ErrorOf("rotors: {min_thrust: 7, max_thrust: 8}\n"), "");
+  // Unknown keys inside an optional section's sub-sections get the nearest valid one.
+  EXPECT_THAT(ErrorOf("wind: {turbulence: {sigmaa: [1, 1, 1]}}\n"), ::testing::HasSubstr("sigma"));
+}
+
 TEST(ScenarioTest, TimesAreCheckedAgainstTheFilesDuration) {
   // Gusts and payload changes must start before the file's own simulation.duration, whatever
   // the default duration (20 s) is.

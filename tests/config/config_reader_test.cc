@@ -1,0 +1,93 @@
+// The front door every configuration file passes: what yaml-cpp accepts but a configuration
+// must not (duplicate keys, several documents, non-scalar keys, invalid UTF-8, absurd nesting or
+// size, a directory for a file) is refused with the file and line, before any key is read.
+#include "config/config_reader.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "tests/common/scratch_directory.h"
+
+namespace slung {
+namespace {
+
+using ::testing::HasSubstr;
+
+// The message of the ConfigError parsing `yaml` raises ("" if none).
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    ConfigReader::Parse(yaml, "f.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ConfigReaderTest, RefusesDuplicateKeysNamingBothLines) {
+  EXPECT_THAT(ErrorOf("payload:\n  mass: 0.5\n  mass: -1\n"),
+              HasSubstr("f.yaml: line 3: key 'mass' given twice in one mapping (first at line 2)"));
+  EXPECT_THAT(ErrorOf("payload: {mass: 1}\nvehicle: {}\npayload: {mass: 2}\n"),
+              HasSubstr("line 3: key 'payload' given twice"));
+  EXPECT_THAT(ErrorOf("knots: [{kpl: 1, kpl: 2}]\n"), HasSubstr("key 'kpl' given twice"));
+  // The same name in two different mappings is no duplicate.
+  EXPECT_EQ(ErrorOf("a: {mass: 1}\nb: {mass: 1}\n"), "");
+}
+
+TEST(ConfigReaderTest, RefusesASecondDocument) {
+  EXPECT_THAT(ErrorOf("payload: {mass: 1}\n---\npayload: {mass: 2}\n"),
+              HasSubstr("f.yaml: expected one YAML document, found 2"));
+  EXPECT_EQ(ErrorOf("---\npayload: {mass: 1}\n"), "");  // one document with its marker
+}
+
+TEST(ConfigReaderTest, RefusesKeysThatAreNotNames) {
+  EXPECT_THAT(ErrorOf("? [a, b]\n: 1\n"),
+              HasSubstr("f.yaml: line 1: expected a plain name as key, got a list"));
+  EXPECT_THAT(ErrorOf("payload: {mass: 1, {x: 1}: 2}\n"),
+              HasSubstr("expected a plain name as key, got a mapping"));
+  EXPECT_THAT(ErrorOf("overrides: {[a]: 5}\n"), HasSubstr("got a list"));
+}
+
+TEST(ConfigReaderTest, RefusesInvalidUtf8AndKeepsValidUtf8) {
+  EXPECT_THAT(ErrorOf("name: ok\nname2: \"caf\xe9\"\n"),
+              HasSubstr("f.yaml: line 2: invalid UTF-8 (byte 21)"));
+  EXPECT_THAT(ErrorOf("name: \"\xc0\xaf\"\n"), HasSubstr("invalid UTF-8"));       // overlong '/'
+  EXPECT_THAT(ErrorOf("name: \"\xed\xa0\x80\"\n"), HasSubstr("invalid UTF-8"));   // surrogate
+  EXPECT_THAT(ErrorOf("name: \"\xe2\x82\"\n"), HasSubstr("invalid UTF-8"));       // truncated
+  EXPECT_THAT(ErrorOf("name: x\xf4\x90\x80\x80\n"), HasSubstr("invalid UTF-8"));  // > U+10FFFF
+  const ConfigReader r = ConfigReader::Parse("name: \"café ω 🚁\"\n", "f.yaml");
+  EXPECT_EQ(r.GetString("name", ""), "café ω 🚁");
+}
+
+TEST(ConfigReaderTest, RefusesAbsurdNestingAndSize) {
+  std::string deep = "a: ", close;
+  for (int i = 0; i < 40; ++i) deep += "[", close += "]";
+  EXPECT_THAT(ErrorOf(deep + close + "\n"), HasSubstr("nesting deeper than 32 levels"));
+  // "Billion laughs": ten levels of aliases, each ten times the one before.
+  std::string laughs = "l0: &l0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level < 10; ++level) {
+    const std::string prev = "*l" + std::to_string(level - 1);
+    laughs += "l" + std::to_string(level) + ": &l" + std::to_string(level) + " [";
+    for (int k = 0; k < 10; ++k) laughs += (k ? ", " : "") + prev;
+    laughs += "]\n";
+  }
+  EXPECT_THAT(ErrorOf(laughs), HasSubstr("more than 1000000 YAML nodes"));
+}
+
+class ConfigReaderFileTest : public test::ScratchDirectoryTest {};
+
+TEST_F(ConfigReaderFileTest, RefusesADirectory) {
+  const std::string dir = Path("scenario.yaml");
+  std::filesystem::create_directories(dir);
+  try {
+    ConfigReader::Load(dir, "the scenario file");
+    FAIL() << "a directory was read as a file";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(dir + ": is a directory; expected the scenario file"));
+  }
+}
+
+}  // namespace
+}  // namespace slung
