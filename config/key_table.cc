@@ -2,6 +2,8 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cmath>
+#include <sstream>
 
 #include "config/design_config.h"
 #include "config/scenario.h"
@@ -15,6 +17,12 @@ std::string SectionOf(const std::string& path) {
 }
 
 std::string LeafOf(const std::string& path) { return path.substr(path.rfind('.') + 1); }
+
+std::string Text(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
 
 // Reads and checks one key of a common kind; the table's rows stay free of reader calls.
 template <class Config>
@@ -53,6 +61,11 @@ class Keys {
         k.number(*c) = k.kind == Kind::kPositive
                            ? r.GetPositive(leaf, fallback, k.unit)
                            : r.GetDouble(leaf, fallback, k.min, k.max, k.unit);
+        if (k.kind == Kind::kPositive && k.number(*c) > k.max) {
+          r.Fail(leaf, "expected a positive number at most " + Text(k.max) +
+                           (*k.unit ? std::string(" ") + k.unit : "") +
+                           " (a plausibility limit, docs/scenarios.md), got " + r.ScalarText(leaf));
+        }
         break;
       }
       case Kind::kBool:
@@ -192,6 +205,22 @@ class Keys {
 }  // namespace
 
 template <class Config>
+std::string key::RangeText(const ConfigKey<Config>& k) {
+  using Kind = typename ConfigKey<Config>::Kind;
+  switch (k.kind) {
+    case Kind::kPositive:
+      return std::isinf(k.max) ? "> 0" : "(0, " + Text(k.max) + "]";
+    case Kind::kNumber:
+    case Kind::kInt:
+      if (std::isinf(k.min) && std::isinf(k.max)) return "";
+      if (std::isinf(k.max)) return "≥ " + Text(k.min);
+      return "[" + Text(k.min) + ", " + Text(k.max) + "]";
+    default:
+      return "";
+  }
+}
+
+template <class Config>
 std::vector<std::string> SectionKeys(const KeyTable<Config>& table, const std::string& section) {
   std::vector<std::string> paths;
   for (const ConfigKey<Config>& k : table) paths.emplace_back(k.path);
@@ -222,7 +251,8 @@ void WriteKeys(const KeyTable<Config>& table, const Config& c, nlohmann::json* j
                          const std::string&, Config*);                                        \
   template void ReadSection(const KeyTable<Config>&, const ConfigReader&, const std::string&, \
                             const std::string&, Config*);                                     \
-  template void WriteKeys(const KeyTable<Config>&, const Config&, nlohmann::json*);
+  template void WriteKeys(const KeyTable<Config>&, const Config&, nlohmann::json*);           \
+  template std::string key::RangeText(const ConfigKey<Config>&);
 
 SLUNG_INSTANTIATE_KEY_TABLE(Scenario)
 SLUNG_INSTANTIATE_KEY_TABLE(DesignConfig)

@@ -192,6 +192,17 @@ ConfigKey<Config> Checked(
   return k;
 }
 
+/// `k` (kPositive) with a plausibility limit: larger values are refused.
+template <class Config>
+ConfigKey<Config> AtMost(ConfigKey<Config> k, double max) {
+  k.max = max;
+  return k;
+}
+
+/// `k`'s allowed values as the docs show them ("(0, 100]", "[0, 1]", "≥ 0"; "" for any).
+template <class Config>
+std::string RangeText(const ConfigKey<Config>& k);
+
 /// `k` whose default, when absent, is derived from keys read before it.
 template <class Config>
 ConfigKey<Config> Derived(ConfigKey<Config> k,

@@ -142,8 +142,9 @@ struct Scenario {
   TrajectorySpec trajectory;
 
   // Simulation.
-  double duration = 20.0;    // s
-  double log_period = 0.01;  // s
+  double duration = 20.0;       // s
+  double log_period = 0.01;     // s
+  long max_log_rows = 1000000;  // bound on duration / log_period + 1 (docs/scenarios.md)
   SimulatorConfig integrator;
 };
 

@@ -14,6 +14,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 namespace sec = scenario_sections;
 
+using key::AtMost;
 using key::Checked;
 using key::Derived;
 using key::UsedIf;
@@ -54,8 +55,16 @@ void CheckHeading(const ConfigReader& r, const std::string& leaf, const Scenario
   }
 }
 
+// The log is held in memory and written whole: its size is bounded before anything is flown.
 void CheckLogPeriod(const ConfigReader& r, const std::string& leaf, const Scenario& s) {
   if (s.log_period > s.duration) r.Fail(leaf, "expected log_period <= duration");
+  const double rows = std::floor(s.duration / s.log_period + 1e-9) + 1.0;
+  if (rows > static_cast<double>(s.max_log_rows)) {
+    r.Fail(leaf, StrFormat("expected at most simulation.max_log_rows = %ld rows of "
+                           "trajectory.csv, got duration / log_period + 1 = %.0f; raise "
+                           "max_log_rows to allow it",
+                           s.max_log_rows, rows));
+  }
 }
 
 void CheckMinThrust(const ConfigReader& r, const std::string& leaf, const Scenario& s) {
@@ -110,19 +119,24 @@ const std::vector<std::string>& IntegratorNames() {
 std::vector<ScenarioKey> VehicleAndControllerKeys() {
   return {
       Custom("name", "file name without extension", "", "", sec::ReadName, sec::WriteName),
-      Positive("vehicle.quadrotor_mass", "1.008", "kg", "paper Sec. IV ($m_q$)",
-               [](Scenario& s) -> double& { return s.vehicle.quadrotor_mass; }),
+      AtMost(Positive("vehicle.quadrotor_mass", "1.008", "kg", "paper Sec. IV ($m_q$)",
+                      [](Scenario& s) -> double& { return s.vehicle.quadrotor_mass; }),
+             100.0),
       Checked(Vector("vehicle.inertia", 3, "[11.9e-3, 11.9e-3, 20.8e-3]", "kg m²",
                      "paper Sec. IV ($J$); positive principal moments",
                      [](Scenario& s) { return s.vehicle.inertia_diagonal.data(); }),
               CheckInertia),
-      Positive("vehicle.cable_length", "1.0", "m", "paper Sec. IV ($L$)",
-               [](Scenario& s) -> double& { return s.vehicle.cable_length; }),
-      Positive("vehicle.gravity", "9.81", "m/s²", "",
-               [](Scenario& s) -> double& { return s.vehicle.gravity; }),
-      Positive("payload.mass", "0.5", "kg",
-               "paper Sec. IV (0.5 and 1 kg are flown); the true mass, unknown to the controller",
-               [](Scenario& s) -> double& { return s.vehicle.payload_mass; }),
+      AtMost(Positive("vehicle.cable_length", "1.0", "m", "paper Sec. IV ($L$)",
+                      [](Scenario& s) -> double& { return s.vehicle.cable_length; }),
+             50.0),
+      AtMost(Positive("vehicle.gravity", "9.81", "m/s²", "",
+                      [](Scenario& s) -> double& { return s.vehicle.gravity; }),
+             30.0),
+      AtMost(Positive(
+                 "payload.mass", "0.5", "kg",
+                 "paper Sec. IV (0.5 and 1 kg are flown); the true mass, unknown to the controller",
+                 [](Scenario& s) -> double& { return s.vehicle.payload_mass; }),
+             100.0),
       Custom("payload.changes", "none", "",
              "pick-up / release in flight: list of `{time, mass}` (s, kg), times increasing and "
              "before `duration`; the payload keeps its position and velocity, and the simulator "
@@ -160,18 +174,23 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
              "not given by the paper: the payload is unknown at take-off; at most "
              "`max_mass_estimate`",
              sec::ReadInitialMassEstimate, sec::WriteInitialMassEstimate),
-      Positive("controller.max_mass_estimate", "2.0", "kg", "clamp of the estimate, $[0, m_{max}]$",
-               [](Scenario& s) -> double& { return s.max_mass_estimate; }),
+      AtMost(Positive("controller.max_mass_estimate", "2.0", "kg",
+                      "clamp of the estimate, $[0, m_{max}]$",
+                      [](Scenario& s) -> double& { return s.max_mass_estimate; }),
+             100.0),
       Checked(Vector("controller.heading", 3, "[1, 0, 0]", "",
                      "$b_{1d}$ (Sec. IV); needs a horizontal component",
                      [](Scenario& s) { return s.heading.data(); }),
               CheckHeading),
-      Positive("controller.attitude.natural_frequency", "30", "rad/s",
-               "not given by the paper; attitude loop several times faster than the position "
-               "loop ([controllers.md](controllers.md))",
-               [](Scenario& s) -> double& { return s.attitude_natural_frequency; }),
-      Positive("controller.attitude.damping_ratio", "0.9", "", "same",
-               [](Scenario& s) -> double& { return s.attitude_damping_ratio; }),
+      AtMost(
+          Positive("controller.attitude.natural_frequency", "30", "rad/s",
+                   "not given by the paper; attitude loop several times faster than the position "
+                   "loop ([controllers.md](controllers.md))",
+                   [](Scenario& s) -> double& { return s.attitude_natural_frequency; }),
+          1000.0),
+      AtMost(Positive("controller.attitude.damping_ratio", "0.9", "", "same",
+                      [](Scenario& s) -> double& { return s.attitude_damping_ratio; }),
+             10.0),
       Custom("controller.smc", "`tuning: match_var_param`", "",
              "the sliding-mode baseline's keys (used with `type: smc`), listed in "
              "[baseline.md](baseline.md) §6",
@@ -211,19 +230,23 @@ std::vector<ScenarioKey> RotorKeys() {
           [](Scenario& s, int i) {
             s.rotors.configuration.frame = static_cast<RotorConfiguration::Frame>(i);
           }),
-      Positive("rotors.arm_length", "0.17", "m",
-               "typical 0.35-m-diagonal frame (the paper gives none)",
-               [](Scenario& s) -> double& { return s.rotors.configuration.arm_length; }),
-      Positive("rotors.yaw_coefficient", "0.016", "m",
-               "reaction torque per unit thrust, typical for 10-in. propellers",
-               [](Scenario& s) -> double& { return s.rotors.configuration.yaw_coefficient; }),
+      AtMost(Positive("rotors.arm_length", "0.17", "m",
+                      "typical 0.35-m-diagonal frame (the paper gives none)",
+                      [](Scenario& s) -> double& { return s.rotors.configuration.arm_length; }),
+             5.0),
+      AtMost(
+          Positive("rotors.yaw_coefficient", "0.016", "m",
+                   "reaction torque per unit thrust, typical for 10-in. propellers",
+                   [](Scenario& s) -> double& { return s.rotors.configuration.yaw_coefficient; }),
+          1.0),
       Checked(Number("rotors.min_thrust", 0.0, kInf, "0", "N per rotor",
                      "$t_{min}$, below `max_thrust`",
                      [](Scenario& s) -> double& { return s.rotors.configuration.min_thrust; }),
               CheckMinThrust),
-      Positive("rotors.max_thrust", "6", "N per rotor",
-               "$t_{max}$; 6 N per rotor gives T/W 1.22 with 1 kg",
-               [](Scenario& s) -> double& { return s.rotors.configuration.max_thrust; }),
+      AtMost(Positive("rotors.max_thrust", "6", "N per rotor",
+                      "$t_{max}$; 6 N per rotor gives T/W 1.22 with 1 kg",
+                      [](Scenario& s) -> double& { return s.rotors.configuration.max_thrust; }),
+             1000.0),
       Number("rotors.time_constant", 0.0, 1.0, "0", "s",
              "first-order motor lag (0: none; at most 1)",
              [](Scenario& s) -> double& { return s.rotors.configuration.time_constant; }),
@@ -342,14 +365,20 @@ std::vector<ScenarioKey> TrajectoryAndSimulationKeys() {
       Custom("trajectory.center", "[0, 0, 0]", "m", "helix, Sec. IV-B"),
       Custom("trajectory.waypoints", "—", "",
              "minimum jerk: list of `{time, position}`, times strictly increasing, at least 2"),
-      Positive("simulation.duration", "20", "s",
-               "not given by the paper (its figures span about 20 s)",
-               [](Scenario& s) -> double& { return s.duration; }),
+      AtMost(Positive("simulation.duration", "20", "s",
+                      "not given by the paper (its figures span about 20 s)",
+                      [](Scenario& s) -> double& { return s.duration; }),
+             86400.0),
       Checked(Positive("simulation.log_period", "0.01", "s",
                        "rows of `trajectory.csv`; logging does not change the integration; at "
                        "most `duration`",
                        [](Scenario& s) -> double& { return s.log_period; }),
               CheckLogPeriod),
+      Int("simulation.max_log_rows", 1, 100000000, "1000000",
+          "bound on `duration / log_period + 1`, the rows of `trajectory.csv` held in memory "
+          "(≈ 0.4 kB each): a typo such as `log_period: 1e-9` is refused instead of filling the "
+          "memory",
+          [](Scenario& s) -> long& { return s.max_log_rows; }),
       Choice(
           "simulation.integrator", "`cvode_adams`", "`cvode_adams`, `cvode_bdf` or `rk4`",
           IntegratorNames,
@@ -400,10 +429,10 @@ void WriteKeys(const Scenario& s, nlohmann::json* j) { WriteKeys(ScenarioKeys(),
 
 std::string ScenarioKeysMarkdown() {
   std::ostringstream md;
-  md << "| key | default | unit | source of the default |\n|---|---|---|---|\n";
+  md << "| key | default | range | unit | source of the default |\n|---|---|---|---|---|\n";
   for (const ScenarioKey& k : ScenarioKeys()) {
-    md << "| `" << k.path << "` | " << k.default_text << " | " << k.unit << " | " << k.description
-       << " |\n";
+    md << "| `" << k.path << "` | " << k.default_text << " | " << key::RangeText(k) << " | "
+       << k.unit << " | " << k.description << " |\n";
   }
   return md.str();
 }

@@ -171,11 +171,17 @@ TEST(DesignKeysDocTest, EveryPlainKeyIsRead) {
                               : k.kind == Kind::kInt    ? "7"
                               : k.kind == Kind::kChoice ? k.choices().front()
                                                         : "0.0123";
-    // start: smooth needs the smooth stage; a file start takes no Ipopt stage.
-    const std::string extra = path == "smooth_stage.enabled" ? "start: initial\n" : "";
-    DesignConfig c = ParseDesignConfig("objective: {scenarios: [" + scenario + "]}\n" + extra +
-                                           yaml + path.substr(start) + ": " + value + close + "\n",
-                                       "key.yaml");
+    // Every design needs objective.scenarios; start: smooth needs the smooth stage.
+    const std::string scenarios = "scenarios: [" + scenario + "]";
+    std::string text;
+    if (path.rfind("objective.", 0) == 0) {
+      text = "objective: {" + scenarios + ", " + yaml.substr(std::string("objective: {").size());
+    } else {
+      text = "objective: {" + scenarios + "}\n" + yaml;
+    }
+    if (path == "smooth_stage.enabled") text = "start: initial\n" + text;
+    DesignConfig c =
+        ParseDesignConfig(text + path.substr(start) + ": " + value + close + "\n", "key.yaml");
     DesignConfig defaults;
     switch (k.kind) {
       case Kind::kNumber:
@@ -225,6 +231,7 @@ TEST(ScenarioKeysDocTest, EveryPlainKeyIsReadAndWritten) {
     if (path == "trajectory.type") {
       extra = ", waypoints: [{time: 0, position: [0, 0, 0]}, {time: 1, position: [1, 0, 0]}]";
     }
+    if (path == "simulation.max_log_rows") extra = ", log_period: 10";  // 3 rows
     if (path.rfind("measurement.swing_estimator.", 0) == 0) {
       if (path != "measurement.swing_estimator.type") extra = ", type: kalman";
       yaml = "measurement: {noise: {swing: 0.01}, swing_estimator: {";

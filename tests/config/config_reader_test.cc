@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 #include "tests/common/scratch_directory.h"
@@ -62,18 +63,21 @@ TEST(ConfigReaderTest, RefusesInvalidUtf8AndKeepsValidUtf8) {
 }
 
 TEST(ConfigReaderTest, RefusesAbsurdNestingAndSize) {
-  std::string deep = "a: ", close;
-  for (int i = 0; i < 40; ++i) deep += "[", close += "]";
-  EXPECT_THAT(ErrorOf(deep + close + "\n"), HasSubstr("nesting deeper than 32 levels"));
+  // Built with a stream: GCC 12 at -O3 misreports string concatenation in loops (-Warray-bounds).
+  std::ostringstream deep;
+  deep << "a: ";
+  for (int i = 0; i < 40; ++i) deep << '[';
+  for (int i = 0; i < 40; ++i) deep << ']';
+  EXPECT_THAT(ErrorOf(deep.str()), HasSubstr("nesting deeper than 32 levels"));
   // "Billion laughs": ten levels of aliases, each ten times the one before.
-  std::string laughs = "l0: &l0 [x, x, x, x, x, x, x, x, x, x]\n";
+  std::ostringstream laughs;
+  laughs << "l0: &l0 [x, x, x, x, x, x, x, x, x, x]\n";
   for (int level = 1; level < 10; ++level) {
-    const std::string prev = "*l" + std::to_string(level - 1);
-    laughs += "l" + std::to_string(level) + ": &l" + std::to_string(level) + " [";
-    for (int k = 0; k < 10; ++k) laughs += (k ? ", " : "") + prev;
-    laughs += "]\n";
+    laughs << "l" << level << ": &l" << level << " [";
+    for (int k = 0; k < 10; ++k) laughs << (k ? ", " : "") << "*l" << level - 1;
+    laughs << "]\n";
   }
-  EXPECT_THAT(ErrorOf(laughs), HasSubstr("more than 1000000 YAML nodes"));
+  EXPECT_THAT(ErrorOf(laughs.str()), HasSubstr("more than 1000000 YAML nodes"));
 }
 
 class ConfigReaderFileTest : public test::ScratchDirectoryTest {};

@@ -125,6 +125,25 @@ TEST(ScenarioTest, KeysThatDependOnOthers) {
   EXPECT_THAT(ErrorOf("wind: {turbulence: {sigmaa: [1, 1, 1]}}\n"), ::testing::HasSubstr("sigma"));
 }
 
+TEST(ScenarioTest, PlausibilityLimitsAndTheLogBudget) {
+  // A mass of 1e40 kg would fly (the vehicle frozen) instead of failing.
+  EXPECT_THAT(ErrorOf("payload: {mass: 1e40}\n"),
+              ::testing::HasSubstr("key 'payload.mass': expected a positive number at most 100 kg "
+                                   "(a plausibility limit"));
+  EXPECT_EQ(ErrorOf("payload: {mass: 100}\n"), "");
+  EXPECT_THAT(ErrorOf("simulation: {duration: 1e9}\n"),
+              ::testing::HasSubstr("key 'simulation.duration'"));
+  // The log is bounded before anything is flown: 10^9 rows would fill the memory.
+  EXPECT_THAT(ErrorOf("simulation: {log_period: 1e-8}\n"),
+              ::testing::HasSubstr("key 'simulation.log_period': expected at most "
+                                   "simulation.max_log_rows = 1000000 rows of trajectory.csv, got "
+                                   "duration / log_period + 1 = 200000000"));
+  // 10^6 rows pass, 10^6 + 1 do not.
+  EXPECT_EQ(ErrorOf("simulation: {duration: 9999.99, log_period: 0.01}\n"), "");
+  EXPECT_NE(ErrorOf("simulation: {duration: 10000, log_period: 0.01}\n"), "");
+  EXPECT_EQ(ErrorOf("simulation: {log_period: 1e-5, max_log_rows: 2000001}\n"), "");
+}
+
 TEST(ScenarioTest, TimesAreCheckedAgainstTheFilesDuration) {
   // Gusts and payload changes must start before the file's own simulation.duration, whatever
   // the default duration (20 s) is.
