@@ -83,6 +83,22 @@ std::vector<double> Numbers(const std::string& text) {
   return values;
 }
 
+// The flow-style YAML around a dotted `path`: "a: {b: {" and "}}" for "a.b.c", and "c".
+struct Nested {
+  std::string open, close, leaf;
+};
+Nested Nest(const std::string& path) {
+  Nested n;
+  size_t start = 0;
+  for (size_t dot = path.find('.'); dot != std::string::npos; dot = path.find('.', start)) {
+    n.open += path.substr(start, dot - start) + ": {";
+    n.close += "}";
+    start = dot + 1;
+  }
+  n.leaf = path.substr(start);
+  return n;
+}
+
 // The defaults `table` documents are those of a default-constructed Config; returns the
 // number of keys of the common kinds checked.
 template <class Config>
@@ -160,13 +176,7 @@ TEST(DesignKeysDocTest, EveryPlainKeyIsRead) {
     using Kind = DesignKey::Kind;
     if (k.kind == Kind::kCustom || k.kind == Kind::kSection) continue;
     const std::string path = k.path;
-    std::string yaml, close;
-    size_t start = 0;
-    for (size_t dot = path.find('.'); dot != std::string::npos; dot = path.find('.', start)) {
-      yaml += path.substr(start, dot - start) + ": {";
-      close += "}";
-      start = dot + 1;
-    }
+    const auto [yaml, close, leaf] = Nest(path);
     const std::string value = k.kind == Kind::kBool     ? "false"
                               : k.kind == Kind::kInt    ? "7"
                               : k.kind == Kind::kChoice ? k.choices().front()
@@ -180,8 +190,7 @@ TEST(DesignKeysDocTest, EveryPlainKeyIsRead) {
       text = "objective: {" + scenarios + "}\n" + yaml;
     }
     if (path == "smooth_stage.enabled") text = "start: initial\n" + text;
-    DesignConfig c =
-        ParseDesignConfig(text + path.substr(start) + ": " + value + close + "\n", "key.yaml");
+    DesignConfig c = ParseDesignConfig(text + leaf + ": " + value + close + "\n", "key.yaml");
     DesignConfig defaults;
     switch (k.kind) {
       case Kind::kNumber:
@@ -211,13 +220,7 @@ TEST(ScenarioKeysDocTest, EveryPlainKeyIsReadAndWritten) {
   for (const ScenarioKey& k : ScenarioKeys()) {
     if (k.kind == ScenarioKey::Kind::kCustom || k.kind == ScenarioKey::Kind::kSection) continue;
     const std::string path = k.path;
-    std::string yaml, close;
-    size_t start = 0;
-    for (size_t dot = path.find('.'); dot != std::string::npos; dot = path.find('.', start)) {
-      yaml += path.substr(start, dot - start) + ": {";
-      close += "}";
-      start = dot + 1;
-    }
+    auto [yaml, close, leaf] = Nest(path);
     // A choice takes its last name (never the default); a value is the JSON it is written as.
     std::string value = k.kind == ScenarioKey::Kind::kBool     ? "false"
                         : k.kind == ScenarioKey::Kind::kInt    ? "7"
@@ -236,8 +239,7 @@ TEST(ScenarioKeysDocTest, EveryPlainKeyIsReadAndWritten) {
       if (path != "measurement.swing_estimator.type") extra = ", type: kalman";
       yaml = "measurement: {noise: {swing: 0.01}, swing_estimator: {";
     }
-    const Scenario s =
-        ParseScenario(yaml + path.substr(start) + ": " + value + extra + close + "\n", "key.yaml");
+    const Scenario s = ParseScenario(yaml + leaf + ": " + value + extra + close + "\n", "key.yaml");
     std::string pointer = "/" + path;
     std::replace(pointer.begin(), pointer.end(), '.', '/');
     EXPECT_EQ(ScenarioToJson(s)[nlohmann::json::json_pointer(pointer)],
