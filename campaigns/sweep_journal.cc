@@ -141,6 +141,15 @@ std::vector<SweepFlight> ReadSweepJournal(const std::string& directory, const Sw
       if (in.eof()) break;  // no newline after it: torn by an interruption
       std::optional<SweepFlight> f = SweepFlightFromJsonLine(line, config.metrics.size());
       if (!f || f->index < 0 || f->index >= config.flights) continue;
+      // A record flown with another seed belongs to another campaign: its metrics would be
+      // reported under this one's parameters.
+      if (f->seed != SweepFlightSeed(config.seed, f->index)) {
+        throw ConfigError(file + ": flight " + std::to_string(f->index) + " was flown with seed " +
+                          std::to_string(f->seed) + ", but this campaign gives it " +
+                          std::to_string(SweepFlightSeed(config.seed, f->index)) +
+                          "; the journal belongs to another campaign. Use another --out, or "
+                          "--restart to discard it.");
+      }
       flights.emplace(f->index, std::move(*f));
     }
   }
@@ -159,6 +168,11 @@ void PrepareSweepDirectory(const std::string& directory, const SweepConfig& conf
     for (const char* f : {"flights.csv", "summary.json", "summary.md"}) {
       fs::remove(fs::path(directory) / f, ec);
     }
+  } else if (!fs::exists(path, ec) && !ReadSweepJournal(directory, config).empty()) {
+    // Without campaign.json nothing says which campaign the journal's flights belong to.
+    throw ConfigError(SweepJournalDirectory(directory) +
+                      ": a journal of flights without its campaign.json; resuming could mix two "
+                      "campaigns. Use another --out, or --restart to discard the journal.");
   } else if (fs::exists(path, ec)) {
     const nlohmann::json j = nlohmann::json::parse(ReadFile(path), nullptr, false);
     const std::string hash = j.is_object() && j.contains("hash") && j["hash"].is_string()

@@ -1,6 +1,6 @@
 #include "config/internal/scenario_sections.h"
 
-#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 
@@ -69,8 +69,12 @@ void WritePayloadChanges(const Scenario& s, nlohmann::json* j) {
 
 void ReadQuaternion(const ConfigReader& r, const std::string&, Scenario* s) {
   const Eigen::VectorXd q = r.GetVector("quaternion", s->initial_quaternion);
-  if (q.norm() < 1e-9) r.Fail("quaternion", "expected a non-zero quaternion [w, x, y, z]");
-  s->initial_quaternion = q.normalized();
+  // stableNorm: entries near 1e308 would overflow the plain norm to infinity.
+  const double norm = q.stableNorm();
+  if (!(norm >= 1e-9) || !std::isfinite(norm)) {
+    r.Fail("quaternion", "expected a non-zero quaternion [w, x, y, z]");
+  }
+  s->initial_quaternion = q / norm;
 }
 
 void WriteQuaternion(const Scenario& s, nlohmann::json* j) {

@@ -36,7 +36,7 @@ class SweepJournalTest : public slung::test::ScratchDirectoryTest {
   static SweepFlight Flight(int index, double a, double b) {
     SweepFlight f;
     f.index = index;
-    f.seed = 0xFFFFFFFFFFFFFFFFull - static_cast<unsigned>(index);
+    f.seed = SweepFlightSeed(0, index);  // the campaign's (seed 0)
     f.status = "ok";
     f.metrics = {a, b};
     return f;
@@ -129,10 +129,28 @@ TEST_F(SweepJournalTest, ADirectoryOfAnotherCampaignIsRefusedUnlessRestarted) {
     EXPECT_THAT(e.what(), HasSubstr("--restart"));
   }
   std::ofstream(fs::path(out) / "flights.csv") << "old\n";
+  // Without campaign.json the journal cannot be matched to a campaign.
+  fs::remove(fs::path(out) / "campaign.json");
+  EXPECT_THAT([&] { PrepareSweepDirectory(out, Config(10), false); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("without its campaign.json")));
   PrepareSweepDirectory(out, Config(11), true);
   EXPECT_TRUE(ReadSweepJournal(out, Config(11)).empty());
   EXPECT_FALSE(fs::exists(fs::path(out) / "flights.csv"));  // no stale outputs beside it
   PrepareSweepDirectory(out, Config(11), false);
+}
+
+TEST_F(SweepJournalTest, FlightsOfAnotherSeedAreRefused) {
+  const std::string out = (dir_ / "out").string();
+  {
+    SweepJournal journal(SweepJournalPath(out, 0));
+    journal.Append(Flight(0, 1, 1));
+    SweepFlight other = Flight(1, 2, 2);
+    other.seed = SweepFlightSeed(7, 1);  // flown by a campaign with seed 7
+    journal.Append(other);
+  }
+  EXPECT_THAT([&] { ReadSweepJournal(out, Config(10)); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr(
+                  "flight 1 was flown with seed " + std::to_string(SweepFlightSeed(7, 1)))));
 }
 
 }  // namespace

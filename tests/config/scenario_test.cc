@@ -144,6 +144,14 @@ TEST(ScenarioTest, PlausibilityLimitsAndTheLogBudget) {
   EXPECT_EQ(ErrorOf("simulation: {log_period: 1e-5, max_log_rows: 2000001}\n"), "");
 }
 
+TEST(ScenarioTest, HugeQuaternionEntriesNormalise) {
+  // The plain norm of [1e308, 1e308, 0, 0] overflows; the rotation it names is still valid.
+  const Scenario s = ParseScenario("initial_state: {quaternion: [1e308, 1e308, 0, 0]}\n", "q.yaml");
+  EXPECT_NEAR(s.initial_quaternion[0], std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR(s.initial_quaternion[1], std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR(s.initial_quaternion.norm(), 1.0, 1e-15);
+}
+
 TEST(ScenarioTest, TimesAreCheckedAgainstTheFilesDuration) {
   // Gusts and payload changes must start before the file's own simulation.duration, whatever
   // the default duration (20 s) is.
