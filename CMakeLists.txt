@@ -64,6 +64,39 @@ function(slung_add_layer name)
 endfunction()
 
 slung_add_layer(common PUBLIC nlohmann_json::nlohmann_json PRIVATE Threads::Threads)
+# The version and source commit every output records (common/version.h), fixed when CMake
+# runs; the definitions sit on common/version.cc alone so that a new commit recompiles one file.
+set(SLUNG_SOURCE_COMMIT "" CACHE STRING
+    "Source commit recorded in outputs (default: git describe at configure time)")
+set(slung_commit "${SLUNG_SOURCE_COMMIT}")
+find_package(Git QUIET)
+if(NOT slung_commit AND GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} RESULT_VARIABLE git_result
+                  OUTPUT_VARIABLE slung_commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(git_result EQUAL 0)
+    # Configure again when HEAD moves (a commit, a checkout), so the recorded commit follows.
+    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --symbolic-full-name HEAD
+                    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE head_ref
+                    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    foreach(ref HEAD ${head_ref})
+      execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --path-format=absolute --git-path ${ref}
+                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE ref_file
+                      OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+      if(EXISTS "${ref_file}")
+        set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${ref_file}")
+      endif()
+    endforeach()
+  else()
+    set(slung_commit "")
+  endif()
+endif()
+if(NOT slung_commit)
+  set(slung_commit "unknown")
+endif()
+set_property(SOURCE ${PROJECT_SOURCE_DIR}/common/version.cc APPEND PROPERTY COMPILE_DEFINITIONS
+             SLUNG_VERSION="${PROJECT_VERSION}" SLUNG_SOURCE_COMMIT="${slung_commit}")
+message(STATUS "slung ${PROJECT_VERSION}, source ${slung_commit}")
 slung_add_layer(systems LAYERS common
   PUBLIC Eigen3::Eigen SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
          SUNDIALS::sunlinsoldense SUNDIALS::sunnonlinsolfixedpoint)

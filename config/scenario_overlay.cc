@@ -1,6 +1,8 @@
 #include "config/scenario_overlay.h"
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "config/config_error.h"
 #include "config/internal/yaml_node.h"
@@ -42,7 +44,7 @@ void SetDotted(YAML::Node root, const std::string& key, const YAML::Node& value,
   const YAML::Node existing = node[parts.back()];
   if (existing.IsDefined() && existing.IsMap()) {
     throw ConfigError(source + ": key '" + key +
-                      "': is a section of the scenario; sweep one of its keys");
+                      "': is a section of the scenario; set one of its keys");
   }
   node[parts.back()] = value;
 }
@@ -85,6 +87,44 @@ Scenario ScenarioOverlay::Parse(const Values& values, std::uint64_t seed,
                                 const std::string& values_source,
                                 const std::string& scenario_source) const {
   return ParseScenario(Text(values, seed, values_source), scenario_source, base_directory_);
+}
+
+Scenario ScenarioOverlay::ParseBase(const std::string& scenario_source) const {
+  return ParseScenario(base_text_, scenario_source, base_directory_);
+}
+
+ScenarioOverlay::Values ParseSetArguments(const std::vector<std::string>& sets) {
+  ScenarioOverlay::Values values;
+  for (const std::string& set : sets) {
+    const size_t equals = set.find('=');
+    if (equals == std::string::npos || equals == 0) {
+      throw ConfigError("--set '" + set +
+                        "': expected KEY=VALUE with a dotted scenario key, e.g. --set "
+                        "payload.mass=1.2");
+    }
+    std::string value = set.substr(equals + 1);
+    if (value.empty()) value = "''";  // "key=" sets the empty string, not null
+    try {
+      YAML::Load(value);
+    } catch (const YAML::Exception& e) {
+      throw ConfigError("--set '" + set + "': the value is not valid YAML: " + e.msg);
+    }
+    values.emplace_back(set.substr(0, equals), value);
+  }
+  return values;
+}
+
+Scenario LoadScenarioWithSets(const std::string& path, const std::vector<std::string>& sets) {
+  if (sets.empty()) return LoadScenario(path);
+  const ScenarioOverlay::Values values = ParseSetArguments(sets);
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open the file (missing or unreadable)");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string source = path + " with";
+  for (const std::string& set : sets) source += " --set " + set;
+  const ScenarioOverlay overlay(text.str(), path, values, source);
+  return overlay.ParseBase(source);
 }
 
 }  // namespace slung

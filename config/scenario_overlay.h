@@ -30,10 +30,22 @@ class ScenarioOverlay {
   /// scenario file's directory. Throws ConfigError for a value the scenario rejects.
   Scenario Parse(const Values& values, std::uint64_t seed, const std::string& values_source,
                  const std::string& scenario_source) const;
+  /// The scenario with the overrides alone (its own seed kept), read like Parse().
+  Scenario ParseBase(const std::string& scenario_source) const;
 
  private:
   std::string base_text_;  // the scenario with the overrides, as YAML
   std::string base_directory_;
 };
+
+/// Splits each `--set` argument "key=value" into a dotted key and the value as YAML text
+/// ("payload.mass=1.2", "wind.turbulence.sigma=[1, 1, 0.5]"). Throws ConfigError naming the
+/// argument when it has no '=' or no key.
+ScenarioOverlay::Values ParseSetArguments(const std::vector<std::string>& sets);
+
+/// The scenario file at `path` with `sets` (`--set` arguments) applied over it, then read with
+/// the checks and messages of a scenario file; a message about a value names the file and the
+/// `--set` arguments. Without `sets`, the same as LoadScenario(path).
+Scenario LoadScenarioWithSets(const std::string& path, const std::vector<std::string>& sets);
 
 }  // namespace slung

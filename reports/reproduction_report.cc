@@ -8,6 +8,7 @@
 #include "analysis/time_series_math.h"
 #include "common/atomic_file.h"
 #include "common/string_format.h"
+#include "common/version.h"
 #include "config/smc_setup.h"
 #include "reports/paper_figures.h"
 
@@ -229,6 +230,7 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
       "Files: `table3.csv`, `runs/<case>-<controller>.csv` (trajectory.csv columns), " +
       std::string(files.figures_skipped ? "" : "`figures/*.png`, ") +
       "`report.md` (figures beside it) and `report.html` (figures embedded).");
+  report.Paragraph("Written by " + SlungVersionLine() + ".");
 
   namespace fs = std::filesystem;
   files.markdown = (fs::path(directory) / "report.md").string();

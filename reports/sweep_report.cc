@@ -11,6 +11,7 @@
 #include "analysis/gnuplot.h"
 #include "common/atomic_file.h"
 #include "common/string_format.h"
+#include "common/version.h"
 
 namespace slung {
 namespace {
@@ -217,6 +218,7 @@ nlohmann::json MakeSweepSummary(const SweepCampaign& campaign,
   j["sweep"] = fs::path(c.source).filename().string();
   j["scenario"] = fs::path(c.scenario_path).filename().string();
   j["hash"] = c.hash;
+  j["slung"] = SlungBuildJson();
   j["mode"] = c.mode == SweepConfig::Mode::kGrid ? "grid" : "monte_carlo";
   j["seed"] = c.seed;
   j["flights"] = c.flights;
@@ -301,6 +303,10 @@ std::string FormatSweepSummaryMarkdown(const nlohmann::json& s) {
         s["mode"].get<std::string>() + ", seed " + std::to_string(s["seed"].get<std::uint64_t>()) +
         ", " + std::to_string(s["flights"].get<int>()) + " flights (sweep hash " +
         s["hash"].get<std::string>() + ").\n\n";
+  if (s.contains("slung")) {
+    md += "Written by slung " + s["slung"]["version"].get<std::string>() + " (source " +
+          s["slung"]["commit"].get<std::string>() + ").\n\n";
+  }
   md += "| parameter | values |\n|---|---|\n";
   for (const auto& p : s["parameters"]) {
     md += "| `" + p["key"].get<std::string>() + "` | " + p["values"].get<std::string>() + " |\n";

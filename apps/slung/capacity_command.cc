@@ -12,7 +12,9 @@
 #include "apps/slung/commands.h"
 #include "campaigns/payload_capacity.h"
 #include "common/atomic_file.h"
+#include "common/version.h"
 #include "config/scenario.h"
+#include "config/scenario_overlay.h"
 #include "reports/capacity_report.h"
 
 namespace slung::cli {
@@ -30,6 +32,7 @@ CommandRunner AddCapacityCommand(CLI::App& app) {
     double final_error = 0.1;
     int jobs = 0;
     bool quiet = false;
+    std::vector<std::string> sets;
   };
   auto options = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -69,8 +72,11 @@ CommandRunner AddCapacityCommand(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_flag("--quiet,-q", options->quiet, "Print only the summary table");
+  AddSetOption(cmd, &options->sets);
+  cmd->footer(
+      "Example:\n  slung capacity examples/capacity/paper-p2p-rotors.yaml --out out/capacity");
   return [options]() {
-    const Scenario scenario = LoadScenario(options->scenario);
+    const Scenario scenario = LoadScenarioWithSets(options->scenario, options->sets);
     if (!scenario.rotors.enabled) {
       throw BadInput{options->scenario +
                      ": capacity needs rotors.max_thrust (a thrust limit per rotor, N): add a "
@@ -99,9 +105,13 @@ CommandRunner AddCapacityCommand(CLI::App& app) {
     }
     PrepareOutputDirectory(options->out);
     const CapacityResult result = FindPayloadCapacity(scenario, capacity);
-    WriteJson(JoinPath(options->out, "capacity.json"), CapacityToJson(result));
-    WriteFileAtomically(JoinPath(options->out, "capacity.md"),
-                        CapacityMarkdown(result, options->scenario));
+    nlohmann::json json = CapacityToJson(result);
+    json["slung"] = SlungBuildJson();
+    if (!options->sets.empty()) json["set"] = options->sets;
+    WriteJson(JoinPath(options->out, "capacity.json"), json);
+    WriteFileAtomically(
+        JoinPath(options->out, "capacity.md"),
+        CapacityMarkdown(result, options->scenario) + "\nWritten by " + SlungVersionLine() + ".\n");
     std::printf("%s", CapacityTable(result).c_str());
     if (!options->quiet) {
       std::printf("wrote %s and %s\n", JoinPath(options->out, "capacity.json").c_str(),

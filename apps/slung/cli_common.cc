@@ -19,11 +19,20 @@ void PrepareOutputDirectory(const std::string& directory) {
   {
     std::ofstream out(probe);
     if (!out) {
-      throw BadInput{"output directory '" + directory + "' is not writable: " +
-                     std::strerror(errno)};
+      throw BadInput{"output directory '" + directory +
+                     "' is not writable: " + std::strerror(errno)};
     }
   }
   fs::remove(probe, ec);
+}
+
+void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets) {
+  cmd->add_option("--set", *sets,
+                  "Set a scenario key over the file, e.g. --set payload.mass=1.2 or --set "
+                  "'wind.turbulence.sigma=[1, 1, 0.5]'. Repeatable; any key of "
+                  "docs/scenarios.md, checked like the file; summary.json shows the result")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
 }
 
 std::string JoinPath(const std::string& directory, const std::string& file) {

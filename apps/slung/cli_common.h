@@ -1,16 +1,18 @@
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 namespace slung::cli {
 
 /// Exit codes of the slung command-line tool (documented in the README).
 enum ExitCode : int {
   kOk = 0,
-  kInternalError = 1,     // a bug or an unexpected system failure
-  kBadInput = 2,          // bad command line, configuration file or output directory
-  kNumericalFailure = 3,  // the simulation failed (message gives the simulated time)
-  kVerificationFailed = 4,  // `slung verify`: some mass is not certified stable
+  kInternalError = 1,       // a bug or an unexpected system failure
+  kBadInput = 2,            // bad command line, configuration file or output directory
+  kNumericalFailure = 3,    // the simulation failed (message gives the simulated time)
+  kVerificationFailed = 4,  // verify: a mass not certified; design: no feasible schedule
 };
 
 /// Raised by commands for bad user input; main() prints it and exits with kBadInput.
@@ -21,6 +23,9 @@ struct BadInput {
 /// Creates `directory` if needed and checks that files can be created in it; throws BadInput
 /// naming the directory otherwise. Writes nothing that stays behind.
 void PrepareOutputDirectory(const std::string& directory);
+
+/// Adds `--set KEY=VALUE` (repeatable) to `cmd`: scenario keys set over the scenario file.
+void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets);
 
 /// Joins a directory and a file name.
 std::string JoinPath(const std::string& directory, const std::string& file);

@@ -15,6 +15,7 @@
 #include "apps/slung/commands.h"
 #include "common/atomic_file.h"
 #include "common/string_format.h"
+#include "common/version.h"
 #include "config/design_config.h"
 #include "config/gain_schedule_yaml.h"
 #include "design/gain_schedule_design.h"
@@ -99,6 +100,7 @@ std::string ReportMarkdown(const DesignConfig& config, const DesignResult& resul
        << ", designed " << StrFormat("%.4f", designed.total_iae) << " ("
        << StrFormat("%.1f", 100.0 * (1.0 - designed.total_iae / paper.total_iae)) << " % lower).\n";
   }
+  md << "\nWritten by " << SlungVersionLine() << ".\n";
   return md.str();
 }
 
@@ -209,6 +211,12 @@ CommandRunner AddDesignCommand(CLI::App& app) {
   cmd->add_option("--plots", options->plots,
                   "Directory for gains.png, poles.png, abscissa.png (designed vs Table 2)");
   cmd->add_flag("--quiet,-q", options->quiet, "Print only the result line");
+  cmd->footer(
+      "Exit codes: 0 a schedule was written; 4 no feasible schedule was found (no schedule "
+      "meets the stability margin and the thrust limit; nothing is written); 2 bad input.\n\n"
+      "Example (one to two minutes):\n"
+      "  slung design examples/designs/default.yaml --out out/design/designed.yaml --plots "
+      "out/design");
   return [options]() {
     const DesignConfig config = LoadDesignConfig(options->config);
     const std::filesystem::path out(options->out);
@@ -251,6 +259,7 @@ CommandRunner AddDesignCommand(CLI::App& app) {
     const ScheduleReport paper = Report(PaperGainSchedule(), config, options->jobs);
     nlohmann::json summary;
     summary["design"] = config.name;
+    summary["slung"] = SlungBuildJson();
     summary["config"] = config.source;
     summary["schedule"] = options->out;
     summary["evaluations"] = result.evaluations;

@@ -3,22 +3,51 @@
 #include <cstdio>
 #include <exception>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
 #include "common/atomic_file.h"
+#include "common/version.h"
 #include "config/config_error.h"
+#include "config/config_reader.h"
 #include "systems/simulation/simulation_error.h"
+
+namespace {
+
+bool IsCommand(const CLI::App& app, const std::string& word) {
+  for (const CLI::App* cmd : app.get_subcommands({})) {
+    if (cmd->get_name() == word) return true;
+  }
+  return false;
+}
+
+// "unknown command 'simulat'; did you mean 'simulate'?", with the list of commands.
+void ReportUnknownCommand(const CLI::App& app, const std::string& word) {
+  std::vector<std::string> names;
+  for (const CLI::App* cmd : app.get_subcommands({})) names.push_back(cmd->get_name());
+  const std::string nearest = slung::NearestMatch(word, names);
+  std::string list;
+  for (const std::string& name : names) list += (list.empty() ? "" : ", ") + name;
+  std::fprintf(stderr, "slung: error: unknown command '%s'%s (commands: %s; slung --help)\n",
+               word.c_str(), nearest.empty() ? "" : ("; did you mean '" + nearest + "'?").c_str(),
+               list.c_str());
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace slung::cli;
   CLI::App app{
       "slung: a quadrotor carrying a cable-suspended payload of unknown mass through wind.\n"
       "Exit codes: 0 success, 1 internal error, 2 bad input (command line, configuration file, "
-      "output directory), 3 numerical failure in a simulation, 4 stability verification "
-      "failed.",
+      "output directory), 3 numerical failure in a simulation, 4 `verify`: some payload mass "
+      "is not certified stable, or `design`: no feasible schedule found.",
       "slung"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", slung::SlungVersionLine(), "Print the version and exit");
+  app.footer("Example:\n  slung simulate examples/scenarios/paper-helix-1kg.yaml --out out/helix");
   std::map<CLI::App*, CommandRunner> commands;
   auto add = [&](CommandRunner runner) { commands[app.get_subcommands({}).back()] = runner; };
   add(AddSimulateCommand(app));
@@ -27,9 +56,15 @@ int main(int argc, char** argv) {
   add(AddDesignCommand(app));
   add(AddSweepCommand(app));
   add(AddCapacityCommand(app));
+  if (argc > 1 && argv[1][0] != '-' && !IsCommand(app, argv[1])) {
+    ReportUnknownCommand(app, argv[1]);
+    return kBadInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);

@@ -105,6 +105,9 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
   cmd->add_flag("--no-conditions", options->no_conditions,
                 "Leave out the real-flight-conditions section");
   cmd->add_flag("--quiet,-q", options->quiet, "Print only errors and the report's path");
+  cmd->footer(
+      "Example (the paper's four cases, a few minutes on 2 cores):\n  slung reproduce --out "
+      "out/demo");
   return [options]() {
     for (const std::string& name : options->cases) {
       if (FindPaperCase(name) == nullptr) {

@@ -6,9 +6,12 @@
 #include "analysis/time_series_csv.h"
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
+#include "closed_loop/flight_warnings.h"
 #include "closed_loop/scenario_runner.h"
 #include "common/atomic_file.h"
+#include "common/version.h"
 #include "config/scenario.h"
+#include "config/scenario_overlay.h"
 
 namespace slung::cli {
 
@@ -18,6 +21,7 @@ CommandRunner AddSimulateCommand(CLI::App& app) {
     std::string out = "out/simulate";
     bool no_timing = false;
     bool quiet = false;
+    std::vector<std::string> sets;
   };
   auto options = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -36,12 +40,17 @@ CommandRunner AddSimulateCommand(CLI::App& app) {
                 "Leave the wall-clock time out of summary.json, so repeated runs give "
                 "byte-identical files");
   cmd->add_flag("--quiet,-q", options->quiet, "Print nothing on success");
+  AddSetOption(cmd, &options->sets);
+  cmd->footer("Example:\n  slung simulate examples/scenarios/paper-helix-1kg.yaml --out out/helix");
   return [options]() {
-    const Scenario scenario = LoadScenario(options->scenario);
+    const Scenario scenario = LoadScenarioWithSets(options->scenario, options->sets);
     PrepareOutputDirectory(options->out);
     const FlightResult result = RunScenario(scenario);
     nlohmann::json summary = MakeSummary(scenario, result);
     if (options->no_timing) summary.erase("wall_time");
+    summary["slung"] = SlungBuildJson();
+    const std::vector<std::string> warnings = FlightWarnings(result.log);
+    summary["warnings"] = warnings;
     const std::string csv = JoinPath(options->out, "trajectory.csv");
     const std::string json = JoinPath(options->out, "summary.json");
     WriteCsv(csv, result.log);
@@ -59,6 +68,10 @@ CommandRunner AddSimulateCommand(CLI::App& app) {
                   summary["final_position_error"]["norm"].get<double>(),
                   summary["final_mass_estimate"].get<double>(), scenario.vehicle.payload_mass);
       std::printf("  wrote %s and %s\n", csv.c_str(), json.c_str());
+    }
+    // Even with --quiet: the flight completed, but its numbers are not a tracking result.
+    for (const std::string& w : warnings) {
+      std::fprintf(stderr, "slung: warning: %s: %s\n", scenario.name.c_str(), w.c_str());
     }
     return kOk;
   };

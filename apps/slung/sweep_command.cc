@@ -23,6 +23,8 @@
 #include "campaigns/sweep_journal.h"
 #include "common/atomic_file.h"
 #include "common/parallel_for.h"
+#include "config/config_error.h"
+#include "config/scenario_overlay.h"
 #include "config/sweep_config.h"
 #include "reports/sweep_report.h"
 
@@ -124,6 +126,26 @@ class World {
   bool mpi_ = false;
 };
 
+// The sweep file with `--set` arguments added to its overrides (after the file's own, so they
+// win) and to its hash, so that a journal written without them is not resumed with them.
+SweepConfig WithSets(SweepConfig config, const std::vector<std::string>& sets) {
+  if (sets.empty()) return config;
+  std::uint64_t hash = std::stoull(config.hash, nullptr, 16);
+  for (const auto& [key, value] : ParseSetArguments(sets)) {
+    if (key == "seed") throw ConfigError("--set seed: flights are seeded from the sweep's seed");
+    for (const SweepParameter& p : config.parameters) {
+      if (p.key == key)
+        throw ConfigError("--set " + key + ": is a swept parameter of " + config.source);
+    }
+    config.overrides.emplace_back(key, value);
+    hash = Fnv1a64("--set " + key + "=" + value, hash);
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(hash));
+  config.hash = hex;
+  return config;
+}
+
 // A progress bar on a terminal, else a line every tenth of the campaign or 10 s.
 class Progress {
  public:
@@ -189,6 +211,7 @@ CommandRunner AddSweepCommand(CLI::App& app) {
     bool restart = false;
     bool no_plots = false;
     bool quiet = false;
+    std::vector<std::string> sets;
   };
   auto options = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -215,10 +238,12 @@ CommandRunner AddSweepCommand(CLI::App& app) {
                 "Discard the journal in DIR (e.g. after changing the sweep file) and start over");
   cmd->add_flag("--no-plots", options->no_plots, "Do not render the PNG plots");
   cmd->add_flag("--quiet,-q", options->quiet, "No progress; print only errors and the summary");
+  AddSetOption(cmd, &options->sets);
+  cmd->footer("Example:\n  slung sweep examples/sweeps/p2p-mass-grid.yaml --out out/sweep");
   return [options]() -> int {
     // Validate everything before any process writes anything (all ranks read the same files,
     // so they all stop here alike on bad input).
-    const SweepCampaign campaign(LoadSweepConfig(options->sweep));
+    const SweepCampaign campaign(WithSets(LoadSweepConfig(options->sweep), options->sets));
     World world;
     const bool leader = world.rank() == 0;
     std::string error;

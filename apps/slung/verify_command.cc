@@ -10,6 +10,7 @@
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
 #include "common/atomic_file.h"
+#include "common/version.h"
 #include "config/config_error.h"
 #include "config/gain_schedule_yaml.h"
 #include "stability/stability_certificate.h"
@@ -47,6 +48,11 @@ CommandRunner AddVerifyCommand(CLI::App& app) {
                   "Also write the certificate as JSON to this file (written atomically; "
                   "nothing is written without --out)");
   cmd->add_flag("--quiet,-q", options->quiet, "Print nothing but errors and the final verdict");
+  cmd->footer(
+      "Exit codes: 0 every mass passes; 4 some mass is not certified (the message names the "
+      "first); "
+      "2 bad input.\n\nExample:\n"
+      "  slung verify examples/schedules/designed.yaml --masses 0:1.5:0.05");
   return [options]() {
     // Validate every input before computing or writing anything.
     if (!std::isfinite(options->margin) || options->margin < 0.0) {
@@ -72,6 +78,7 @@ CommandRunner AddVerifyCommand(CLI::App& app) {
     if (!options->out.empty()) {
       nlohmann::json json = CertificateToJson(certificate);
       json["schedule_file"] = options->schedule;
+      json["slung"] = SlungBuildJson();
       WriteJson(options->out, json);
     }
     if (!options->quiet) std::printf("%s", FormatCertificateText(certificate).c_str());

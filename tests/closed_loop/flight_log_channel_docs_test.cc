@@ -1,0 +1,42 @@
+// Every trajectory.csv column is documented, in file order, and docs/outputs.md shows the table.
+#include "closed_loop/flight_log_channel_docs.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "closed_loop/flight_log_channels.h"
+
+namespace slung {
+namespace {
+
+TEST(FlightLogChannelDocsTest, OneRowPerLoggedChannelInOrder) {
+  std::vector<std::string> documented;
+  for (const FlightLogChannelDoc& d : FlightLogChannelDocs()) {
+    documented.push_back(d.name);
+    EXPECT_STRNE(d.meaning, "") << d.name;
+    EXPECT_STRNE(d.frame, "") << d.name;
+  }
+  std::vector<std::string> logged = {"t"};
+  for (const std::string& label : FlightLogChannels::ChannelLabels()) logged.push_back(label);
+  EXPECT_EQ(documented, logged) << "add the new column's row to closed_loop/"
+                                   "flight_log_channel_docs.cc and to docs/outputs.md";
+}
+
+TEST(FlightLogChannelDocsTest, DocsShowTheGeneratedTable) {
+  std::ifstream in(std::string(SLUNG_SOURCE_DIR) + "/docs/outputs.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string expected = FlightLogChannelsMarkdown();
+  const std::string generated = std::string(SLUNG_BINARY_DIR) + "/outputs-columns.md";
+  const bool found = text.str().find(expected) != std::string::npos;
+  if (!found) std::ofstream(generated) << expected;
+  EXPECT_TRUE(found) << "docs/outputs.md's trajectory.csv table differs from the generated one "
+                     << "in " << generated;
+}
+
+}  // namespace
+}  // namespace slung
