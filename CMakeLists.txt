@@ -65,7 +65,7 @@ endfunction()
 
 slung_add_layer(common PUBLIC nlohmann_json::nlohmann_json PRIVATE Threads::Threads)
 # The version and source commit every output records (common/version.h), fixed when CMake
-# runs; the definitions sit on common/version.cc alone so that a new commit recompiles one file.
+# runs; the definitions sit on common/version.cc alone, so a new value recompiles one file.
 set(SLUNG_SOURCE_COMMIT "" CACHE STRING
     "Source commit recorded in outputs (default: git describe at configure time)")
 set(slung_commit "${SLUNG_SOURCE_COMMIT}")
@@ -74,20 +74,9 @@ if(NOT slung_commit AND GIT_FOUND)
   execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty
                   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} RESULT_VARIABLE git_result
                   OUTPUT_VARIABLE slung_commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(git_result EQUAL 0)
-    # Configure again when HEAD moves (a commit, a checkout), so the recorded commit follows.
-    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --symbolic-full-name HEAD
-                    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE head_ref
-                    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-    foreach(ref HEAD ${head_ref})
-      execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --path-format=absolute --git-path ${ref}
-                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE ref_file
-                      OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-      if(EXISTS "${ref_file}")
-        set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${ref_file}")
-      endif()
-    endforeach()
-  else()
+  # Only when CMake runs: re-running it on every commit would relink every target, since
+  # every layer links slung_common. `cmake -B build` refreshes the recorded commit.
+  if(NOT git_result EQUAL 0)
     set(slung_commit "")
   endif()
 endif()
@@ -184,3 +173,26 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/slungConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/slungConfig.cmake ${CMAKE_BINARY_DIR}/slungConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/slung)
+# find_package(slung) straight from this build tree: -Dslung_DIR=<build directory>. The layers
+# link the warning options privately; a static library's private links stay in its link
+# interface, so the (compile-options-only) target joins the export set.
+install(TARGETS slung_options EXPORT slungTargets)
+export(EXPORT slungTargets NAMESPACE slung:: FILE ${CMAKE_BINARY_DIR}/slungTargets.cmake)
+
+# pkg-config files for builds without CMake: the installed one and one for this build tree
+# (PKG_CONFIG_PATH=<build directory>). Static libraries, so every layer is listed, top first.
+set(SLUNG_PC_LIBS "")
+foreach(layer reports design campaigns stability closed_loop config analysis systems common)
+  string(APPEND SLUNG_PC_LIBS " -lslung_${layer}")
+endforeach()
+string(STRIP "${SLUNG_PC_LIBS}" SLUNG_PC_LIBS)
+set(SLUNG_PC_PREFIX ${CMAKE_INSTALL_PREFIX})
+set(SLUNG_PC_LIBDIR "\${prefix}/${CMAKE_INSTALL_LIBDIR}")
+set(SLUNG_PC_INCLUDEDIR "\${prefix}/include/slung")
+configure_file(cmake/slung.pc.in ${CMAKE_BINARY_DIR}/pkgconfig-install/slung.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/pkgconfig-install/slung.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+set(SLUNG_PC_PREFIX ${CMAKE_BINARY_DIR})
+set(SLUNG_PC_LIBDIR ${CMAKE_BINARY_DIR})
+set(SLUNG_PC_INCLUDEDIR ${PROJECT_SOURCE_DIR})
+configure_file(cmake/slung.pc.in ${CMAKE_BINARY_DIR}/slung.pc @ONLY)

@@ -80,6 +80,26 @@ void AppendNumber(double v, std::string* out) {
   out->append(buffer, static_cast<size_t>(n));
 }
 
+// The 1-2-5 × 10^k step that puts at most about `count` ticks on the x range of `f`; 0 if
+// the range is empty.
+double XticStep(const Figure& f, int count) {
+  double lo = 1e300, hi = -1e300;
+  for (const PlotSeries& s : f.series) {
+    for (double x : s.x) {
+      if (!std::isfinite(x)) continue;
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+  }
+  if (!(hi > lo)) return 0.0;
+  const double raw = (hi - lo) / count;
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * decade >= raw) return m * decade;
+  }
+  return 10.0 * decade;
+}
+
 void Validate(const std::vector<Figure>& panels, const PngOptions& options) {
   if (panels.empty()) throw std::invalid_argument("RenderPng: no panels");
   if (options.width < 100 || options.panel_height < 100 || options.columns < 1) {
@@ -130,7 +150,17 @@ std::string MakeGnuplotScript(const std::vector<Figure>& panels, const std::stri
   s += "set output " + GnuplotQuote(png_path) + "\n";
   s += "set datafile missing 'NaN'\n";
   s += "set grid\n";
-  s += "set key top right opaque samplen 3 spacing 1.2\n";
+  switch (options.legend) {
+    case LegendPlacement::kBelow:
+      s += "set key below horizontal samplen 3 spacing 1.2\n";
+      break;
+    case LegendPlacement::kOutsideRight:
+      s += "set key outside right top vertical samplen 3 spacing 1.2\n";
+      break;
+    case LegendPlacement::kInside:
+      s += "set key top right opaque samplen 3 spacing 1.2\n";
+      break;
+  }
   s += "set style data lines\n";
   s += "set multiplot layout " + std::to_string(rows) + "," + std::to_string(columns);
   if (!options.title.empty()) s += " title " + GnuplotQuote(options.title);
@@ -140,11 +170,23 @@ std::string MakeGnuplotScript(const std::vector<Figure>& panels, const std::stri
     s += "set title " + GnuplotQuote(f.title) + "\n";
     s += "set xlabel " + GnuplotQuote(f.xlabel) + "\n";
     s += "set ylabel " + GnuplotQuote(f.ylabel) + "\n";
+    if (options.max_xtics > 0) {
+      const double step = XticStep(f, options.max_xtics);
+      if (step > 0.0) {
+        char line[64];
+        std::snprintf(line, sizeof(line), "set xtics %.6g\n", step);
+        s += line;
+      } else {
+        s += "set xtics autofreq\n";
+      }
+    }
     s += "plot ";
     for (size_t i = 0; i < f.series.size(); ++i) {
       if (i > 0) s += ", \\\n     ";
       s += GnuplotQuote(data_path) + " index " + std::to_string(block++) +
-           " using 1:2 with lines linewidth 2 title " + GnuplotQuote(f.series[i].label);
+           " using 1:2 with lines linewidth 2 " +
+           (f.series.size() == 1 ? std::string("notitle")
+                                 : "title " + GnuplotQuote(f.series[i].label));
     }
     s += "\n";
   }
@@ -153,15 +195,43 @@ std::string MakeGnuplotScript(const std::vector<Figure>& panels, const std::stri
   return s;
 }
 
-void RenderPng(const std::vector<Figure>& panels, const std::string& path,
-               const PngOptions& options) {
-  Validate(panels, options);
+namespace {
+
+// Runs the script `make_script(data_path, image_path)` over `data` in a private temporary
+// directory and writes the image to `path` atomically.
+template <typename MakeScript>
+void RenderWithGnuplot(const std::string& data, MakeScript make_script, const std::string& path) {
   TemporaryDirectory dir;
   const std::string data_path = (dir.path() / "data.dat").string();
   const std::string script_path = (dir.path() / "plot.gp").string();
-  const std::string png_path = (dir.path() / "plot.png").string();
+  const std::string image_path = (dir.path() / "plot.img").string();
   const std::string log_path = (dir.path() / "gnuplot.log").string();
+  WriteFileAtomically(data_path, data);
+  WriteFileAtomically(script_path, make_script(data_path, image_path));
+  const int rc = Run(ShellQuote(GnuplotExecutable()) + " " + ShellQuote(script_path) + " >" +
+                     ShellQuote(log_path) + " 2>&1");
+  std::string log;
+  try {
+    log = ReadFile(log_path);
+  } catch (const FileError&) {
+    // No log: the shell could not even start gnuplot; the exit status says enough.
+  }
+  if (rc != 0) {
+    throw GnuplotError("gnuplot failed (exit status " + std::to_string(rc) + ") rendering '" +
+                       path + "': " + log);
+  }
+  std::error_code ec;
+  if (!fs::exists(image_path, ec) || fs::file_size(image_path, ec) == 0) {
+    throw GnuplotError("gnuplot produced no image for '" + path + "': " + log);
+  }
+  WriteFileAtomically(path, ReadFile(image_path));
+}
 
+}  // namespace
+
+void RenderPng(const std::vector<Figure>& panels, const std::string& path,
+               const PngOptions& options) {
+  Validate(panels, options);
   // gnuplot's "index" counts blocks separated by two blank lines.
   std::string data;
   for (const Figure& f : panels) {
@@ -176,31 +246,186 @@ void RenderPng(const std::vector<Figure>& panels, const std::string& path,
       data += "\n\n";
     }
   }
-  WriteFileAtomically(data_path, data);
-  WriteFileAtomically(
-      script_path, MakeGnuplotScript(panels, data_path, png_path, options, GnuplotPngTerminal()));
-
-  const int rc = Run(ShellQuote(GnuplotExecutable()) + " " + ShellQuote(script_path) + " >" +
-                     ShellQuote(log_path) + " 2>&1");
-  std::string log;
-  try {
-    log = ReadFile(log_path);
-  } catch (const FileError&) {
-    // No log: the shell could not even start gnuplot; the exit status says enough.
-  }
-  if (rc != 0) {
-    throw GnuplotError("gnuplot failed (exit status " + std::to_string(rc) + ") rendering '" +
-                       path + "': " + log);
-  }
-  std::error_code ec;
-  if (!fs::exists(png_path, ec) || fs::file_size(png_path, ec) == 0) {
-    throw GnuplotError("gnuplot produced no image for '" + path + "': " + log);
-  }
-  WriteFileAtomically(path, ReadFile(png_path));
+  const std::string terminal = GnuplotPngTerminal();
+  RenderWithGnuplot(
+      data,
+      [&](const std::string& data_path, const std::string& image_path) {
+        return MakeGnuplotScript(panels, data_path, image_path, options, terminal);
+      },
+      path);
 }
 
 void RenderPng(const Figure& figure, const std::string& path, const PngOptions& options) {
   RenderPng(std::vector<Figure>{figure}, path, options);
+}
+
+}  // namespace slung
+
+namespace slung {
+namespace {
+
+void ValidatePath(const PathSeries& p, size_t n, const char* what) {
+  if (p.x.empty() || p.x.size() != p.y.size() || p.x.size() != p.z.size() ||
+      (n > 0 && p.x.size() != n)) {
+    throw std::invalid_argument(std::string(what) + ": path '" + p.label + "' has " +
+                                std::to_string(p.x.size()) + " x, " + std::to_string(p.y.size()) +
+                                " y and " + std::to_string(p.z.size()) + " z values");
+  }
+}
+
+void AppendPath(const PathSeries& p, std::string* data) {
+  *data += "# " + p.label + "\n";
+  for (size_t k = 0; k < p.x.size(); ++k) {
+    AppendNumber(p.x[k], data);
+    *data += ' ';
+    AppendNumber(p.y[k], data);
+    *data += ' ';
+    AppendNumber(p.z[k], data);
+    *data += '\n';
+  }
+  *data += "\n\n";
+}
+
+// Fixed axis ranges around every point of `paths`, with a margin.
+std::string RangesOf(const std::vector<const PathSeries*>& paths) {
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (const PathSeries* p : paths) {
+    const std::vector<double>* axes[3] = {&p->x, &p->y, &p->z};
+    for (int a = 0; a < 3; ++a) {
+      for (double v : *axes[a]) {
+        if (!std::isfinite(v)) continue;
+        lo[a] = std::min(lo[a], v);
+        hi[a] = std::max(hi[a], v);
+      }
+    }
+  }
+  std::string s;
+  const char* names[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    if (lo[a] > hi[a]) lo[a] = hi[a] = 0.0;
+    const double margin = std::max(0.1, 0.05 * (hi[a] - lo[a]));
+    char line[128];
+    std::snprintf(line, sizeof(line), "set %srange [%.6g:%.6g]\n", names[a], lo[a] - margin,
+                  hi[a] + margin);
+    s += line;
+  }
+  return s;
+}
+
+// The samples a frame is drawn at: the first, one every frame_period, and the last.
+std::vector<size_t> FrameSamples(const CableAnimation& a) {
+  std::vector<size_t> frames;
+  double next = a.t.empty() ? 0.0 : a.t.front();
+  for (size_t k = 0; k < a.t.size(); ++k) {
+    if (a.t[k] + 1e-9 < next && k + 1 != a.t.size()) continue;
+    next += a.frame_period;
+    frames.push_back(k);
+  }
+  return frames;
+}
+
+std::string Axes3d() {
+  return "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset zlabel 'z [m]' rotate parallel\n"
+         "set view 60,35,1.15\nset view equal xy\nset xyplane relative 0\nset grid\n"
+         "set key below horizontal samplen 3\n";
+}
+
+}  // namespace
+
+void RenderPath3dPng(const std::string& title, const std::vector<PathSeries>& paths,
+                     const std::string& path, const PngOptions& options) {
+  if (paths.empty()) throw std::invalid_argument("RenderPath3dPng: no paths");
+  std::vector<const PathSeries*> all;
+  std::string data;
+  for (const PathSeries& p : paths) {
+    ValidatePath(p, 0, "RenderPath3dPng");
+    all.push_back(&p);
+    AppendPath(p, &data);
+  }
+  const std::string terminal = GnuplotPngTerminal();
+  RenderWithGnuplot(
+      data,
+      [&](const std::string& data_path, const std::string& image_path) {
+        std::string s = "set terminal " + terminal + " size " + std::to_string(options.width) +
+                        "," + std::to_string(options.panel_height) + " font " +
+                        GnuplotQuote(options.font) + " noenhanced\n";
+        s += "set output " + GnuplotQuote(image_path) + "\n";
+        s += "set title " + GnuplotQuote(title) + "\n" + Axes3d() + RangesOf(all);
+        s += "splot ";
+        for (size_t i = 0; i < paths.size(); ++i) {
+          if (i > 0) s += ", \\\n      ";
+          s += GnuplotQuote(data_path) + " index " + std::to_string(i) +
+               " using 1:2:3 with lines linewidth 2 title " + GnuplotQuote(paths[i].label);
+        }
+        return s + "\nset output\n";
+      },
+      path);
+}
+
+std::string MakeCableAnimationScript(const CableAnimation& a, const std::string& data_path,
+                                     const std::string& gif_path) {
+  std::vector<const PathSeries*> all = {&a.vehicle, &a.payload};
+  const bool reference = !a.reference.x.empty();
+  if (reference) all.push_back(&a.reference);
+  std::string s = "set terminal gif animate delay " + std::to_string(a.frame_delay) + " size " +
+                  std::to_string(a.width) + "," + std::to_string(a.height) + " noenhanced\n";
+  s += "set output " + GnuplotQuote(gif_path) + "\n" + Axes3d() + RangesOf(all);
+  const std::string data = GnuplotQuote(data_path);
+  // Blocks: 0 vehicle, 1 payload, 2 reference (if any), then one two-point cable per frame.
+  const int first_frame_block = reference ? 3 : 2;
+  int frame = 0;
+  for (const size_t k : FrameSamples(a)) {
+    const std::string upto = " every ::0::" + std::to_string(k);
+    char title[160];
+    std::snprintf(title, sizeof(title), "%s   t = %.2f s", a.title.c_str(), a.t[k]);
+    s += "set title " + GnuplotQuote(title) + "\n";
+    s += "splot ";
+    if (reference) {
+      s += data +
+           " index 2 using 1:2:3 with lines dashtype 2 linewidth 1 linecolor rgb "
+           "'#888888' title 'reference', \\\n      ";
+    }
+    s += data + " index 0" + upto +
+         " using 1:2:3 with lines linewidth 2 linecolor rgb '#1f77b4' title 'vehicle', \\\n"
+         "      " +
+         data + " index 1" + upto +
+         " using 1:2:3 with lines linewidth 2 linecolor rgb '#d62728' title 'payload', \\\n"
+         "      " +
+         data + " index " + std::to_string(first_frame_block + frame) +
+         " using 1:2:3 with linespoints linewidth 2 pointtype 7 pointsize 1.5 linecolor rgb "
+         "'black' title 'cable'\n";
+    ++frame;
+  }
+  return s + "set output\n";
+}
+
+void RenderCableAnimationGif(const CableAnimation& a, const std::string& path) {
+  const size_t n = a.t.size();
+  if (n == 0) throw std::invalid_argument("RenderCableAnimationGif: no samples");
+  ValidatePath(a.vehicle, n, "RenderCableAnimationGif");
+  ValidatePath(a.payload, n, "RenderCableAnimationGif");
+  if (!a.reference.x.empty()) ValidatePath(a.reference, 0, "RenderCableAnimationGif");
+  if (!(a.frame_period > 0.0) || a.frame_delay < 1 || a.width < 100 || a.height < 100) {
+    throw std::invalid_argument(
+        "RenderCableAnimationGif: need a positive frame period and delay, >= 100 px");
+  }
+  std::string data;
+  AppendPath(a.vehicle, &data);
+  AppendPath(a.payload, &data);
+  if (!a.reference.x.empty()) AppendPath(a.reference, &data);
+  for (const size_t k : FrameSamples(a)) {
+    AppendPath({"cable",
+                {a.vehicle.x[k], a.payload.x[k]},
+                {a.vehicle.y[k], a.payload.y[k]},
+                {a.vehicle.z[k], a.payload.z[k]}},
+               &data);
+  }
+  RenderWithGnuplot(
+      data,
+      [&](const std::string& data_path, const std::string& image_path) {
+        return MakeCableAnimationScript(a, data_path, image_path);
+      },
+      path);
 }
 
 }  // namespace slung

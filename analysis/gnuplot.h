@@ -21,6 +21,14 @@ struct Figure {
   std::vector<PlotSeries> series;
 };
 
+/// Where a panel's legend goes. A panel with one curve never has one (its title and axis
+/// labels say what it is).
+enum class LegendPlacement {
+  kBelow,         ///< under the axes, entries side by side: never covers data
+  kOutsideRight,  ///< right of the axes, entries stacked: never covers data
+  kInside,        ///< top right inside the axes (only for plots known to leave it empty)
+};
+
 /// Size and layout of a PNG.
 struct PngOptions {
   int width = 1000;        ///< pixels
@@ -28,6 +36,10 @@ struct PngOptions {
   int columns = 1;         ///< panels per row; rows = ceil(panels / columns)
   std::string title;       ///< title over all panels (multi-panel figures)
   std::string font = "Sans,10";
+  LegendPlacement legend = LegendPlacement::kBelow;
+  /// > 0: at most about this many x tick labels per panel, at a 1-2-5 step (for long labels
+  /// such as 0.00025 in narrow panels, which gnuplot's automatic ticks run together).
+  int max_xtics = 0;
 };
 
 /// gnuplot failed (non-zero exit status or no output); what() includes its messages.
@@ -59,5 +71,40 @@ std::string MakeGnuplotScript(const std::vector<Figure>& panels, const std::stri
 void RenderPng(const std::vector<Figure>& panels, const std::string& path,
                const PngOptions& options = {});
 void RenderPng(const Figure& figure, const std::string& path, const PngOptions& options = {});
+
+/// A curve in space (m), for RenderPath3dPng and CableAnimation.
+struct PathSeries {
+  std::string label;
+  std::vector<double> x, y, z;  ///< same length
+};
+
+/// The paths in one 3-D axes, x and y to the same scale (x, y, z in m, z up), legend below: where a
+/// vehicle and its payload flew. `options.panel_height` is the image height. Throws like
+/// RenderPng.
+void RenderPath3dPng(const std::string& title, const std::vector<PathSeries>& paths,
+                     const std::string& path, const PngOptions& options = {});
+
+/// A vehicle on a cable above its payload, for RenderCableAnimationGif.
+struct CableAnimation {
+  std::string title;
+  std::vector<double> t;       ///< s, one per sample of `vehicle` and `payload`
+  PathSeries vehicle;          ///< quadrotor position at t
+  PathSeries payload;          ///< payload position at t
+  PathSeries reference;        ///< optional (no points: not drawn), the path asked for
+  double frame_period = 0.25;  ///< s of flight between frames
+  int frame_delay = 5;         ///< display time of a frame, 1/100 s (5: 5× real time at 0.25 s)
+  int width = 640;             ///< pixels
+  int height = 480;            ///< pixels
+};
+
+/// The script of RenderCableAnimationGif over `data_path` (written by it); exposed for tests.
+std::string MakeCableAnimationScript(const CableAnimation& animation, const std::string& data_path,
+                                     const std::string& gif_path);
+
+/// An animated GIF (gnuplot's `gif animate` terminal): frame by frame, the cable from vehicle
+/// to payload at that time, both ends as dots and the paths flown so far, in fixed axes with
+/// x and y to the same scale. Throws std::invalid_argument for mismatched or empty samples,
+/// GnuplotError if gnuplot fails, FileError if `path` cannot be written.
+void RenderCableAnimationGif(const CableAnimation& animation, const std::string& path);
 
 }  // namespace slung

@@ -175,7 +175,7 @@ RenderedFigures RenderPaperFigures(const std::vector<PaperFigure>& figures,
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw FileError(dir.string(), ec.message());
-  if (progress) progress("rendering " + std::to_string(figures.size()) + " figures with gnuplot");
+  if (progress) progress("rendering the " + std::to_string(figures.size()) + " paper figures with gnuplot");
   std::vector<std::string> rendered(figures.size());
   try {
     ParallelFor(static_cast<int>(figures.size()), jobs, [&](int i) {

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <utility>
 
+#include "analysis/flight_figures.h"
+#include "analysis/gnuplot.h"
 #include "analysis/time_series_csv.h"
 #include "analysis/time_series_math.h"
 #include "common/atomic_file.h"
@@ -224,6 +226,25 @@ ReportFiles WriteReproductionReport(const std::vector<ReproductionCase>& cases,
   AddTable3Sections(cases, &report);
   AddPerFlightMetricsSection(cases, &report);
   AddPaperFiguresSection(cases, figures, rendered, &report);
+  if (!rendered.skipped) {
+    // Linked, not embedded: a few hundred kB each would swell report.html.
+    std::string links;
+    try {
+      for (const ReproductionCase& rc : cases) {
+        const std::string file = "figures/" + rc.paper.name + "-animation.gif";
+        const std::string path = (std::filesystem::path(directory) / file).string();
+        WriteFlightAnimation(rc.var_param.result.log, rc.paper.title + " (var-param)", path);
+        files.animations.push_back(path);
+        links += std::string(links.empty() ? "" : ", ") + "[" + rc.paper.name + "](" + file + ")";
+      }
+      report.Paragraph(
+          "Animations of the var-param flights (vehicle, cable and payload, 5× real time; GIF "
+          "files beside the report): " +
+          links + ".");
+    } catch (const GnuplotError& e) {
+      report.Paragraph(std::string("**Animations skipped:** ") + e.what());
+    }
+  }
   for (const ReportSection& section : options.sections) report.Section(section, directory);
   AddParametersSection(cases, &report);
   report.Paragraph(

@@ -28,7 +28,9 @@ struct ReportFiles {
   std::string html;                  ///< DIR/report.html (figures embedded as base64)
   std::string table3;                ///< DIR/table3.csv
   std::vector<std::string> figures;  ///< DIR/figures/*.png actually written
-  std::vector<std::string> runs;     ///< DIR/runs/<case>-<controller>.csv
+  /// DIR/figures/<case>-animation.gif: vehicle, cable and payload of each var-param flight
+  std::vector<std::string> animations;
+  std::vector<std::string> runs;  ///< DIR/runs/<case>-<controller>.csv
   bool figures_skipped = false;
   std::string figures_note;  ///< why figures were skipped (empty if rendered)
 };

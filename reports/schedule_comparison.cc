@@ -13,6 +13,7 @@
 #include "common/string_format.h"
 #include "design/gain_schedule_design.h"
 #include "stability/closed_loop_matrix.h"
+#include "stability/eigenvalue_tracking.h"
 
 namespace slung {
 namespace {
@@ -75,17 +76,8 @@ ScheduleStability Certify(const GainSchedule& schedule, const std::vector<double
   return s;
 }
 
-// Eigenvalues sorted by decreasing real part, then decreasing imaginary part, so that curves
-// over mass keep their identity as long as the order does not change.
-Eigen::VectorXcd Sorted(Eigen::VectorXcd e) {
-  std::sort(e.data(), e.data() + e.size(), [](const auto& a, const auto& b) {
-    return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag();
-  });
-  return e;
-}
-
-// The eigenvalue of `eigenvalues` (sorted as above) with the largest real part and, among
-// conjugates, the non-negative imaginary part.
+// The eigenvalue of `eigenvalues` with the largest real part and, among conjugates, the
+// non-negative imaginary part.
 std::complex<double> Slowest(const Eigen::VectorXcd& eigenvalues) {
   std::complex<double> best = eigenvalues[0];
   for (int i = 0; i < eigenvalues.size(); ++i) {
@@ -226,21 +218,25 @@ std::vector<Figure> PoleFigures(const ScheduleComparison& c, bool* y_alpha_diffe
       re.series.push_back({label, {}, {}});
       im.series.push_back({label, {}, {}});
     }
+    // Each block's eigenvalues followed over mass (a sort would swap curves where they cross).
+    std::vector<Eigen::VectorXcd> xb, ya, z;
     for (double m : c.masses) {
       const PositionGains g = Pick(c, s).Evaluate(m);
-      std::vector<std::complex<double>> all;
-      const Eigen::VectorXcd xb = Sorted(XBetaBlock(g, c.cable_length, c.gravity).eigenvalues());
-      for (int i = 0; i < 4; ++i) all.push_back(xb[i]);
-      if (*y_alpha_differs) {
-        const Eigen::VectorXcd ya = Sorted(YAlphaBlock(g, c.cable_length, c.gravity).eigenvalues());
-        for (int i = 0; i < 4; ++i) all.push_back(ya[i]);
-      }
-      const Eigen::VectorXcd z = Sorted(VerticalBlock(g).eigenvalues());
-      for (int i = 0; i < 2; ++i) all.push_back(z[i]);
+      xb.push_back(XBetaBlock(g, c.cable_length, c.gravity).eigenvalues());
+      if (*y_alpha_differs) ya.push_back(YAlphaBlock(g, c.cable_length, c.gravity).eigenvalues());
+      z.push_back(VerticalBlock(g).eigenvalues());
+    }
+    xb = TrackEigenvalues(std::move(xb));
+    ya = TrackEigenvalues(std::move(ya));
+    z = TrackEigenvalues(std::move(z));
+    for (size_t k = 0; k < c.masses.size(); ++k) {
+      std::vector<std::complex<double>> all(xb[k].data(), xb[k].data() + 4);
+      if (*y_alpha_differs) all.insert(all.end(), ya[k].data(), ya[k].data() + 4);
+      all.insert(all.end(), z[k].data(), z[k].data() + 2);
       for (size_t i = 0; i < all.size(); ++i) {
-        re.series[i].x.push_back(m);
+        re.series[i].x.push_back(c.masses[k]);
         re.series[i].y.push_back(all[i].real());
-        im.series[i].x.push_back(m);
+        im.series[i].x.push_back(c.masses[k]);
         im.series[i].y.push_back(std::abs(all[i].imag()));
       }
     }

@@ -12,6 +12,7 @@
 #include "common/atomic_file.h"
 #include "common/string_format.h"
 #include "common/version.h"
+#include "config/scenario_keys.h"
 
 namespace slung {
 namespace {
@@ -136,6 +137,36 @@ PlotSeries Histogram(const std::vector<double>& values) {
   h.x.push_back(lo + bins * width);
   h.y.push_back(0);
   return h;
+}
+
+// An axis label: the metric's name with its unit (docs/sweeps.md lists the metrics).
+std::string MetricLabel(const std::string& metric) {
+  static const std::map<std::string, std::string> units = {{"position_iae", "m·s"},
+                                                           {"iae_x", "m·s"},
+                                                           {"iae_y", "m·s"},
+                                                           {"iae_z", "m·s"},
+                                                           {"iae_alpha", "rad·s"},
+                                                           {"iae_beta", "rad·s"},
+                                                           {"final_position_error", "m"},
+                                                           {"steady_state_position_error", "m"},
+                                                           {"settling_time", "s"},
+                                                           {"overshoot_percent", "%"},
+                                                           {"peak_swing", "rad"},
+                                                           {"residual_swing", "rad"},
+                                                           {"thrust_effort", "N²·s"},
+                                                           {"final_mass_estimate", "kg"},
+                                                           {"relative_mass_error", "1"},
+                                                           {"solver_steps", "steps"}};
+  const auto it = units.find(metric);
+  return it == units.end() ? metric : metric + " [" + it->second + "]";
+}
+
+// A swept key with the unit of the scenario key table, e.g. "payload.mass [kg]".
+std::string ParameterLabel(const std::string& key) {
+  for (const ScenarioKey& k : ScenarioKeys()) {
+    if (key == k.path && k.unit[0] != '\0') return key + " [" + k.unit + "]";
+  }
+  return key;
 }
 
 std::string SafeName(const std::string& key) {
@@ -414,6 +445,7 @@ SweepOutputFiles WriteSweepOutputs(const SweepCampaign& campaign, std::vector<Sw
   options.columns = 3;
   options.panel_height = 260;
   options.width = 1200;
+  options.max_xtics = 5;
   std::vector<Figure> histograms;
   for (size_t k = 0; k < c.metrics.size(); ++k) {
     std::vector<double> v;
@@ -421,7 +453,7 @@ SweepOutputFiles WriteSweepOutputs(const SweepCampaign& campaign, std::vector<Sw
       if (Flew(f) && std::isfinite(f.metrics[k])) v.push_back(f.metrics[k]);
     }
     if (v.empty()) continue;
-    histograms.push_back({c.metrics[k], c.metrics[k], "flights", {Histogram(v)}});
+    histograms.push_back({c.metrics[k], MetricLabel(c.metrics[k]), "flights", {Histogram(v)}});
   }
   if (!histograms.empty()) {
     options.title = "Distribution over " + std::to_string(flew) + " flights";
@@ -442,7 +474,8 @@ SweepOutputFiles WriteSweepOutputs(const SweepCampaign& campaign, std::vector<Sw
       }
       if (!numeric) break;
       if (points.size() < 2) continue;
-      panels.push_back({c.metrics[k], c.parameters[p].key, c.metrics[k], BinnedSeries(points)});
+      panels.push_back({c.metrics[k], ParameterLabel(c.parameters[p].key),
+                        MetricLabel(c.metrics[k]), BinnedSeries(points)});
     }
     if (panels.empty()) continue;
     options.title = "Metrics vs " + c.parameters[p].key + " (mean and 5-95 % band per bin)";

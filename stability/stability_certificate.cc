@@ -94,7 +94,11 @@ std::string FormatCertificateText(const StabilityCertificate& cert) {
       << "  L = " << StrFormat("%.6g", cert.options.cable_length)
       << " m, g = " << StrFormat("%.6g", cert.options.gravity)
       << " m/s^2, margin sigma = " << StrFormat("%.6g", cert.options.margin) << " 1/s\n"
-      << "  pass = all 14 Routh-Hurwitz conditions > 0 and max Re(lambda) <= -sigma\n\n";
+      << "  pass = all 14 Routh-Hurwitz conditions > 0 and max Re(lambda) <= -sigma\n"
+      << "  P2 solves A2^T P2 + P2 A2 = -I (eq. 81); residual = ||A2^T P2 + P2 A2 + I||_F, "
+         "rounding-level when P2 is exact\n"
+      << "  est. loop abs. = max Re(lambda) of the 11x11 loop with the mass estimator (eq. 69) "
+         "as a state; informational, not part of pass\n\n";
   out << StrFormat("%10s %12s %6s %12s %12s %12s %14s  %s\n", "m_p [kg]", "max Re(lam)", "RH",
                    "min eig P2", "max eig P2", "residual", "est. loop abs.", "result");
   for (const auto& c : cert.masses) {

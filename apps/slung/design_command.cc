@@ -20,6 +20,7 @@
 #include "config/gain_schedule_yaml.h"
 #include "design/gain_schedule_design.h"
 #include "stability/closed_loop_matrix.h"
+#include "stability/eigenvalue_tracking.h"
 #include "systems/controllers/paper_gain_schedule.h"
 
 namespace slung::cli {
@@ -135,7 +136,7 @@ void WritePlots(const std::string& dir, const GainSchedule& designed, const Desi
   RenderPng(gains, JoinPath(dir, "gains.png"), grid);
 
   // Pole migration: real parts and |imaginary parts| of the eigenvalues vs mass, one curve per
-  // eigenvalue (sorted by real part at each mass). The y-alpha block has the x-beta spectrum.
+  // eigenvalue (followed over mass). The y-alpha block has the x-beta spectrum.
   std::vector<Figure> poles(4);
   Figure abscissa{"Spectral abscissa of A2", "payload mass [kg]", "max Re(lambda) [1/s]", {}};
   for (int s = 0; s < 2; ++s) {
@@ -152,25 +153,25 @@ void WritePlots(const std::string& dir, const GainSchedule& designed, const Desi
       im.series.push_back({label, {}, {}});
     }
     PlotSeries ab{who, {}, {}};
+    std::vector<Eigen::VectorXcd> e4, e2;
     for (double m : masses) {
       const PositionGains g = schedule.Evaluate(m);
-      auto sorted = [](Eigen::VectorXcd e) {
-        std::sort(e.data(), e.data() + e.size(), [](const auto& a, const auto& b) {
-          return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag();
-        });
-        return e;
-      };
-      const Eigen::VectorXcd e4 = sorted(XBetaBlock(g, length, gravity).eigenvalues());
-      const Eigen::VectorXcd e2 = sorted(VerticalBlock(g).eigenvalues());
-      for (int i = 0; i < 6; ++i) {
-        const std::complex<double> l = i < 4 ? e4[i] : e2[i - 4];
-        re.series[i].x.push_back(m);
-        re.series[i].y.push_back(l.real());
-        im.series[i].x.push_back(m);
-        im.series[i].y.push_back(std::abs(l.imag()));
-      }
+      e4.push_back(XBetaBlock(g, length, gravity).eigenvalues());
+      e2.push_back(VerticalBlock(g).eigenvalues());
       ab.x.push_back(m);
       ab.y.push_back(MaxSpectralAbscissa(schedule, {m}, length, gravity));
+    }
+    // Followed over mass: sorting each spectrum would swap curves where they cross.
+    e4 = TrackEigenvalues(std::move(e4));
+    e2 = TrackEigenvalues(std::move(e2));
+    for (size_t k = 0; k < masses.size(); ++k) {
+      for (int i = 0; i < 6; ++i) {
+        const std::complex<double> l = i < 4 ? e4[k][i] : e2[k][i - 4];
+        re.series[i].x.push_back(masses[k]);
+        re.series[i].y.push_back(l.real());
+        im.series[i].x.push_back(masses[k]);
+        im.series[i].y.push_back(std::abs(l.imag()));
+      }
     }
     abscissa.series.push_back(ab);
   }

@@ -209,8 +209,19 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
     if (!options->quiet) {
       std::printf("%d of %d cells of Table 3 on the same side of 1 as the paper (%s)\n",
                   agreement.same, agreement.total, files.table3.c_str());
-      std::printf("%zu figures, %zu run logs; %.1f s wall\n", files.figures.size(),
-                  files.runs.size(), wall);
+      // Every PNG written: the paper's figures and those of the sections.
+      size_t section_figures = 0;
+      for (const ReportSection& section : report.sections) {
+        for (const ReportFigure& figure : section.figures) {
+          std::error_code ec;
+          if (std::filesystem::exists(JoinPath(options->out, figure.path), ec)) ++section_figures;
+        }
+      }
+      std::printf(
+          "%zu figures (%zu paper, %zu in the other sections), %zu animations, %zu run logs; "
+          "%.1f s wall\n",
+          files.figures.size() + section_figures, files.figures.size(), section_figures,
+          files.animations.size(), files.runs.size(), wall);
     }
     std::printf("%s\n", files.html.c_str());
     return kOk;

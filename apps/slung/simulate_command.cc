@@ -1,8 +1,11 @@
 // `slung simulate SCENARIO.yaml --out DIR`: one flight, written as trajectory.csv and
 // summary.json.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
+#include "analysis/flight_figures.h"
+#include "analysis/gnuplot.h"
 #include "analysis/time_series_csv.h"
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
@@ -15,12 +18,34 @@
 
 namespace slung::cli {
 
+namespace {
+
+// DIR/plots/ (analysis/flight_figures.h); without gnuplot a warning and nothing.
+std::vector<std::string> WritePlots(const Scenario& scenario, const FlightResult& result,
+                                    const std::string& out) {
+  if (!IsGnuplotAvailable()) {
+    std::fprintf(stderr, "slung: warning: gnuplot not found (%s): --plots skipped\n",
+                 GnuplotExecutable().c_str());
+    return {};
+  }
+  const std::string dir = JoinPath(out, "plots");
+  std::filesystem::create_directories(dir);
+  MassSteps mass = {{0.0, scenario.vehicle.payload_mass}};
+  for (const Scenario::PayloadChange& change : scenario.payload_changes) {
+    mass.emplace_back(change.time, change.mass);
+  }
+  return WriteFlightFigures(result.log, mass, scenario.name, dir);
+}
+
+}  // namespace
+
 CommandRunner AddSimulateCommand(CLI::App& app) {
   struct Options {
     std::string scenario;
     std::string out = "out/simulate";
     bool no_timing = false;
     bool quiet = false;
+    bool plots = false;
     std::vector<std::string> sets;
   };
   auto options = std::make_shared<Options>();
@@ -28,10 +53,13 @@ CommandRunner AddSimulateCommand(CLI::App& app) {
       "simulate",
       "Fly one scenario (vehicle, payload, controller, disturbance, trajectory, integrator "
       "settings from a YAML file) and write DIR/trajectory.csv (one row per log sample: t, "
-      "position, velocity, swing angles and rates, attitude quaternion, body rates, thrust, "
-      "torque, external force, payload position, cable tension, mass estimate, reference) and "
-      "DIR/summary.json (IAE per channel, final error, settling time, peak swing, final mass "
-      "estimate, solver statistics, the resolved scenario).");
+      "vehicle and payload position and velocity, swing angles and rates, attitude, body rates, "
+      "commanded and produced thrust, torque, drag on the vehicle, cable tension, mass estimate, "
+      "reference, wind, the swing the controller sees) and DIR/summary.json (IAE per channel, "
+      "final error, settling time, peak swing, final mass estimate, solver statistics, "
+      "warnings, the slung version, the resolved scenario); docs/outputs.md lists every column "
+      "and key. A flight that diverges or ends more than 1 m from its reference exits 0 with a "
+      "warning on stderr.");
   cmd->add_option("scenario", options->scenario, "Scenario YAML file (see examples/scenarios/)")
       ->required();
   cmd->add_option("--out,-o", options->out, "Output directory (created if missing)")
@@ -41,6 +69,10 @@ CommandRunner AddSimulateCommand(CLI::App& app) {
                 "byte-identical files");
   cmd->add_flag("--quiet,-q", options->quiet, "Print nothing on success");
   AddSetOption(cmd, &options->sets);
+  cmd->add_flag("--plots", options->plots,
+                "Also render DIR/plots/: position.png (against the reference), swing.png, "
+                "forces.png (thrust, tension), mass.png (estimate), path.png (3-D path of vehicle "
+                "and payload) and animation.gif (vehicle, cable and payload), with gnuplot");
   cmd->footer("Example:\n  slung simulate examples/scenarios/paper-helix-1kg.yaml --out out/helix");
   return [options]() {
     const Scenario scenario = LoadScenarioWithSets(options->scenario, options->sets);
@@ -55,6 +87,8 @@ CommandRunner AddSimulateCommand(CLI::App& app) {
     const std::string json = JoinPath(options->out, "summary.json");
     WriteCsv(csv, result.log);
     WriteJson(json, summary);
+    std::vector<std::string> figures;
+    if (options->plots) figures = WritePlots(scenario, result, options->out);
     if (!options->quiet) {
       std::printf("%s: %.1f s simulated in %.3f s wall (%lld steps, %lld RHS evaluations)\n",
                   scenario.name.c_str(), result.simulated_time, result.wall_time,
@@ -68,6 +102,10 @@ CommandRunner AddSimulateCommand(CLI::App& app) {
                   summary["final_position_error"]["norm"].get<double>(),
                   summary["final_mass_estimate"].get<double>(), scenario.vehicle.payload_mass);
       std::printf("  wrote %s and %s\n", csv.c_str(), json.c_str());
+      if (!figures.empty()) {
+        std::printf("  wrote %zu figures in %s\n", figures.size(),
+                    JoinPath(options->out, "plots").c_str());
+      }
     }
     // Even with --quiet: the flight completed, but its numbers are not a tracking result.
     for (const std::string& w : warnings) {

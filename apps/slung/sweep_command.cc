@@ -237,7 +237,10 @@ CommandRunner AddSweepCommand(CLI::App& app) {
   cmd->add_flag("--restart", options->restart,
                 "Discard the journal in DIR (e.g. after changing the sweep file) and start over");
   cmd->add_flag("--no-plots", options->no_plots, "Do not render the PNG plots");
-  cmd->add_flag("--quiet,-q", options->quiet, "No progress; print only errors and the summary");
+  cmd->add_flag(
+      "--quiet,-q", options->quiet,
+      "No progress bar and no file list: print only errors, the line of flights flown and the "
+      "outcome (ok, threshold, failed, invalid)");
   AddSetOption(cmd, &options->sets);
   cmd->footer("Example:\n  slung sweep examples/sweeps/p2p-mass-grid.yaml --out out/sweep");
   return [options]() -> int {
@@ -380,7 +383,7 @@ CommandRunner AddSweepCommand(CLI::App& app) {
       std::printf("; failure rate %.2f %%", 100.0 * summary["failure_rate"].get<double>());
     }
     std::printf("\n");
-    std::printf("%s\n%s\n", files.csv.c_str(), files.summary_md.c_str());
+    if (!options->quiet) std::printf("%s\n%s\n", files.csv.c_str(), files.summary_md.c_str());
     return kOk;
   };
 }

@@ -86,6 +86,66 @@ TEST_F(GnuplotTest, ScriptQuotesLabelsAndLaysOutPanels) {
   EXPECT_THAT(script, ::testing::HasSubstr("size 1000,680"));
 }
 
+TEST_F(GnuplotTest, LegendsStayOutOfTheAxesAndSingleCurvesHaveNone) {
+  Figure one{"one curve", "t [s]", "y [m]", {{"only", {0.0, 1.0}, {0.0, 1.0}}}};
+  const Figure two = DampedSine("two curves", 1.0);
+  PngOptions options;
+  const std::string below = MakeGnuplotScript({one, two}, "d", "o", options, "png");
+  EXPECT_THAT(below, ::testing::HasSubstr("set key below horizontal"));
+  EXPECT_THAT(below, ::testing::HasSubstr("index 0 using 1:2 with lines linewidth 2 notitle"));
+  EXPECT_THAT(below, ::testing::HasSubstr("title 'beta'"));
+  EXPECT_THAT(below, ::testing::Not(::testing::HasSubstr("title 'only'")));
+  options.legend = LegendPlacement::kOutsideRight;
+  EXPECT_THAT(MakeGnuplotScript({two}, "d", "o", options, "png"),
+              ::testing::HasSubstr("set key outside right"));
+}
+
+// A pendulum swinging under a vehicle flying along x: 2 s of samples at 0.01 s.
+CableAnimation Pendulum() {
+  CableAnimation a;
+  a.title = "pendulum";
+  for (int k = 0; k <= 200; ++k) {
+    const double t = 0.01 * k, swing = 0.3 * std::sin(3.0 * t);
+    a.t.push_back(t);
+    a.vehicle.x.push_back(t);
+    a.vehicle.y.push_back(0.0);
+    a.vehicle.z.push_back(1.0);
+    a.payload.x.push_back(t + std::sin(swing));
+    a.payload.y.push_back(0.0);
+    a.payload.z.push_back(1.0 - std::cos(swing));
+  }
+  return a;
+}
+
+TEST_F(GnuplotTest, AnimationHasOneFramePerPeriodAndTheLast) {
+  CableAnimation a = Pendulum();
+  a.frame_period = 0.25;
+  const std::string script = MakeCableAnimationScript(a, "d", "o.gif");
+  EXPECT_THAT(script, ::testing::HasSubstr("set terminal gif animate delay 5"));
+  size_t frames = 0;
+  for (size_t at = script.find("splot"); at != std::string::npos; at = script.find("splot", at + 1))
+    ++frames;
+  EXPECT_EQ(frames, 9u);  // t = 0, 0.25, ..., 2
+  EXPECT_THAT(script, ::testing::HasSubstr("t = 2.00 s"));
+  EXPECT_THAT(script, ::testing::HasSubstr("index 10 using 1:2:3 with linespoints"));  // 2 + 8
+  EXPECT_THAT(script, ::testing::HasSubstr("every ::0::200 "));  // the trail up to the last sample
+}
+
+TEST_F(GnuplotTest, RendersAnAnimatedGifAndA3dPath) {
+  if (!IsGnuplotAvailable()) GTEST_SKIP() << "gnuplot not found; figures are skipped";
+  const CableAnimation a = Pendulum();
+  const std::string gif = (dir_ / "pendulum.gif").string();
+  RenderCableAnimationGif(a, gif);
+  EXPECT_EQ(ReadFile(gif).substr(0, 6), "GIF89a");
+  const std::string png = (dir_ / "path.png").string();
+  RenderPath3dPng("path", {a.vehicle, a.payload}, png);
+  EXPECT_TRUE(HasPngSignature(ReadFile(png)));
+  CableAnimation bad = a;
+  bad.payload.z.pop_back();
+  EXPECT_THROW(RenderCableAnimationGif(bad, (dir_ / "bad.gif").string()), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(dir_ / "bad.gif"));
+}
+
 TEST_F(GnuplotTest, InvalidFiguresAreRejectedBeforeRunningGnuplot) {
   const std::string path = (dir_ / "bad.png").string();
   EXPECT_THROW(RenderPng(std::vector<Figure>{}, path), std::invalid_argument);

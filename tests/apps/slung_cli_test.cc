@@ -228,6 +228,31 @@ TEST_F(SlungCliTest, SweepSetIsCheckedBeforeAnyFlight) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// --quiet: no progress and no file list, only the flights flown and their outcome.
+TEST_F(SlungCliTest, SweepQuietPrintsTwoLines) {
+  const CommandResult run = Slung("sweep examples/sweeps/p2p-mass-grid.yaml --no-plots -q --out " +
+                                  (dir_ / "sweep").string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, testing::MatchesRegex("flew 30 flights [^\n]*\n30 ok, [^\n]*\n"));
+  const CommandResult loud = Slung("sweep examples/sweeps/p2p-mass-grid.yaml --no-plots --out " +
+                                   (dir_ / "loud").string());
+  EXPECT_THAT(loud.output, HasSubstr("flights.csv"));
+  EXPECT_THAT(loud.output, HasSubstr("30/30 flights"));
+}
+
+TEST_F(SlungCliTest, SimulatePlotsWritesTheFiguresAndTheAnimation) {
+  const fs::path out = dir_ / "plots";
+  const CommandResult run = Slung(
+      "simulate examples/scenarios/payload-pickup-release.yaml --plots --out " + out.string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  if (run.output.find("gnuplot not found") != std::string::npos) GTEST_SKIP() << run.output;
+  for (const char* f : {"position.png", "swing.png", "forces.png", "mass.png", "path.png"}) {
+    EXPECT_EQ(Slurp(out / "plots" / f).substr(1, 3), "PNG") << f;
+  }
+  EXPECT_EQ(Slurp(out / "plots" / "animation.gif").substr(0, 6), "GIF89a");
+  EXPECT_THAT(run.output, HasSubstr("wrote 6 figures in"));
+}
+
 // The schedule of examples/schedules/unstable-example.yaml is not certified above 1.25 kg
 // (`slung verify`): at 1.5 kg the flight runs away, yet completes.
 TEST_F(SlungCliTest, SimulateWarnsWhenTheFlightDiverges) {

@@ -105,14 +105,25 @@ TEST_F(SlungReproduceTest, FullRunIsDeterministic) {
     EXPECT_THAT(first.output, HasSubstr("warning"));  // no gnuplot on this machine
   } else {
     // 12 paper figures (3 per case) and 3 of the design section; other sections add their own.
-    int paper = 0, design = 0;
+    // One animation per case, linked from the report; the log counts the files written.
+    int paper = 0, design = 0, png = 0, gif = 0;
     for (const auto& entry : fs::directory_iterator(fs::path(Out("a")) / "figures")) {
       const std::string name = entry.path().filename().string();
-      paper += name.rfind("p2p-", 0) == 0 || name.rfind("helix-", 0) == 0;
+      const bool is_png = entry.path().extension() == ".png";
+      png += is_png;
+      gif += entry.path().extension() == ".gif";
+      paper += is_png && (name.rfind("p2p-", 0) == 0 || name.rfind("helix-", 0) == 0);
       design += name.rfind("design-", 0) == 0;
     }
     EXPECT_EQ(paper, 12);
     EXPECT_EQ(design, 3);
+    EXPECT_EQ(gif, 4);
+    EXPECT_THAT(Slurp(fs::path(Out("a")) / "report.md"),
+                HasSubstr("](figures/p2p-1-animation.gif)"));
+    EXPECT_THAT(first.output,
+                HasSubstr(std::to_string(png) + " figures (12 paper, " + std::to_string(png - 12) +
+                          " in the other sections), 4 "
+                          "animations"));
     EXPECT_THAT(Slurp(fs::path(Out("a")) / "report.md"), HasSubstr("](figures/design-poles.png)"));
     EXPECT_THAT(html, HasSubstr("src=\"data:image/png;base64,"));
     EXPECT_THAT(Slurp(fs::path(Out("a")) / "report.md"),

@@ -162,6 +162,9 @@ TEST(StabilityCertificateTest, JsonAndText) {
   const std::string text = FormatCertificateText(cert);
   EXPECT_NE(text.find("paper Table 2"), std::string::npos);
   EXPECT_NE(text.find("not unique"), std::string::npos);
+  // Every column of the table is explained above it.
+  EXPECT_NE(text.find("residual = ||A2^T P2 + P2 A2 + I||_F"), std::string::npos);
+  EXPECT_NE(text.find("est. loop abs. = max Re(lambda) of the 11x11 loop"), std::string::npos);
   EXPECT_NE(text.find("Overall: FAIL"), std::string::npos);
 }
 
