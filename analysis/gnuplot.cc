@@ -162,6 +162,8 @@ std::string MakeGnuplotScript(const std::vector<Figure>& panels, const std::stri
       break;
   }
   s += "set style data lines\n";
+  // 5 % headroom above and below the data, so a constant curve is not hidden on the border.
+  s += "set offsets graph 0, graph 0, graph 0.05, graph 0.05\n";
   s += "set multiplot layout " + std::to_string(rows) + "," + std::to_string(columns);
   if (!options.title.empty()) s += " title " + GnuplotQuote(options.title);
   s += "\n";

@@ -30,7 +30,7 @@ void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets) {
   cmd->add_option("--set", *sets,
                   "Set a scenario key over the file, e.g. --set payload.mass=1.2 or --set "
                   "'wind.turbulence.sigma=[1, 1, 0.5]'. Repeatable; any key of "
-                  "docs/scenarios.md, checked like the file; summary.json shows the result")
+                  "docs/scenarios.md, checked like the file")
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
 }

@@ -18,6 +18,7 @@
 #include "common/version.h"
 #include "config/design_config.h"
 #include "config/gain_schedule_yaml.h"
+#include "config/scenario_overlay.h"
 #include "design/gain_schedule_design.h"
 #include "stability/closed_loop_matrix.h"
 #include "stability/eigenvalue_tracking.h"
@@ -184,6 +185,22 @@ void WritePlots(const std::string& dir, const GainSchedule& designed, const Desi
   RenderPng(abscissa, JoinPath(dir, "abscissa.png"));
 }
 
+// The design file's scenarios (objective and report) read again with `--set` over each file.
+DesignConfig WithSets(DesignConfig config, const std::vector<std::string>& sets) {
+  if (sets.empty()) return config;
+  const auto reload = [&](const std::vector<std::string>& files, std::vector<Scenario>* out) {
+    for (size_t i = 0; i < files.size(); ++i) {
+      (*out)[i] = LoadScenarioWithSets(files[i], sets);
+      if ((*out)[i].controller != ControllerType::kVarParam) {
+        throw BadInput{files[i] + " with --set: a design flies controller.type: var_param"};
+      }
+    }
+  };
+  reload(config.scenario_files, &config.scenarios);
+  reload(config.report_files, &config.report_scenarios);
+  return config;
+}
+
 }  // namespace
 
 CommandRunner AddDesignCommand(CLI::App& app) {
@@ -193,6 +210,7 @@ CommandRunner AddDesignCommand(CLI::App& app) {
     int jobs = 0;
     std::string plots;
     bool quiet = false;
+    std::vector<std::string> sets;
   };
   auto options = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -212,6 +230,7 @@ CommandRunner AddDesignCommand(CLI::App& app) {
   cmd->add_option("--plots", options->plots,
                   "Directory for gains.png, poles.png, abscissa.png (designed vs Table 2)");
   cmd->add_flag("--quiet,-q", options->quiet, "Print only the result line");
+  AddSetOption(cmd, &options->sets);
   cmd->footer(
       "Exit codes: 0 a schedule was written; 4 no feasible schedule was found (no schedule "
       "meets the stability margin and the thrust limit; nothing is written); 2 bad input.\n\n"
@@ -219,7 +238,7 @@ CommandRunner AddDesignCommand(CLI::App& app) {
       "  slung design examples/designs/default.yaml --out out/design/designed.yaml --plots "
       "out/design");
   return [options]() {
-    const DesignConfig config = LoadDesignConfig(options->config);
+    const DesignConfig config = WithSets(LoadDesignConfig(options->config), options->sets);
     const std::filesystem::path out(options->out);
     PrepareOutputDirectory(out.has_parent_path() ? out.parent_path().string() : ".");
     if (!options->plots.empty()) PrepareOutputDirectory(options->plots);

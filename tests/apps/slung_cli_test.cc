@@ -210,6 +210,14 @@ TEST_F(SlungCliTest, SetIsCheckedLikeTheFile) {
   EXPECT_EQ(capacity.exit_code, 2);
   EXPECT_THAT(capacity.output, HasSubstr("rotors.max_thrust"));
   EXPECT_FALSE(fs::exists(out));
+  const std::string design = "design examples/designs/default.yaml --out " + out + "/s.yaml ";
+  const CommandResult mass = Slung(design + "--set payload.mass=-1");
+  EXPECT_EQ(mass.exit_code, 2);
+  EXPECT_THAT(mass.output, HasSubstr("with --set payload.mass=-1: key 'payload.mass'"));
+  const CommandResult smc = Slung(design + "--set controller.type=smc");
+  EXPECT_EQ(smc.exit_code, 2);
+  EXPECT_THAT(smc.output, HasSubstr("a design flies controller.type: var_param"));
+  EXPECT_FALSE(fs::exists(out + "/s.yaml"));
 }
 
 TEST_F(SlungCliTest, SweepSetIsCheckedBeforeAnyFlight) {
