@@ -11,6 +11,8 @@
 #include "analysis/gnuplot.h"
 #include "common/atomic_file.h"
 #include "common/string_format.h"
+#include "common/version.h"
+#include "config/scenario_keys.h"
 
 namespace slung {
 namespace {
@@ -137,6 +139,36 @@ PlotSeries Histogram(const std::vector<double>& values) {
   return h;
 }
 
+// An axis label: the metric's name with its unit (docs/sweeps.md lists the metrics).
+std::string MetricLabel(const std::string& metric) {
+  static const std::map<std::string, std::string> units = {{"position_iae", "m·s"},
+                                                           {"iae_x", "m·s"},
+                                                           {"iae_y", "m·s"},
+                                                           {"iae_z", "m·s"},
+                                                           {"iae_alpha", "rad·s"},
+                                                           {"iae_beta", "rad·s"},
+                                                           {"final_position_error", "m"},
+                                                           {"steady_state_position_error", "m"},
+                                                           {"settling_time", "s"},
+                                                           {"overshoot_percent", "%"},
+                                                           {"peak_swing", "rad"},
+                                                           {"residual_swing", "rad"},
+                                                           {"thrust_effort", "N²·s"},
+                                                           {"final_mass_estimate", "kg"},
+                                                           {"relative_mass_error", "1"},
+                                                           {"solver_steps", "steps"}};
+  const auto it = units.find(metric);
+  return it == units.end() ? metric : metric + " [" + it->second + "]";
+}
+
+// A swept key with the unit of the scenario key table, e.g. "payload.mass [kg]".
+std::string ParameterLabel(const std::string& key) {
+  for (const ScenarioKey& k : ScenarioKeys()) {
+    if (key == k.path && k.unit[0] != '\0') return key + " [" + k.unit + "]";
+  }
+  return key;
+}
+
 std::string SafeName(const std::string& key) {
   std::string s = key;
   for (char& c : s) {
@@ -217,6 +249,7 @@ nlohmann::json MakeSweepSummary(const SweepCampaign& campaign,
   j["sweep"] = fs::path(c.source).filename().string();
   j["scenario"] = fs::path(c.scenario_path).filename().string();
   j["hash"] = c.hash;
+  j["slung"] = SlungBuildJson();
   j["mode"] = c.mode == SweepConfig::Mode::kGrid ? "grid" : "monte_carlo";
   j["seed"] = c.seed;
   j["flights"] = c.flights;
@@ -301,6 +334,10 @@ std::string FormatSweepSummaryMarkdown(const nlohmann::json& s) {
         s["mode"].get<std::string>() + ", seed " + std::to_string(s["seed"].get<std::uint64_t>()) +
         ", " + std::to_string(s["flights"].get<int>()) + " flights (sweep hash " +
         s["hash"].get<std::string>() + ").\n\n";
+  if (s.contains("slung")) {
+    md += "Written by slung " + s["slung"]["version"].get<std::string>() + " (source " +
+          s["slung"]["commit"].get<std::string>() + ").\n\n";
+  }
   md += "| parameter | values |\n|---|---|\n";
   for (const auto& p : s["parameters"]) {
     md += "| `" + p["key"].get<std::string>() + "` | " + p["values"].get<std::string>() + " |\n";
@@ -408,6 +445,7 @@ SweepOutputFiles WriteSweepOutputs(const SweepCampaign& campaign, std::vector<Sw
   options.columns = 3;
   options.panel_height = 260;
   options.width = 1200;
+  options.max_xtics = 5;
   std::vector<Figure> histograms;
   for (size_t k = 0; k < c.metrics.size(); ++k) {
     std::vector<double> v;
@@ -415,7 +453,7 @@ SweepOutputFiles WriteSweepOutputs(const SweepCampaign& campaign, std::vector<Sw
       if (Flew(f) && std::isfinite(f.metrics[k])) v.push_back(f.metrics[k]);
     }
     if (v.empty()) continue;
-    histograms.push_back({c.metrics[k], c.metrics[k], "flights", {Histogram(v)}});
+    histograms.push_back({c.metrics[k], MetricLabel(c.metrics[k]), "flights", {Histogram(v)}});
   }
   if (!histograms.empty()) {
     options.title = "Distribution over " + std::to_string(flew) + " flights";
@@ -436,7 +474,8 @@ SweepOutputFiles WriteSweepOutputs(const SweepCampaign& campaign, std::vector<Sw
       }
       if (!numeric) break;
       if (points.size() < 2) continue;
-      panels.push_back({c.metrics[k], c.parameters[p].key, c.metrics[k], BinnedSeries(points)});
+      panels.push_back({c.metrics[k], ParameterLabel(c.parameters[p].key),
+                        MetricLabel(c.metrics[k]), BinnedSeries(points)});
     }
     if (panels.empty()) continue;
     options.title = "Metrics vs " + c.parameters[p].key + " (mean and 5-95 % band per bin)";

@@ -15,10 +15,13 @@
 #include "apps/slung/commands.h"
 #include "common/atomic_file.h"
 #include "common/string_format.h"
+#include "common/version.h"
 #include "config/design_config.h"
 #include "config/gain_schedule_yaml.h"
+#include "config/scenario_overlay.h"
 #include "design/gain_schedule_design.h"
 #include "stability/closed_loop_matrix.h"
+#include "stability/eigenvalue_tracking.h"
 #include "systems/controllers/paper_gain_schedule.h"
 
 namespace slung::cli {
@@ -99,6 +102,7 @@ std::string ReportMarkdown(const DesignConfig& config, const DesignResult& resul
        << ", designed " << StrFormat("%.4f", designed.total_iae) << " ("
        << StrFormat("%.1f", 100.0 * (1.0 - designed.total_iae / paper.total_iae)) << " % lower).\n";
   }
+  md << "\nWritten by " << SlungVersionLine() << ".\n";
   return md.str();
 }
 
@@ -133,7 +137,7 @@ void WritePlots(const std::string& dir, const GainSchedule& designed, const Desi
   RenderPng(gains, JoinPath(dir, "gains.png"), grid);
 
   // Pole migration: real parts and |imaginary parts| of the eigenvalues vs mass, one curve per
-  // eigenvalue (sorted by real part at each mass). The y-alpha block has the x-beta spectrum.
+  // eigenvalue (followed over mass). The y-alpha block has the x-beta spectrum.
   std::vector<Figure> poles(4);
   Figure abscissa{"Spectral abscissa of A2", "payload mass [kg]", "max Re(lambda) [1/s]", {}};
   for (int s = 0; s < 2; ++s) {
@@ -150,25 +154,25 @@ void WritePlots(const std::string& dir, const GainSchedule& designed, const Desi
       im.series.push_back({label, {}, {}});
     }
     PlotSeries ab{who, {}, {}};
+    std::vector<Eigen::VectorXcd> e4, e2;
     for (double m : masses) {
       const PositionGains g = schedule.Evaluate(m);
-      auto sorted = [](Eigen::VectorXcd e) {
-        std::sort(e.data(), e.data() + e.size(), [](const auto& a, const auto& b) {
-          return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag();
-        });
-        return e;
-      };
-      const Eigen::VectorXcd e4 = sorted(XBetaBlock(g, length, gravity).eigenvalues());
-      const Eigen::VectorXcd e2 = sorted(VerticalBlock(g).eigenvalues());
-      for (int i = 0; i < 6; ++i) {
-        const std::complex<double> l = i < 4 ? e4[i] : e2[i - 4];
-        re.series[i].x.push_back(m);
-        re.series[i].y.push_back(l.real());
-        im.series[i].x.push_back(m);
-        im.series[i].y.push_back(std::abs(l.imag()));
-      }
+      e4.push_back(XBetaBlock(g, length, gravity).eigenvalues());
+      e2.push_back(VerticalBlock(g).eigenvalues());
       ab.x.push_back(m);
       ab.y.push_back(MaxSpectralAbscissa(schedule, {m}, length, gravity));
+    }
+    // Followed over mass: sorting each spectrum would swap curves where they cross.
+    e4 = TrackEigenvalues(std::move(e4));
+    e2 = TrackEigenvalues(std::move(e2));
+    for (size_t k = 0; k < masses.size(); ++k) {
+      for (int i = 0; i < 6; ++i) {
+        const std::complex<double> l = i < 4 ? e4[k][i] : e2[k][i - 4];
+        re.series[i].x.push_back(masses[k]);
+        re.series[i].y.push_back(l.real());
+        im.series[i].x.push_back(masses[k]);
+        im.series[i].y.push_back(std::abs(l.imag()));
+      }
     }
     abscissa.series.push_back(ab);
   }
@@ -181,6 +185,22 @@ void WritePlots(const std::string& dir, const GainSchedule& designed, const Desi
   RenderPng(abscissa, JoinPath(dir, "abscissa.png"));
 }
 
+// The design file's scenarios (objective and report) read again with `--set` over each file.
+DesignConfig WithSets(DesignConfig config, const std::vector<std::string>& sets) {
+  if (sets.empty()) return config;
+  const auto reload = [&](const std::vector<std::string>& files, std::vector<Scenario>* out) {
+    for (size_t i = 0; i < files.size(); ++i) {
+      (*out)[i] = LoadScenarioWithSets(files[i], sets);
+      if ((*out)[i].controller != ControllerType::kVarParam) {
+        throw BadInput{files[i] + " with --set: a design flies controller.type: var_param"};
+      }
+    }
+  };
+  reload(config.scenario_files, &config.scenarios);
+  reload(config.report_files, &config.report_scenarios);
+  return config;
+}
+
 }  // namespace
 
 CommandRunner AddDesignCommand(CLI::App& app) {
@@ -190,6 +210,7 @@ CommandRunner AddDesignCommand(CLI::App& app) {
     int jobs = 0;
     std::string plots;
     bool quiet = false;
+    std::vector<std::string> sets;
   };
   auto options = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -209,8 +230,15 @@ CommandRunner AddDesignCommand(CLI::App& app) {
   cmd->add_option("--plots", options->plots,
                   "Directory for gains.png, poles.png, abscissa.png (designed vs Table 2)");
   cmd->add_flag("--quiet,-q", options->quiet, "Print only the result line");
+  AddSetOption(cmd, &options->sets);
+  cmd->footer(
+      "Exit codes: 0 a schedule was written; 4 no feasible schedule was found (no schedule "
+      "meets the stability margin and the thrust limit; nothing is written); 2 bad input.\n\n"
+      "Example (one to two minutes):\n"
+      "  slung design examples/designs/default.yaml --out out/design/designed.yaml --plots "
+      "out/design");
   return [options]() {
-    const DesignConfig config = LoadDesignConfig(options->config);
+    const DesignConfig config = WithSets(LoadDesignConfig(options->config), options->sets);
     const std::filesystem::path out(options->out);
     PrepareOutputDirectory(out.has_parent_path() ? out.parent_path().string() : ".");
     if (!options->plots.empty()) PrepareOutputDirectory(options->plots);
@@ -251,6 +279,7 @@ CommandRunner AddDesignCommand(CLI::App& app) {
     const ScheduleReport paper = Report(PaperGainSchedule(), config, options->jobs);
     nlohmann::json summary;
     summary["design"] = config.name;
+    summary["slung"] = SlungBuildJson();
     summary["config"] = config.source;
     summary["schedule"] = options->out;
     summary["evaluations"] = result.evaluations;
