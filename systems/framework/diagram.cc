@@ -91,6 +91,13 @@ void Diagram::DoCollectPeriodicEvents(Context* context, std::vector<PeriodicEven
   }
 }
 
+void Diagram::DoCollectWitnessFunctions(Context* context,
+                                        std::vector<BoundWitness>* witnesses) const {
+  for (int i = 0; i < num_subsystems(); ++i) {
+    systems_[i]->DoCollectWitnessFunctions(&context->mutable_subcontext(i), witnesses);
+  }
+}
+
 const Eigen::VectorXd& Diagram::DoEvalOutput(const Context& context, int index) const {
   const OutputSource& src = output_sources_[index];
   return systems_[src.system]->DoEvalOutput(context.subcontext(src.system), src.port);

@@ -51,6 +51,8 @@ class Diagram final : public System {
                              Eigen::Ref<Eigen::VectorXd> derivatives) const final;
   std::string DoCheckInvariants(const Context& context) const final;
   void DoCollectPeriodicEvents(Context* context, std::vector<PeriodicEvent>* events) const final;
+  void DoCollectWitnessFunctions(Context* context,
+                                 std::vector<BoundWitness>* witnesses) const final;
   const Eigen::VectorXd& DoEvalOutput(const Context& context, int index) const final;
   const Eigen::VectorXd& DoEvalChildInput(const Context& context, int child,
                                           int port) const final;

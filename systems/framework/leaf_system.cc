@@ -92,6 +92,16 @@ void LeafSystem::DoCollectPeriodicEvents(Context* context,
   }
 }
 
+void LeafSystem::DoCollectWitnessFunctions(Context* context,
+                                           std::vector<BoundWitness>* witnesses) const {
+  for (int i = 0; i < num_witness_functions(); ++i) witnesses->push_back({this, context, i});
+}
+
+void LeafSystem::HandleWitness(Context* context, int index) const {
+  ValidateContext(*context);
+  witnesses_.at(index).handler(context);
+}
+
 const Eigen::VectorXd& LeafSystem::EvalCached(const Context& context, const VectorCalc& calc,
                                               Eigen::VectorXd* value, int64_t* epoch) {
   if (*epoch != context.root_->epoch_) {

@@ -29,6 +29,20 @@ class LeafSystem : public System {
   /// Fires publish event `index` at `context`.
   void Publish(const Context& context, int index) const;
 
+  int num_witness_functions() const { return static_cast<int>(witnesses_.size()); }
+  /// "<system name>: <description>" of witness `index`, for messages and event records.
+  const std::string& witness_description(int index) const { return witnesses_.at(index).label; }
+  WitnessDirection witness_direction(int index) const { return witnesses_.at(index).direction; }
+  /// The guard value g(context) of witness `index`. Allocation-free: it sits on CVODE's
+  /// root-function path.
+  double CalcWitnessValue(const Context& context, int index) const {
+    if (context.system_ != this) ValidateContext(context);
+    return witnesses_[index].guard(context);
+  }
+  /// Applies the event handler of witness `index` to `context` (this leaf's context); the
+  /// handler may change continuous, discrete state and parameters.
+  void HandleWitness(Context* context, int index) const;
+
   int num_cache_entries() const { return static_cast<int>(cache_entries_.size()); }
   const CacheEntry& get_cache_entry(int index) const { return *cache_entries_.at(index); }
   /// The value of cache entry `index` in `context`, computed if the context changed since it
@@ -103,6 +117,21 @@ class LeafSystem : public System {
     publishes_.emplace_back([self, publish](const Context& c) { (self->*publish)(c); });
   }
 
+  /// Declares a witness function: an event when `guard(context)` crosses zero in `direction`,
+  /// handled by `handler(context)` at the crossing time (Drake's DeclareWitnessFunction with an
+  /// unrestricted update). The simulator localises the crossing, applies the handler and
+  /// restarts the integrator.
+  template <class S>
+  void DeclareWitnessFunction(std::string description, WitnessDirection direction,
+                              double (S::*guard)(const Context&) const,
+                              void (S::*handler)(Context*) const) {
+    static_assert(std::is_base_of_v<LeafSystem, S>);
+    const S* self = static_cast<const S*>(this);
+    witnesses_.push_back({name() + ": " + std::move(description), direction,
+                          [self, guard](const Context& c) { return (self->*guard)(c); },
+                          [self, handler](Context* c) { (self->*handler)(c); }});
+  }
+
   /// Override when the system has continuous state.
   void DoCalcTimeDerivatives(const Context& context,
                              Eigen::Ref<Eigen::VectorXd> derivatives) const override;
@@ -116,6 +145,12 @@ class LeafSystem : public System {
     double offset;
     int index;
   };
+  struct WitnessSpec {
+    std::string label;
+    WitnessDirection direction;
+    std::function<double(const Context&)> guard;
+    std::function<void(Context*)> handler;
+  };
   void AddPeriodicEvent(PeriodicEvent::Kind kind, double period, double offset);
   const CacheEntry& AddCacheEntry(std::string description, int size, VectorCalc calc);
   // Returns `*value`, first recomputing it with `calc` unless `*epoch` is the root's epoch.
@@ -125,6 +160,8 @@ class LeafSystem : public System {
   std::unique_ptr<Context> DoCreateContext(Context* root, Context* parent, int index,
                                            double* xc_storage) const final;
   void DoCollectPeriodicEvents(Context* context, std::vector<PeriodicEvent>* events) const final;
+  void DoCollectWitnessFunctions(Context* context,
+                                 std::vector<BoundWitness>* witnesses) const final;
   const Eigen::VectorXd& DoEvalOutput(const Context& context, int index) const final;
 
   Eigen::VectorXd default_continuous_state_;
@@ -137,6 +174,7 @@ class LeafSystem : public System {
   std::vector<VectorCalc> discrete_updates_;
   std::vector<std::function<void(const Context&)>> publishes_;
   std::vector<EventSpec> events_;
+  std::vector<WitnessSpec> witnesses_;
 };
 
 }  // namespace slung

@@ -143,6 +143,12 @@ void System::CollectPeriodicEvents(Context* context, std::vector<PeriodicEvent>*
   DoCollectPeriodicEvents(context, events);
 }
 
+void System::CollectWitnessFunctions(Context* context,
+                                     std::vector<BoundWitness>* witnesses) const {
+  ValidateContext(*context);
+  DoCollectWitnessFunctions(context, witnesses);
+}
+
 const Eigen::VectorXd& System::DoEvalChildInput(const Context&, int, int) const {
   throw std::logic_error("'" + name_ + "' has no subsystems");
 }

@@ -8,6 +8,7 @@
 
 #include "systems/framework/context.h"
 #include "systems/framework/ports.h"
+#include "systems/framework/witness_function.h"
 
 namespace slung {
 
@@ -63,6 +64,8 @@ class System {
 
   /// Appends this system's periodic events, bound to the leaf contexts under `context`.
   void CollectPeriodicEvents(Context* context, std::vector<PeriodicEvent>* events) const;
+  /// Appends this system's witness functions, bound to the leaf contexts under `context`.
+  void CollectWitnessFunctions(Context* context, std::vector<BoundWitness>* witnesses) const;
 
   /// Throws std::logic_error unless `context` was created by this system.
   void ValidateContext(const Context& context) const;
@@ -92,6 +95,8 @@ class System {
   virtual std::string DoCheckInvariants(const Context& context) const = 0;
   virtual void DoCollectPeriodicEvents(Context* context,
                                        std::vector<PeriodicEvent>* events) const = 0;
+  virtual void DoCollectWitnessFunctions(Context* context,
+                                         std::vector<BoundWitness>* witnesses) const = 0;
   // Computes (or fetches from cache) output `index` in `context`.
   virtual const Eigen::VectorXd& DoEvalOutput(const Context& context, int index) const = 0;
   // Value of input `port` of child `child` of this (diagram) system.

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
+#include <vector>
 
 #include "common/string_format.h"
 #include "systems/simulation/simulation_error.h"
@@ -31,6 +32,10 @@ struct CvodeIntegrator::Impl {
   double stop_time = NAN;    // stop time currently set in CVODE
   double last_target = NAN;  // target of the previous step, to count steps towards it
   long steps_towards_target = 0;
+  // A root CVODE returned beyond the current target (y holds the state there).
+  bool root_pending = false;
+  double t_root = NAN;
+  std::vector<int> roots_found;
   // Counters of earlier segments (CVodeReInit resets CVODE's own).
   long base_steps = 0;
   long base_error_test_failures = 0;
@@ -70,6 +75,52 @@ int CvodeIntegrator::Rhs(double t, void* y, void* ydot, void* user_data) {
   const bool ok = self->EvalDerivatives(t, N_VGetArrayPointer(static_cast<N_Vector>(y)),
                                         N_VGetArrayPointer(static_cast<N_Vector>(ydot)));
   return ok ? 0 : -1;  // negative: unrecoverable, CVODE returns CV_RHSFUNC_FAIL
+}
+
+int CvodeIntegrator::Roots(double t, void* y, double* g, void* user_data) {
+  auto* self = static_cast<CvodeIntegrator*>(user_data);
+  const bool ok = self->EvalGuards(t, N_VGetArrayPointer(static_cast<N_Vector>(y)), g);
+  return ok ? 0 : -1;  // CVODE returns CV_RTFUNC_FAIL
+}
+
+void CvodeIntegrator::DoSetWitnessGuards() {
+  Impl& s = *impl_;
+  if (s.mem == nullptr) return;
+  const int n = num_guards();
+  CVRootFn roots = [](sunrealtype t, N_Vector y, sunrealtype* g, void* data) {
+    return Roots(t, y, g, data);
+  };
+  Check(CVodeRootInit(s.mem, n, n > 0 ? roots : nullptr), "CVodeRootInit");
+  s.roots_found.assign(n, 0);
+  s.root_pending = false;
+  if (n == 0) return;
+  std::vector<int> directions(n);
+  for (int i = 0; i < n; ++i) {
+    switch (guard_directions()[i]) {
+      case WitnessDirection::kPositiveThenNonPositive:
+        directions[i] = -1;
+        break;
+      case WitnessDirection::kNegativeThenNonNegative:
+        directions[i] = 1;
+        break;
+      case WitnessDirection::kCrossesZero:
+        directions[i] = 0;
+        break;
+    }
+  }
+  Check(CVodeSetRootDirection(s.mem, directions.data()), "CVodeSetRootDirection");
+  Check(CVodeSetNoInactiveRootWarn(s.mem), "CVodeSetNoInactiveRootWarn");
+}
+
+double CvodeIntegrator::FinishAtRoot() {
+  Impl& s = *impl_;
+  s.root_pending = false;
+  Check(CVodeGetRootInfo(s.mem, s.roots_found.data()), "CVodeGetRootInfo");
+  std::vector<char>& crossed = mutable_crossed();
+  for (int i = 0; i < num_guards(); ++i) crossed[i] = s.roots_found[i] != 0;
+  SetCrossing(true);
+  context().SetTimeAndContinuousState(s.t_root, N_VGetArrayPointer(s.y));
+  return s.t_root;
 }
 
 CvodeIntegrator::CvodeIntegrator(const System& system, Context* context, CvodeOptions options)
@@ -131,6 +182,7 @@ void CvodeIntegrator::DoReset() {
   Check(CVodeReInit(s.mem, context().get_time(), s.y), "CVodeReInit");
   s.t_internal = context().get_time();
   s.stop_time = NAN;
+  s.root_pending = false;
 }
 
 double CvodeIntegrator::DoStep(double t_target, double t_stop) {
@@ -140,7 +192,8 @@ double CvodeIntegrator::DoStep(double t_target, double t_stop) {
     s.last_target = t_target;
     s.steps_towards_target = 0;
   }
-  if (s.t_internal < t_target) {
+  if (s.root_pending && s.t_root <= t_target) return FinishAtRoot();
+  if (s.t_internal < t_target && !s.root_pending) {
     if (s.stop_time != t_stop) {
       Check(CVodeSetStopTime(s.mem, t_stop), "CVodeSetStopTime");
       s.stop_time = t_stop;
@@ -162,6 +215,12 @@ double CvodeIntegrator::DoStep(double t_target, double t_stop) {
     RethrowPendingFailure(t_ret);
     if (flag == CV_TSTOP_RETURN) s.stop_time = NAN;  // CVODE disables a reached stop time
     s.t_internal = t_ret;
+    if (flag == CV_ROOT_RETURN) {
+      // CVODE's own step may end beyond the root; the interpolant stays valid up to there.
+      Check(CVodeGetCurrentTime(s.mem, &s.t_internal), "CVodeGetCurrentTime");
+      s.root_pending = true;
+      s.t_root = t_ret;
+    }
     if (++s.steps_towards_target > options_.max_steps) {
       throw SimulationError(t_ret, "CVODE error CV_TOO_MUCH_WORK: more than " +
                                        std::to_string(options_.max_steps) +
@@ -173,6 +232,12 @@ double CvodeIntegrator::DoStep(double t_target, double t_stop) {
     CVodeGetNumErrTestFails(s.mem, &etf);
     mutable_statistics().steps = s.base_steps + steps;
     mutable_statistics().error_test_failures = s.base_error_test_failures + etf;
+    if (s.root_pending && t_ret <= t_target) return FinishAtRoot();
+    if (s.root_pending) {
+      Check(CVodeGetDky(s.mem, t_target, 0, s.y_out), "CVodeGetDky");
+      c.SetTimeAndContinuousState(t_target, N_VGetArrayPointer(s.y_out));
+      return t_target;
+    }
     if (t_ret < t_target) {
       c.SetTimeAndContinuousState(t_ret, N_VGetArrayPointer(s.y));
       return t_ret;

@@ -18,7 +18,8 @@ struct CvodeOptions {
 
 /// SUNDIALS CVODE (variable-order, variable-step BDF or Adams), through its C API.
 /// Adams uses the fixed-point nonlinear solver; BDF a dense direct linear solver with CVODE's
-/// difference-quotient Jacobian.
+/// difference-quotient Jacobian. Witness guards are CVODE root functions (CVodeRootInit, with
+/// CVodeSetRootDirection); none are registered when there are no guards.
 class CvodeIntegrator final : public Integrator {
  public:
   CvodeIntegrator(const System& system, Context* context, CvodeOptions options = {});
@@ -31,7 +32,11 @@ class CvodeIntegrator final : public Integrator {
   struct Impl;
   void DoReset() override;
   double DoStep(double t_target, double t_stop) override;
+  void DoSetWitnessGuards() override;
   static int Rhs(double t, void* y, void* ydot, void* user_data);
+  static int Roots(double t, void* y, double* g, void* user_data);
+  // Ends the step at the pending root: context at (t_root, y), crossed guards marked.
+  double FinishAtRoot();
 
   CvodeOptions options_;
   std::unique_ptr<Impl> impl_;

@@ -1,6 +1,7 @@
 #include "systems/simulation/integrator.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "systems/simulation/simulation_error.h"
 
@@ -22,8 +23,41 @@ void Integrator::Reset() {
   DoReset();
 }
 
+void Integrator::SetWitnessGuards(std::vector<WitnessDirection> directions,
+                                  GuardFunction evaluate) {
+  if (!directions.empty() && !evaluate) {
+    throw std::invalid_argument("SetWitnessGuards: guards without a guard function");
+  }
+  guard_directions_ = std::move(directions);
+  guard_function_ = std::move(evaluate);
+  crossed_.assign(guard_directions_.size(), 0);
+  stopped_at_crossing_ = false;
+  DoSetWitnessGuards();
+}
+
+bool Integrator::EvalGuards(double t, const double* x, double* values) noexcept {
+  try {
+    context_->SetTimeAndContinuousState(t, x);
+    guard_function_(*context_, values);
+    for (int i = 0; i < num_guards(); ++i) {
+      if (!std::isfinite(values[i])) {
+        if (!pending_failure_) {
+          pending_cause_ = "a witness function is not finite";
+          pending_failure_ = std::make_exception_ptr(SimulationError(t, pending_cause_));
+        }
+        return false;
+      }
+    }
+    return true;
+  } catch (...) {
+    if (!pending_failure_) pending_failure_ = std::current_exception();
+    return false;
+  }
+}
+
 double Integrator::Step(double t_target, double t_stop) {
   if (t_stop < t_target) t_stop = t_target;
+  stopped_at_crossing_ = false;
   if (system_.num_continuous_states() == 0) {
     context_->SetTime(t_target);
     return t_target;

@@ -2,12 +2,15 @@
 
 #include <cstdint>
 #include <exception>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
 #include "systems/framework/context.h"
 #include "systems/framework/system.h"
+#include "systems/framework/witness_function.h"
 
 namespace slung {
 
@@ -37,6 +40,17 @@ class Integrator {
   /// Throws SimulationError on failure.
   double Step(double t_target, double t_stop);
 
+  /// Writes the guard values of the watched witness functions at the context's time and state.
+  using GuardFunction = std::function<void(const Context& context, double* values)>;
+  /// Watches `directions.size()` guards during Step: a step that crosses one (in its direction)
+  /// ends at the localised crossing time instead, with the context at the crossing and
+  /// stopped_at_crossing() true. With no guards (the default) nothing extra is done.
+  void SetWitnessGuards(std::vector<WitnessDirection> directions, GuardFunction evaluate);
+  int num_guards() const { return static_cast<int>(guard_directions_.size()); }
+  /// Whether the last Step ended at a guard crossing, and which guards crossed there.
+  bool stopped_at_crossing() const { return stopped_at_crossing_; }
+  const std::vector<char>& crossed_guards() const { return crossed_; }
+
   const IntegratorStatistics& statistics() const { return stats_; }
   virtual std::string description() const = 0;
 
@@ -52,9 +66,19 @@ class Integrator {
   void RethrowPendingFailure(double t);
   bool has_pending_failure() const { return static_cast<bool>(pending_failure_); }
 
+  /// Guard values at (t, x) into `values` (num_guards()); allocation-free. Returns false (and
+  /// stores the cause) if a guard threw or is not finite.
+  bool EvalGuards(double t, const double* x, double* values) noexcept;
+  const std::vector<WitnessDirection>& guard_directions() const { return guard_directions_; }
+  /// Subclasses report the end of a step at a crossing (`crossed` per guard) or a plain step.
+  void SetCrossing(bool stopped) { stopped_at_crossing_ = stopped; }
+  std::vector<char>& mutable_crossed() { return crossed_; }
+
  private:
   virtual void DoReset() = 0;
   virtual double DoStep(double t_target, double t_stop) = 0;
+  // Called when the set of guards changes (CVODE registers its root functions here).
+  virtual void DoSetWitnessGuards() {}
 
   const System& system_;
   Context* context_;
@@ -62,6 +86,10 @@ class Integrator {
   Eigen::VectorXd scratch_xdot_;
   std::exception_ptr pending_failure_;
   std::string pending_cause_;
+  std::vector<WitnessDirection> guard_directions_;
+  GuardFunction guard_function_;
+  std::vector<char> crossed_;
+  bool stopped_at_crossing_ = false;
 };
 
 }  // namespace slung

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "common/string_format.h"
 #include "systems/framework/leaf_system.h"
 #include "systems/simulation/runge_kutta4_integrator.h"
 
@@ -28,8 +29,13 @@ std::unique_ptr<Integrator> MakeIntegrator(const System& system, Context* contex
 
 Simulator::Simulator(const System& system, std::unique_ptr<Context> context,
                      const SimulatorConfig& config)
-    : system_(system), context_(context ? std::move(context) : system.CreateDefaultContext()) {
+    : system_(system),
+      context_(context ? std::move(context) : system.CreateDefaultContext()),
+      min_event_interval_(config.min_event_interval) {
   system_.ValidateContext(*context_);
+  if (!(config.min_event_interval >= 0.0) || !std::isfinite(config.min_event_interval)) {
+    throw std::invalid_argument("Simulator: min_event_interval must be finite and >= 0");
+  }
   integrator_ = MakeIntegrator(system_, context_.get(), config);
 }
 
@@ -38,10 +44,16 @@ Simulator::~Simulator() = default;
 void Simulator::set_integrator(std::unique_ptr<Integrator> integrator) {
   if (integrator == nullptr) throw std::invalid_argument("set_integrator: null integrator");
   integrator_ = std::move(integrator);
-  if (initialized_) integrator_->Reset();
+  if (initialized_) {
+    InitializeWitnesses();
+    integrator_->Reset();
+  }
 }
 
 namespace {
+
+// Relative time below which two events of one witness are not distinct (see ApplyWitnessEvents).
+constexpr double kEventTimeResolution = 1e-10;
 
 double EventTime(const PeriodicEvent& e, long k) {
   return e.offset + static_cast<double>(k) * e.period;
@@ -65,9 +77,96 @@ void Simulator::Initialize() {
     }
   }
   initialized_ = true;
+  witness_events_.clear();
+  InitializeWitnesses();
   FireEventsDueAt(t0);
+  FireInitialWitnesses();
   integrator_->Reset();
   CheckAndMonitor();
+}
+
+void Simulator::InitializeWitnesses() {
+  witnesses_.clear();
+  system_.CollectWitnessFunctions(context_.get(), &witnesses_);
+  last_fired_.assign(witnesses_.size(), -std::numeric_limits<double>::infinity());
+  if (witnesses_.empty()) {
+    if (integrator_->num_guards() > 0) integrator_->SetWitnessGuards({}, nullptr);
+    return;
+  }
+  std::vector<WitnessDirection> directions;
+  for (const BoundWitness& w : witnesses_) {
+    if (w.context->num_continuous_states() == 0 && system_.num_continuous_states() == 0) {
+      throw std::logic_error("Simulator: witness '" + w.system->witness_description(w.index) +
+                             "' in a system without continuous state");
+    }
+    directions.push_back(w.system->witness_direction(w.index));
+  }
+  integrator_->SetWitnessGuards(std::move(directions), [this](const Context&, double* g) {
+    for (size_t i = 0; i < witnesses_.size(); ++i) {
+      const BoundWitness& w = witnesses_[i];
+      g[i] = w.system->CalcWitnessValue(*w.context, w.index);
+    }
+  });
+}
+
+void Simulator::FireInitialWitnesses() {
+  if (witnesses_.empty()) return;
+  const int n = system_.num_continuous_states();
+  const double t0 = context_->get_time();
+  const Eigen::VectorXd x0 = context_->get_continuous_state();
+  std::vector<char> crossed(witnesses_.size(), 0);
+  bool any_zero = false;
+  for (size_t i = 0; i < witnesses_.size(); ++i) {
+    const BoundWitness& w = witnesses_[i];
+    crossed[i] = w.system->CalcWitnessValue(*w.context, w.index) == 0.0;
+    any_zero = any_zero || crossed[i];
+  }
+  if (!any_zero) return;
+  // A guard at exactly zero fires now if a short Euler probe moves it into its trigger side.
+  Eigen::VectorXd xdot(n);
+  system_.CalcTimeDerivatives(*context_, xdot);
+  const double delta = 1e-8 * std::max(1.0, std::abs(t0));
+  const Eigen::VectorXd probe = x0 + delta * xdot;
+  context_->SetTimeAndContinuousState(t0 + delta, probe.data());
+  for (size_t i = 0; i < witnesses_.size(); ++i) {
+    if (!crossed[i]) continue;
+    const BoundWitness& w = witnesses_[i];
+    const double g = w.system->CalcWitnessValue(*w.context, w.index);
+    const WitnessDirection d = w.system->witness_direction(w.index);
+    crossed[i] = (d != WitnessDirection::kNegativeThenNonNegative && g < 0.0) ||
+                 (d != WitnessDirection::kPositiveThenNonPositive && g > 0.0);
+  }
+  context_->SetTimeAndContinuousState(t0, x0.data());
+  ApplyWitnessEvents(crossed);
+}
+
+void Simulator::ApplyWitnessEvents(const std::vector<char>& crossed) {
+  const double t = context_->get_time();
+  // Check every crossing first, so that a chattering run stops before any handler runs.
+  for (size_t i = 0; i < witnesses_.size(); ++i) {
+    if (!crossed[i]) continue;
+    const BoundWitness& w = witnesses_[i];
+    const double since = t - last_fired_[i];
+    // Events closer than the time resolution of localisation (the RK4 bisection's 1e-13 s,
+    // CVODE's ~100 ulp) are chattering whatever the configured interval: without this floor a
+    // ball with e < 1 bounces forever at the accumulation point.
+    const double floor = kEventTimeResolution * std::max(1.0, std::abs(t));
+    if (since < std::max(min_event_interval_, floor)) {
+      throw SimulationError(
+          t, StrFormat("witness '%s' fired again %.3g s after its previous event (minimum "
+                       "event interval %g s): chattering (Zeno) events",
+                       w.system->witness_description(w.index).c_str(), since,
+                       min_event_interval_));
+    }
+  }
+  // Handlers run in collection order, each on the state the previous ones left.
+  for (size_t i = 0; i < witnesses_.size(); ++i) {
+    if (!crossed[i]) continue;
+    const BoundWitness& w = witnesses_[i];
+    last_fired_[i] = t;
+    witness_events_.push_back({t, w.system->witness_description(w.index)});
+    w.system->HandleWitness(w.context, w.index);
+  }
 }
 
 double Simulator::NextEventTime(bool discrete_only) const {
@@ -133,6 +232,10 @@ void Simulator::AdvanceTo(double t_final) {
     const double t_stop = std::min(t_final, t_discrete);
     while (context_->get_time() < t_target) {
       integrator_->Step(t_target, t_stop);
+      if (integrator_->stopped_at_crossing()) {
+        ApplyWitnessEvents(integrator_->crossed_guards());
+        integrator_->Reset();
+      }
       CheckAndMonitor();
     }
     if (t_event <= t_target) {

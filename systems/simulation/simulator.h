@@ -20,12 +20,23 @@ struct SimulatorConfig {
   long max_steps = 100000;
   double max_step_size = 0.0;
   double rk4_step_size = 1e-3;
+  /// A witness function that fires again sooner than this after its previous event (or at the
+  /// same time) stops the run with a SimulationError: chattering (Zeno) behaviour, s (>= 0).
+  /// Intervals below 1e-10·max(1, |t|) s always count as chattering, even with 0 here.
+  double min_event_interval = 1e-4;
+};
+
+/// One witness-function event the Simulator applied.
+struct WitnessEventRecord {
+  double time;              ///< s, the localised crossing
+  std::string description;  ///< "<system>: <witness description>"
 };
 
 /// Advances a System through time: owns the root Context and an Integrator, fires periodic
 /// discrete updates and publishes at exactly t = offset + k * period (re-initialising the
-/// integrator after each discrete update), checks the system's invariants after every step and
-/// calls an optional monitor.
+/// integrator after each discrete update), localises witness-function crossings (CVODE root
+/// finding, or bisection for RK4), applies their handlers at the crossing time and restarts the
+/// integrator, checks the system's invariants after every step and calls an optional monitor.
 class Simulator {
  public:
   explicit Simulator(const System& system, std::unique_ptr<Context> context = nullptr,
@@ -53,8 +64,17 @@ class Simulator {
   void AdvanceTo(double t_final);
 
   const IntegratorStatistics& statistics() const { return integrator_->statistics(); }
+  /// Every witness event applied so far, in order.
+  const std::vector<WitnessEventRecord>& witness_events() const { return witness_events_; }
 
  private:
+  // Collects the witness functions and hands their guards to the integrator.
+  void InitializeWitnesses();
+  // Fires the witnesses whose guard is exactly zero at the initial time and moving into their
+  // trigger direction (CVODE never reports a root at its initial time).
+  void FireInitialWitnesses();
+  // Applies the handlers of the witnesses marked in `crossed` at the current time.
+  void ApplyWitnessEvents(const std::vector<char>& crossed);
   // Fires the events whose next time is t; returns true if a discrete update fired.
   bool FireEventsDueAt(double t);
   double NextEventTime(bool discrete_only) const;
@@ -64,6 +84,10 @@ class Simulator {
   std::unique_ptr<Context> context_;
   std::unique_ptr<Integrator> integrator_;
   std::function<void(const Context&)> monitor_;
+  double min_event_interval_;
+  std::vector<BoundWitness> witnesses_;
+  std::vector<double> last_fired_;  // time of each witness's previous event (-inf: none)
+  std::vector<WitnessEventRecord> witness_events_;
   std::vector<PeriodicEvent> events_;
   std::vector<long> next_k_;  // next firing of event i is at offset + next_k_[i] * period
   std::vector<Eigen::VectorXd> next_discrete_;
