@@ -1,5 +1,7 @@
 #include "systems/plant/quadrotor_slung_load_plant.h"
 
+#include "systems/plant/hybrid_cable.h"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -17,11 +19,15 @@ namespace {
 // Tension below −kSlackTolerance·m_p·g counts as slack; the margin keeps a cable that is
 // exactly unloaded (free fall) from tripping on round-off.
 constexpr double kSlackTolerance = 1e-9;
+// A rebound slower than this after an impact is captured (the cable stays taut): without it a
+// payload with e > 0 would rebound ever more weakly on the cable and chatter, m/s.
+constexpr double kCaptureSpeed = 1e-3;
 
 Eigen::Matrix<double, QuadrotorSlungLoadPlant::kNumParameters, 1> ToVector(
     const SlungLoadParameters& p) {
   Eigen::Matrix<double, QuadrotorSlungLoadPlant::kNumParameters, 1> v;
-  v << p.quadrotor_mass, p.payload_mass, p.cable_length, p.gravity, p.inertia_diagonal;
+  v << p.quadrotor_mass, p.payload_mass, p.cable_length, p.gravity, p.inertia_diagonal,
+      p.cable_restitution;
   return v;
 }
 
@@ -32,6 +38,7 @@ SlungLoadParameters FromVector(const VectorXd& v) {
   p.cable_length = v[QuadrotorSlungLoadPlant::kCableLength];
   p.gravity = v[QuadrotorSlungLoadPlant::kGravity];
   p.inertia_diagonal = v.segment<3>(QuadrotorSlungLoadPlant::kInertiaX);
+  p.cable_restitution = v[QuadrotorSlungLoadPlant::kCableRestitution];
   return p;
 }
 
@@ -67,6 +74,7 @@ QuadrotorSlungLoadPlant::QuadrotorSlungLoadPlant(const SlungLoadParameters& para
   default_parameters_.Validate();
   DeclareContinuousState(ValidatedInitialState(initial_state));
   DeclareNumericParameters(ToVector(default_parameters_));
+  DeclareDiscreteState(Eigen::Vector3d::Zero());
   DeclareVectorInputPort("thrust", 1);
   DeclareVectorInputPort("torque", 3);
   DeclareVectorInputPort("force_quadrotor", 3);
@@ -80,6 +88,70 @@ QuadrotorSlungLoadPlant::QuadrotorSlungLoadPlant(const SlungLoadParameters& para
                           DirectFeedthrough::kYes);
   DeclareVectorOutputPort("tension", 1, &QuadrotorSlungLoadPlant::CalcTension,
                           DirectFeedthrough::kYes);
+  DeclareVectorOutputPort("mode", 1, &QuadrotorSlungLoadPlant::CalcMode, DirectFeedthrough::kNo);
+  DeclareWitnessFunction("cable slackens", WitnessDirection::kPositiveThenNonPositive,
+                         &QuadrotorSlungLoadPlant::SlackeningGuard,
+                         &QuadrotorSlungLoadPlant::Slacken);
+  DeclareWitnessFunction("cable tightens", WitnessDirection::kPositiveThenNonPositive,
+                         &QuadrotorSlungLoadPlant::TighteningGuard,
+                         &QuadrotorSlungLoadPlant::Tighten);
+}
+
+QuadrotorSlungLoadPlant::CableMode QuadrotorSlungLoadPlant::mode(const Context& context) const {
+  ValidateContext(context);
+  return IsSlack(context) ? CableMode::kSlack : CableMode::kTaut;
+}
+
+int QuadrotorSlungLoadPlant::impacts(const Context& context) const {
+  ValidateContext(context);
+  return static_cast<int>(context.get_discrete_state()[kImpacts]);
+}
+
+double QuadrotorSlungLoadPlant::dissipated_energy(const Context& context) const {
+  ValidateContext(context);
+  return context.get_discrete_state()[kDissipatedEnergy];
+}
+
+double QuadrotorSlungLoadPlant::SlackeningGuard(const Context& context) const {
+  if (IsSlack(context)) return 1.0;
+  const VectorXd& p = context.get_numeric_parameters();
+  return tension_output().Eval(context)[0] / (p[kPayloadMass] * p[kGravity]);
+}
+
+double QuadrotorSlungLoadPlant::TighteningGuard(const Context& context) const {
+  if (!IsSlack(context)) return 1.0;
+  const StateVector x = context.get_continuous_state();
+  return 1.0 - HybridCable::RelativeDistanceSquared(x);
+}
+
+void QuadrotorSlungLoadPlant::Slacken(Context* context) const {
+  const StateVector x = context->get_continuous_state();
+  context->SetContinuousState(SlungLoadDynamics::Normalized(x));
+  context->get_mutable_discrete_state()[kMode] = static_cast<double>(CableMode::kSlack);
+}
+
+void QuadrotorSlungLoadPlant::Tighten(Context* context) const {
+  const SlungLoadParameters p = FromVector(context->get_numeric_parameters());
+  StateVector x = context->get_continuous_state();
+  const double e = p.cable_restitution;
+  // The radial speed, to decide on capture before applying the impact.
+  const Vector3d n = x.segment<3>(SlungLoadState::kCableDirection).normalized();
+  const double v_r = p.cable_length * n.dot(x.segment<3>(SlungLoadState::kCableRate));
+  const double restitution = (e * v_r < kCaptureSpeed) ? 0.0 : e;
+  const HybridCable::Impact impact = HybridCable::ApplyImpact(p, restitution, &x);
+  Eigen::VectorXd& xd = context->get_mutable_discrete_state();
+  xd[kImpacts] += 1.0;
+  xd[kDissipatedEnergy] += impact.dissipated_energy;
+  if (restitution > 0.0) {
+    context->SetContinuousState(x);
+    return;
+  }
+  // The cable is taut afterwards only if it then pulls; else the bodies drift back together.
+  context->SetContinuousState(HybridCable::ToTaut(x));
+  xd[kMode] = static_cast<double>(CableMode::kTaut);
+  if (tension_output().Eval(*context)[0] < 0.0) {
+    context->get_mutable_discrete_state()[kMode] = static_cast<double>(CableMode::kSlack);
+  }
 }
 
 SlungLoadParameters QuadrotorSlungLoadPlant::GetParameters(const Context& context) const {
@@ -131,7 +203,11 @@ void QuadrotorSlungLoadPlant::Evaluate(const Context& context, SlungLoadEvaluati
   u.torque = torque_input().Eval(context);
   u.force_quadrotor = force_quadrotor_input().Eval(context);
   u.force_payload = force_payload_input().Eval(context);
-  SlungLoadDynamics::Evaluate(p, x, u, result);
+  if (IsSlack(context)) {
+    HybridCable::EvaluateSlack(p, x, u, result);
+  } else {
+    SlungLoadDynamics::Evaluate(p, x, u, result);
+  }
 }
 
 void QuadrotorSlungLoadPlant::DoCalcTimeDerivatives(const Context& context,
@@ -148,6 +224,16 @@ std::string QuadrotorSlungLoadPlant::DoCheckInvariants(const Context& context) c
     message << "plant '" << name() << "' state is not finite: [" << x.transpose() << "]";
     return message.str();
   }
+  if (IsSlack(context)) {
+    const double excess = x.segment<3>(SlungLoadState::kCableDirection).norm() - 1.0;
+    if (excess > 1e-6) {
+      std::ostringstream message;
+      message << "plant '" << name() << "': the slack payload is beyond the cable's length ("
+              << excess << " L too far): a missed \"cable tightens\" event";
+      return message.str();
+    }
+    return {};
+  }
   // Through the (cached) output port, so a logger reading the tension shares the work.
   const double tension = tension_output().Eval(context)[0];
   const double mp = context.get_numeric_parameters()[kPayloadMass];
@@ -158,8 +244,8 @@ std::string QuadrotorSlungLoadPlant::DoCheckInvariants(const Context& context) c
   if (tension < -kSlackTolerance * mp * g) {
     std::ostringstream message;
     message << "plant '" << name() << "': cable tension is negative (T = " << tension
-            << " N): the cable would go slack, violating the taut-cable assumption "
-               "(paper's Assumption 3)";
+            << " N) while the cable is taut: the cable would go slack without its "
+               "\"cable slackens\" event (e.g. a slack cable in the initial state)";
     return message.str();
   }
   return {};
@@ -167,17 +253,24 @@ std::string QuadrotorSlungLoadPlant::DoCheckInvariants(const Context& context) c
 
 void QuadrotorSlungLoadPlant::CalcState(const Context& context, VectorXd* value) const {
   const StateVector x = context.get_continuous_state();
-  *value = SlungLoadDynamics::Normalized(x);
+  *value = IsSlack(context) ? HybridCable::DirectionView(x) : SlungLoadDynamics::Normalized(x);
 }
 
 void QuadrotorSlungLoadPlant::CalcSwing(const Context& context, VectorXd* value) const {
+  if (IsSlack(context)) {
+    const StateVector view = HybridCable::DirectionView(context.get_continuous_state());
+    *value = SlungLoadDynamics::SwingFromCable(view.segment<3>(SlungLoadState::kCableDirection),
+                                               view.segment<3>(SlungLoadState::kCableRate));
+    return;
+  }
   const auto x = context.get_continuous_state();
   *value = SlungLoadDynamics::SwingFromCable(x.segment<3>(SlungLoadState::kCableDirection),
                                              x.segment<3>(SlungLoadState::kCableRate));
 }
 
 void QuadrotorSlungLoadPlant::CalcPayload(const Context& context, VectorXd* value) const {
-  const StateVector x = SlungLoadDynamics::Normalized(context.get_continuous_state());
+  const StateVector raw = context.get_continuous_state();
+  const StateVector x = IsSlack(context) ? raw : SlungLoadDynamics::Normalized(raw);
   const double length = context.get_numeric_parameters()[kCableLength];
   value->head<3>() = x.segment<3>(SlungLoadState::kPosition) +
                      length * x.segment<3>(SlungLoadState::kCableDirection);
@@ -189,6 +282,10 @@ void QuadrotorSlungLoadPlant::CalcAcceleration(const Context& context, VectorXd*
   SlungLoadEvaluation result;
   Evaluate(context, &result);
   *value = result.quadrotor_acceleration;
+}
+
+void QuadrotorSlungLoadPlant::CalcMode(const Context& context, VectorXd* value) const {
+  (*value)[0] = context.get_discrete_state()[kMode];
 }
 
 void QuadrotorSlungLoadPlant::CalcTension(const Context& context, VectorXd* value) const {

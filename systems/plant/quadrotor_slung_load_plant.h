@@ -11,22 +11,29 @@
 
 namespace slung {
 
-/// Quadrotor with a cable-suspended point-mass payload on a taut cable (paper eqs. 1–15).
+/// Quadrotor with a cable-suspended point-mass payload on a cable that is taut (paper eqs.
+/// 1–15) or slack (docs/model.md, "Slack cable").
 ///
-/// Continuous state: the 19 entries of SlungLoadState. Dynamics: SlungLoadDynamics
-/// (Newton–Euler with the rigid-cable constraint, docs/model.md).
+/// Continuous state: the 19 entries of SlungLoadState, the cable slots holding
+/// s = (p_l − p_q)/L and ṡ (HybridCable). Discrete state: [mode (CableMode), number of impacts,
+/// energy the impacts dissipated (J)]. Dynamics: SlungLoadDynamics when taut (Newton–Euler with
+/// the rigid-cable constraint), HybridCable::EvaluateSlack when slack. Witness functions:
+/// "cable slackens" (taut, the tension falls through zero) and "cable tightens" (slack, |s|
+/// reaches 1 with the bodies separating: the impact of HybridCable::ApplyImpact; with e = 0, or
+/// a rebound slower than 1 mm/s, the cable is taut afterwards if it then carries tension).
 ///
 /// Inputs:  "thrust" (1, N, along body z), "torque" (3, N·m, body frame),
 ///          "force_quadrotor" (3, N, inertial), "force_payload" (3, N, inertial).
 /// Outputs: "state" (19, SlungLoadState layout, n and quaternion normalised, ṅ tangent),
 ///          "swing" (4: α, β rad, α̇, β̇ rad/s), "payload" (6: p_l m, v_l m/s) — these three
-///          do not depend on the inputs; "acceleration" (3: p̈_q, m/s²) and "tension" (1, N)
-///          are direct feedthrough.
+///          do not depend on the inputs; "acceleration" (3: p̈_q, m/s²) and "tension" (1, N,
+///          0 when slack) are direct feedthrough; "mode" (1: CableMode) is not. While slack,
+///          "state" and "swing" show the direction of the payload, n = s/|s|.
 ///
 /// The physical parameters are the context's numeric parameters, so the payload mass can be
 /// changed per context (pick-up, release, Monte-Carlo). CheckInvariants reports a
-/// non-finite state and a negative cable tension (the cable would go slack, violating the
-/// paper's Assumption 3, so the model no longer applies).
+/// non-finite state, a negative tension in taut mode (a missed "cable slackens" event) and a
+/// slack payload beyond the cable's length.
 class QuadrotorSlungLoadPlant final : public LeafSystem {
  public:
   /// Index of each physical parameter in the context's numeric parameter vector.
@@ -38,8 +45,13 @@ class QuadrotorSlungLoadPlant final : public LeafSystem {
     kInertiaX,
     kInertiaY,
     kInertiaZ,
+    kCableRestitution,
     kNumParameters
   };
+  /// What the cable is doing (the first discrete state).
+  enum class CableMode { kTaut = 0, kSlack = 1 };
+  /// Index of each entry of the discrete state.
+  enum DiscreteIndex { kMode = 0, kImpacts, kDissipatedEnergy, kNumDiscreteStates };
 
   /// Throws std::invalid_argument for invalid parameters or an invalid initial state (wrong
   /// size, non-finite, zero cable direction or quaternion). Default initial state: hovering at
@@ -57,6 +69,12 @@ class QuadrotorSlungLoadPlant final : public LeafSystem {
   const OutputPort& payload_output() const { return get_output_port(2); }
   const OutputPort& acceleration_output() const { return get_output_port(3); }
   const OutputPort& tension_output() const { return get_output_port(4); }
+  const OutputPort& mode_output() const { return get_output_port(5); }
+
+  CableMode mode(const Context& context) const;
+  /// Number of cable impacts (slack → taut snatches) and the energy they dissipated, J.
+  int impacts(const Context& context) const;
+  double dissipated_energy(const Context& context) const;
 
   /// The parameters the plant was built with (the contexts' defaults).
   const SlungLoadParameters& default_parameters() const { return default_parameters_; }
@@ -93,6 +111,16 @@ class QuadrotorSlungLoadPlant final : public LeafSystem {
   void CalcPayload(const Context& context, Eigen::VectorXd* value) const;
   void CalcAcceleration(const Context& context, Eigen::VectorXd* value) const;
   void CalcTension(const Context& context, Eigen::VectorXd* value) const;
+  void CalcMode(const Context& context, Eigen::VectorXd* value) const;
+
+  // Witness guards (dimensionless) and handlers.
+  double SlackeningGuard(const Context& context) const;
+  double TighteningGuard(const Context& context) const;
+  void Slacken(Context* context) const;
+  void Tighten(Context* context) const;
+  static bool IsSlack(const Context& context) {
+    return context.get_discrete_state()[kMode] != 0.0;
+  }
 
   SlungLoadParameters default_parameters_;
 };

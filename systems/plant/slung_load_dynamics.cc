@@ -13,7 +13,11 @@ SlungLoadDynamics::SlungLoadDynamics(const SlungLoadParameters& parameters)
 }
 
 double SlungLoadDynamics::TotalEnergy(const SlungLoadParameters& parameters, const StateVector& x) {
-  const StateVector s = Normalized(x);
+  return MechanicalEnergy(parameters, Normalized(x));
+}
+
+double SlungLoadDynamics::MechanicalEnergy(const SlungLoadParameters& parameters,
+                                           const StateVector& s) {
   const double mq = parameters.quadrotor_mass;
   const double mp = parameters.payload_mass;
   const double length = parameters.cable_length;

@@ -65,6 +65,15 @@ class SlungLoadDynamics {
                               const SlungLoadInput& u, SlungLoadEvaluation* result);
   static double TotalEnergy(const SlungLoadParameters& parameters, const StateVector& x);
 
+  /// Attitude rows of dx/dt: q̇ = ½ q ⊗ (0, Ω), J Ω̇ = τ − Ω × J Ω (q normalised).
+  static inline void AttitudeDerivative(const SlungLoadParameters& parameters,
+                                        const Eigen::Vector4d& q, const Eigen::Vector3d& omega,
+                                        const Eigen::Vector3d& torque, StateVector* dx);
+
+  /// Kinetic plus gravity potential energy of `x` as it stands (no normalisation; the cable
+  /// slots hold s = (p_l − p_q)/L and ṡ, taut or slack), J.
+  static double MechanicalEnergy(const SlungLoadParameters& parameters, const StateVector& x);
+
   /// Rotation matrix (body to inertial) of the quaternion (w, x, y, z), normalised first.
   static inline Eigen::Matrix3d RotationMatrix(const Eigen::Vector4d& quaternion_wxyz);
 
@@ -98,6 +107,19 @@ inline Eigen::Matrix3d SlungLoadDynamics::RotationMatrix(const Eigen::Vector4d& 
       2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),   //
       2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
   return r;
+}
+
+inline void SlungLoadDynamics::AttitudeDerivative(const SlungLoadParameters& parameters,
+                                                  const Eigen::Vector4d& q,
+                                                  const Eigen::Vector3d& omega,
+                                                  const Eigen::Vector3d& torque, StateVector* dx) {
+  const Eigen::Vector3d qv = q.tail<3>();
+  const Eigen::Vector3d& inertia = parameters.inertia_diagonal;
+  const Eigen::Vector3d j_omega = inertia.cwiseProduct(omega);
+  (*dx)[SlungLoadState::kQuaternion] = -0.5 * qv.dot(omega);
+  dx->segment<3>(SlungLoadState::kQuaternion + 1) = 0.5 * (q[0] * omega + qv.cross(omega));
+  dx->segment<3>(SlungLoadState::kAngularVelocity) =
+      (torque - omega.cross(j_omega)).cwiseQuotient(inertia);
 }
 
 inline void SlungLoadDynamics::Evaluate(const SlungLoadParameters& parameters, const StateVector& x,
@@ -135,20 +157,12 @@ inline void SlungLoadDynamics::Evaluate(const SlungLoadParameters& parameters, c
   const Vector3d relative = accel_l - accel_q;
   const Vector3d n_ddot = (relative - n.dot(relative) * n) / length - n_dot_sq * n;
 
-  // Attitude: q̇ = ½ q ⊗ (0, Ω), J Ω̇ = τ − Ω × J Ω.
-  const Vector3d qv = q.tail<3>();
-  const Vector3d& inertia = parameters.inertia_diagonal;
-  const Vector3d j_omega = inertia.cwiseProduct(omega);
-
   StateVector& dx = result->derivative;
   dx.segment<3>(SlungLoadState::kPosition) = v;
   dx.segment<3>(SlungLoadState::kVelocity) = accel_q;
   dx.segment<3>(SlungLoadState::kCableDirection) = n_dot;
   dx.segment<3>(SlungLoadState::kCableRate) = n_ddot;
-  dx[SlungLoadState::kQuaternion] = -0.5 * qv.dot(omega);
-  dx.segment<3>(SlungLoadState::kQuaternion + 1) = 0.5 * (q[0] * omega + qv.cross(omega));
-  dx.segment<3>(SlungLoadState::kAngularVelocity) =
-      (u.torque - omega.cross(j_omega)).cwiseQuotient(inertia);
+  AttitudeDerivative(parameters, q, omega, u.torque, &dx);
   result->quadrotor_acceleration = accel_q;
   result->payload_acceleration = accel_l;
   result->tension = tension;

@@ -26,6 +26,12 @@ void SlungLoadParameters::Validate() const {
   RequirePositiveFinite("inertia_diagonal[0]", inertia_diagonal[0]);
   RequirePositiveFinite("inertia_diagonal[1]", inertia_diagonal[1]);
   RequirePositiveFinite("inertia_diagonal[2]", inertia_diagonal[2]);
+  if (!(cable_restitution >= 0.0 && cable_restitution <= 1.0)) {
+    std::ostringstream message;
+    message << "SlungLoadParameters.cable_restitution = " << cable_restitution
+            << " is invalid: expected 0 <= cable_restitution <= 1";
+    throw std::invalid_argument(message.str());
+  }
 }
 
 }  // namespace slung

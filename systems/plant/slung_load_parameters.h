@@ -15,8 +15,12 @@ struct SlungLoadParameters {
   double gravity = 9.81;          ///< g, m/s²
   /// Principal moments of inertia of the quadrotor about its body axes, kg·m².
   Eigen::Vector3d inertia_diagonal = Eigen::Vector3d(11.9e-3, 11.9e-3, 20.8e-3);
+  /// e, restitution of the cable's snatch when a slack cable tightens: 0 perfectly inelastic
+  /// (the payload's radial relative speed is taken out), 1 elastic. In [0, 1].
+  double cable_restitution = 0.0;
 
-  /// Throws std::invalid_argument naming the first field that is not positive and finite.
+  /// Throws std::invalid_argument naming the first field that is not positive and finite
+  /// (cable_restitution: not in [0, 1]).
   void Validate() const;
 };
 
