@@ -271,6 +271,7 @@ const VectorLogSink* AddLogging(Wiring* w) {
   builder.Connect(plant.swing_output(), channels->GetInputPort("swing"));
   builder.Connect(plant.payload_output(), channels->GetInputPort("payload"));
   builder.Connect(plant.tension_output(), channels->GetInputPort("tension"));
+  builder.Connect(plant.mode_output(), channels->GetInputPort("mode"));
   builder.Connect(*w->commanded_thrust, channels->GetInputPort("thrust"));
   builder.Connect(*w->commanded_torque, channels->GetInputPort("torque"));
   builder.Connect(*w->measured_state, channels->GetInputPort("measured_state"));

@@ -13,7 +13,7 @@ const std::vector<std::string>& FlightLogChannels::ChannelLabels() {
       "fe_x", "fe_y", "fe_z", "xl", "yl", "zl", "tension", "m_hat",
       "x_d", "y_d", "z_d", "vx_d", "vy_d", "vz_d", "vxl", "vyl", "vzl",
       "thrust_produced", "rotor_saturated", "wind_x", "wind_y", "wind_z",
-      "alpha_seen", "beta_seen", "alpha_dot_seen", "beta_dot_seen"};
+      "alpha_seen", "beta_seen", "alpha_dot_seen", "beta_dot_seen", "mode"};
   // clang-format on
   return labels;
 }
@@ -32,6 +32,7 @@ FlightLogChannels::FlightLogChannels() : LeafSystem("flight_log_channels") {
   DeclareVectorInputPort("rotor_saturated", 1);
   DeclareVectorInputPort("wind", 3);
   DeclareVectorInputPort("measured_state", SlungLoadState::kSize);
+  DeclareVectorInputPort("mode", 1);
   DeclareVectorOutputPort("channels", static_cast<int>(ChannelLabels().size()),
                           &FlightLogChannels::CalcChannels, DirectFeedthrough::kYes);
 }
@@ -63,6 +64,7 @@ void FlightLogChannels::CalcChannels(const Context& context, Eigen::VectorXd* ou
   const Eigen::VectorXd& seen = get_input_port(12).Eval(context);
   y.segment<4>(43) = SlungLoadDynamics::SwingFromCable(seen.segment<3>(S::kCableDirection),
                                                        seen.segment<3>(S::kCableRate));
+  y[47] = get_input_port(13).Eval(context)[0];
 }
 
 }  // namespace slung

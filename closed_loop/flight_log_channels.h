@@ -13,7 +13,8 @@ namespace slung {
 /// Inputs: "state"(19), "swing"(4), "payload"(6), "tension"(1), "thrust"(1), "torque"(3),
 /// "force_quadrotor"(3), "mass_estimate"(1), "reference"(9), "thrust_produced"(1: what reaches
 /// the plant), "rotor_saturated"(1: 0/1), "wind"(3, m/s), "measured_state"(19: what the
-/// controllers are given; its swing is logged as alpha_seen … beta_dot_seen). Output "channels"
+/// controllers are given; its swing is logged as alpha_seen … beta_dot_seen), "mode"(1: the
+/// plant's CableMode, 0 taut, 1 slack). Output "channels"
 /// (direct feedthrough), labelled by ChannelLabels().
 class FlightLogChannels final : public LeafSystem {
  public:

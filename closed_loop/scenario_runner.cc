@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "analysis/metrics.h"
+#include "closed_loop/cable_event_log.h"
 #include "closed_loop/closed_loop.h"
 #include "systems/simulation/simulator.h"
 
@@ -24,6 +25,8 @@ FlightResult RunScenario(const Scenario& scenario) {
   const auto start = std::chrono::steady_clock::now();
   ClosedLoop loop = BuildClosedLoop(scenario, /*log=*/true);
   Simulator simulator(*loop.diagram, nullptr, scenario.integrator);
+  CableEventLog cable(*loop.diagram, *loop.plant);
+  simulator.set_monitor([&cable](const Context& root) { cable.Record(root); });
   for (const Scenario::PayloadChange& change : scenario.payload_changes) {
     simulator.AdvanceTo(change.time);
     // The simulator notices the changed parameter and restarts the integrator from it.
@@ -32,7 +35,9 @@ FlightResult RunScenario(const Scenario& scenario) {
         change.mass);
   }
   simulator.AdvanceTo(scenario.duration);
-  return CollectFlightResult(loop, simulator, start);
+  FlightResult result = CollectFlightResult(loop, simulator, start);
+  result.cable = cable.ToJson(simulator.get_context(), result.simulated_time);
+  return result;
 }
 
 nlohmann::json MakeSummary(const Scenario& scenario, const FlightResult& result) {
@@ -61,6 +66,7 @@ nlohmann::json MakeSummary(const Scenario& scenario, const FlightResult& result)
                  {"steps", result.statistics.steps},
                  {"rhs_evaluations", result.statistics.rhs_evaluations},
                  {"error_test_failures", result.statistics.error_test_failures}};
+  if (!result.cable.is_null()) j["cable"] = result.cable;
   j["simulated_time"] = result.simulated_time;
   j["wall_time"] = result.wall_time;
   j["scenario"] = ScenarioToJson(scenario);

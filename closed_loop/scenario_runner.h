@@ -18,6 +18,7 @@ struct FlightResult {
   std::string integrator;     // description of the integrator used
   double simulated_time = 0;  // s
   double wall_time = 0;       // s (not part of any deterministic output)
+  nlohmann::json cable;       // CableEventLog::ToJson (null when not recorded)
 };
 
 /// What `simulator` flew on `loop` so far: the log, solver statistics and the wall time since
@@ -30,7 +31,8 @@ FlightResult CollectFlightResult(const ClosedLoop& loop, const Simulator& simula
 FlightResult RunScenario(const Scenario& scenario);
 
 /// summary.json: IAE per channel, final position error, settling time, peak swing, final mass
-/// estimate, solver statistics, simulated and wall time, and the resolved scenario.
+/// estimate, solver statistics, simulated and wall time, the cable's events (mode changes,
+/// slack intervals and time, peak tension, impacts) and the resolved scenario.
 nlohmann::json MakeSummary(const Scenario& scenario, const FlightResult& result);
 
 }  // namespace slung

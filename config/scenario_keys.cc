@@ -152,6 +152,11 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
                [](Scenario& s) -> double& { return s.vehicle.cable_length; }),
       Positive("vehicle.gravity", "9.81", "m/s²", "",
                [](Scenario& s) -> double& { return s.vehicle.gravity; }),
+      Number("vehicle.cable.restitution", 0.0, 1.0, "0", "",
+             "restitution $e$ of the snatch when a slack cable tightens: 0 perfectly inelastic "
+             "(the cable takes out the radial relative speed), 1 elastic "
+             "([docs/model.md](model.md), slack cable)",
+             [](Scenario& s) -> double& { return s.vehicle.cable_restitution; }),
       Positive("payload.mass", "0.5", "kg",
                "paper Sec. IV (0.5 and 1 kg are flown); the true mass, unknown to the controller",
                [](Scenario& s) -> double& { return s.vehicle.payload_mass; }),

@@ -40,6 +40,9 @@ void Context::SetContinuousState(const Eigen::Ref<const Eigen::VectorXd>& x) {
 }
 
 void Context::SetTimeAndContinuousState(double t, const double* x) {
+  // Setting the values already held keeps the caches: CVODE evaluates the witness guards at the
+  // end of each step, and the invariant check that follows at the same point reuses them.
+  if (root_->time_ == t && std::equal(x, x + num_xc_, xc_)) return;
   root_->time_ = t;
   Invalidate();
   std::copy(x, x + num_xc_, xc_);

@@ -40,6 +40,7 @@ class Context {
   }
   void SetContinuousState(const Eigen::Ref<const Eigen::VectorXd>& x);
   /// Sets time and the whole continuous state at once (the integrator's path; no allocation).
+  /// A no-op, caches kept, when both already hold these values.
   void SetTimeAndContinuousState(double t, const double* x);
 
   /// Discrete state of a leaf system (empty for diagrams).

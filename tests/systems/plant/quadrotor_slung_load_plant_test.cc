@@ -410,8 +410,10 @@ TEST(QuadrotorSlungLoadPlantTest, NonFiniteStateIsReported) {
 
 // A downward force on the quadrotor ramping as F_z = −20 t: while the cable is taut and
 // vertical, both bodies accelerate together at a_z = −20 t/(m_q + m_p) (hover thrust cancels
-// gravity), so T = m_p (g + a_z) turns negative at t* = (m_q + m_p) g/20.
-TEST(QuadrotorSlungLoadPlantTest, SlackCableStopsTheSimulationWithTensionAndTime) {
+// gravity), so T = m_p (g + a_z) falls through zero at t* = (m_q + m_p) g/20. There the cable
+// goes slack (the "cable slackens" event), and the vehicle, pushed down harder than gravity,
+// closes on the payload: the cable stays slack with no tension.
+TEST(QuadrotorSlungLoadPlantTest, CableGoesSlackWhenTheTensionFallsThroughZero) {
   const SlungLoadParameters p;
   const double total = p.quadrotor_mass + p.payload_mass;
   VectorXd thrust(1);
@@ -422,24 +424,24 @@ TEST(QuadrotorSlungLoadPlantTest, SlackCableStopsTheSimulationWithTensionAndTime
       InputSignals::Constant(VectorXd::Zero(3)));
   Rig rig = MakeRig(p, QuadrotorSlungLoadPlant::MakeState(Vector3d::Zero()), std::move(inputs),
                     false, false);
-  SimulatorConfig config = TightCvode(1e-9);
-  const double max_step = 0.01;
-  config.max_step_size = max_step;
+  SimulatorConfig config = TightCvode(1e-11);
   Simulator simulator(*rig.diagram, nullptr, config);
   const double t_slack = total * p.gravity / 20.0;
-  try {
-    simulator.AdvanceTo(2.0);
-    FAIL() << "no SimulationError";
-  } catch (const SimulationError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("tension"), std::string::npos) << what;
-    EXPECT_NE(what.find("slack"), std::string::npos) << what;
-    char time[32];
-    std::snprintf(time, sizeof(time), "%.6g", e.time());
-    EXPECT_NE(what.find(time), std::string::npos) << what;
-    EXPECT_GE(e.time(), t_slack);
-    EXPECT_LE(e.time(), t_slack + max_step + 1e-9);
-  }
+  simulator.AdvanceTo(1.5 * t_slack);
+  ASSERT_EQ(simulator.witness_events().size(), 1u);
+  EXPECT_EQ(simulator.witness_events()[0].description, "plant: cable slackens");
+  EXPECT_NEAR(simulator.witness_events()[0].time, t_slack, 1e-9);
+  const QuadrotorSlungLoadPlant& plant = *rig.plant;
+  const Context& c = rig.diagram->GetSubsystemContext(plant, simulator.get_context());
+  EXPECT_EQ(plant.mode(c), QuadrotorSlungLoadPlant::CableMode::kSlack);
+  EXPECT_EQ(plant.tension_output().Eval(c)[0], 0.0);
+  EXPECT_EQ(plant.mode_output().Eval(c)[0], 1.0);
+  // Payload in free fall from t*: its height follows the parabola from the state at t*.
+  const double tau = 0.5 * t_slack;
+  const double v_star = -10.0 * t_slack * t_slack / total;  // ∫ −20 t/(m_q + m_p) dt
+  const double z_star = -20.0 * std::pow(t_slack, 3) / (6.0 * total) - p.cable_length;
+  const double z_l = z_star + v_star * tau - 0.5 * p.gravity * tau * tau;
+  EXPECT_NEAR(plant.payload_output().Eval(c)[2], z_l, 1e-7);
 }
 
 }  // namespace
