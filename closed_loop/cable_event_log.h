@@ -15,7 +15,7 @@ namespace slung {
 class CableEventLog {
  public:
   struct ModeChange {
-    double time;  ///< s
+    double time;                              ///< s
     QuadrotorSlungLoadPlant::CableMode mode;  ///< the mode from then on
   };
 

@@ -22,6 +22,11 @@ void ReadController(const ConfigReader& r, const std::string& base, Scenario* s)
   ReadSection(r.Child("attitude"), "controller.attitude", base, s);
 }
 
+void ReadVehicle(const ConfigReader& r, const std::string& base, Scenario* s) {
+  ReadSection(r, "vehicle", base, s);
+  ReadSection(r.Child("cable"), "vehicle.cable", base, s);
+}
+
 void ReadDisturbance(const ConfigReader& r, Scenario* s) {
   r.ExpectKeys(SectionKeys("disturbance"));
   ReadSection(r.Child("drag"), "disturbance.drag", "", s);
@@ -30,7 +35,7 @@ void ReadDisturbance(const ConfigReader& r, Scenario* s) {
 Scenario Read(const ConfigReader& root, const std::string& base) {
   root.ExpectKeys(SectionKeys(""));
   Scenario s;
-  ReadSection(root.Child("vehicle"), "vehicle", base, &s);
+  ReadVehicle(root.Child("vehicle"), base, &s);
   const ConfigReader payload = root.Child("payload");
   ReadSection(payload, "payload", base, &s);
   ReadSection(root.Child("initial_state"), "initial_state", base, &s);

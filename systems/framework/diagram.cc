@@ -21,8 +21,7 @@ int Diagram::GetSubsystemIndex(const System& system) const {
   for (int i = 0; i < num_subsystems(); ++i) {
     if (systems_[i].get() == &system) return i;
   }
-  throw std::out_of_range("'" + system.name() + "' is not a subsystem of diagram '" + name() +
-                          "'");
+  throw std::out_of_range("'" + system.name() + "' is not a subsystem of diagram '" + name() + "'");
 }
 
 bool Diagram::FindPath(const System& system, std::vector<int>* path) const {
@@ -61,8 +60,7 @@ std::unique_ptr<Context> Diagram::DoCreateContext(Context* root, Context* parent
   auto c = MakeContext(root, parent, index, xc_storage);
   Context* r = (root == nullptr) ? c.get() : root;
   for (int i = 0; i < num_subsystems(); ++i) {
-    c->children_.push_back(
-        systems_[i]->DoCreateContext(r, c.get(), i, c->xc_ + xc_offsets_[i]));
+    c->children_.push_back(systems_[i]->DoCreateContext(r, c.get(), i, c->xc_ + xc_offsets_[i]));
   }
   return c;
 }

@@ -54,8 +54,7 @@ class Diagram final : public System {
   void DoCollectWitnessFunctions(Context* context,
                                  std::vector<BoundWitness>* witnesses) const final;
   const Eigen::VectorXd& DoEvalOutput(const Context& context, int index) const final;
-  const Eigen::VectorXd& DoEvalChildInput(const Context& context, int child,
-                                          int port) const final;
+  const Eigen::VectorXd& DoEvalChildInput(const Context& context, int child, int port) const final;
 
   std::vector<std::unique_ptr<System>> systems_;
   std::vector<int> xc_offsets_;

@@ -143,8 +143,7 @@ void System::CollectPeriodicEvents(Context* context, std::vector<PeriodicEvent>*
   DoCollectPeriodicEvents(context, events);
 }
 
-void System::CollectWitnessFunctions(Context* context,
-                                     std::vector<BoundWitness>* witnesses) const {
+void System::CollectWitnessFunctions(Context* context, std::vector<BoundWitness>* witnesses) const {
   ValidateContext(*context);
   DoCollectWitnessFunctions(context, witnesses);
 }

@@ -1,11 +1,11 @@
 #include "systems/plant/quadrotor_slung_load_plant.h"
 
-#include "systems/plant/hybrid_cable.h"
-
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
+
+#include "systems/plant/hybrid_cable.h"
 
 namespace slung {
 

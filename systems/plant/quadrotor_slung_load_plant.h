@@ -118,9 +118,7 @@ class QuadrotorSlungLoadPlant final : public LeafSystem {
   double TighteningGuard(const Context& context) const;
   void Slacken(Context* context) const;
   void Tighten(Context* context) const;
-  static bool IsSlack(const Context& context) {
-    return context.get_discrete_state()[kMode] != 0.0;
-  }
+  static bool IsSlack(const Context& context) { return context.get_discrete_state()[kMode] != 0.0; }
 
   SlungLoadParameters default_parameters_;
 };

@@ -12,8 +12,8 @@ struct CvodeOptions {
   Method method = Method::kAdams;
   double relative_tolerance = 1e-6;
   double absolute_tolerance = 1e-8;
-  long max_steps = 100000;      // per call to CVode, between outputs
-  double max_step_size = 0.0;   // 0: unlimited
+  long max_steps = 100000;     // per call to CVode, between outputs
+  double max_step_size = 0.0;  // 0: unlimited
 };
 
 /// SUNDIALS CVODE (variable-order, variable-step BDF or Adams), through its C API.

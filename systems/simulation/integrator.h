@@ -1,12 +1,11 @@
 #pragma once
 
+#include <Eigen/Dense>
 #include <cstdint>
 #include <exception>
 #include <functional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "systems/framework/context.h"
 #include "systems/framework/system.h"

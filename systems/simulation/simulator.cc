@@ -155,8 +155,7 @@ void Simulator::ApplyWitnessEvents(const std::vector<char>& crossed) {
       throw SimulationError(
           t, StrFormat("witness '%s' fired again %.3g s after its previous event (minimum "
                        "event interval %g s): chattering (Zeno) events",
-                       w.system->witness_description(w.index).c_str(), since,
-                       min_event_interval_));
+                       w.system->witness_description(w.index).c_str(), since, min_event_interval_));
     }
   }
   // Handlers run in collection order, each on the state the previous ones left.

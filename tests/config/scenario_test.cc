@@ -64,6 +64,20 @@ std::string ErrorOf(const std::string& yaml) {
   return "";
 }
 
+TEST(ScenarioTest, CableRestitutionIsReadAndRangeChecked) {
+  EXPECT_EQ(ParseScenario("name: r\n", "r.yaml").vehicle.cable_restitution, 0.0);
+  EXPECT_EQ(
+      ParseScenario("vehicle: {cable: {restitution: 0.4}}\n", "r.yaml").vehicle.cable_restitution,
+      0.4);
+  for (const char* bad : {"1.5", "-0.1"}) {
+    const std::string message =
+        ErrorOf(std::string("vehicle: {cable: {restitution: ") + bad + "}}\n");
+    EXPECT_THAT(message, ::testing::HasSubstr("c.yaml"));
+    EXPECT_THAT(message, ::testing::HasSubstr("vehicle.cable.restitution"));
+    EXPECT_THAT(message, ::testing::HasSubstr("1"));
+  }
+}
+
 TEST(ScenarioTest, KeyChecksNameTheirKey) {
   // The checks the key table runs once a section is read, each failing at its own key.
   EXPECT_THAT(ErrorOf("vehicle: {inertia: [0.01, 0, 0.02]}\n"),

@@ -136,9 +136,8 @@ class ElasticCable final : public LeafSystem {
     const Vector3d w = x.segment<3>(9) - x.segment<3>(3);
     const double dist = r.norm();
     const Vector3d n = r / dist;
-    const double tension = dist > p_.cable_length
-                               ? std::max(0.0, k_ * (dist - p_.cable_length) + c_ * n.dot(w))
-                               : 0.0;
+    const double tension =
+        dist > p_.cable_length ? std::max(0.0, k_ * (dist - p_.cable_length) + c_ * n.dot(w)) : 0.0;
     const Vector3d g = -p_.gravity * Vector3d::UnitZ();
     d.segment<3>(0) = x.segment<3>(3);
     d.segment<3>(3) = (thrust_ * Vector3d::UnitZ() + tension * n) / p_.quadrotor_mass + g;
