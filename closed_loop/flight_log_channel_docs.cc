@@ -33,7 +33,7 @@ const std::vector<FlightLogChannelDoc>& FlightLogChannelDocs() {
       {"xl", "m", "inertial", "payload position p_l = p_q + L n"},
       {"yl", "m", "inertial", "payload position p_l"},
       {"zl", "m", "inertial", "payload position p_l"},
-      {"tension", "N", "cable", "cable tension (> 0 while taut; the flight stops with exit 3 if it goes slack)"},
+      {"tension", "N", "cable", "cable tension (> 0 while taut, 0 while slack)"},
       {"m_hat", "kg", "—", "payload mass estimate m̂ (eq. 69)"},
       {"x_d", "m", "inertial", "reference position p_d of the task (unshaped, also for smc)"},
       {"y_d", "m", "inertial", "reference position p_d"},
@@ -53,6 +53,7 @@ const std::vector<FlightLogChannelDoc>& FlightLogChannelDocs() {
       {"beta_seen", "rad", "cable", "swing angle β as the position controller sees it"},
       {"alpha_dot_seen", "rad/s", "cable", "rate of α as the position controller sees it"},
       {"beta_dot_seen", "rad/s", "cable", "rate of β as the position controller sees it"},
+      {"mode", "", "—", "cable mode: 0 taut, 1 slack (docs/model.md, slack cable)"},
   };
   // clang-format on
   return docs;
