@@ -6,6 +6,23 @@
 #include "systems/simulation/simulation_error.h"
 
 namespace slung {
+namespace {
+
+// Keeps the first failure of a solver callback, which must not throw through C code: a
+// non-finite value (cause given) or the exception in flight (cause null).
+bool RecordFailure(std::exception_ptr* pending, std::string* pending_cause, double t,
+                   const char* cause) {
+  if (*pending) return false;
+  if (cause == nullptr) {
+    *pending = std::current_exception();
+  } else {
+    *pending_cause = cause;
+    *pending = std::make_exception_ptr(SimulationError(t, *pending_cause));
+  }
+  return false;
+}
+
+}  // namespace
 
 Integrator::Integrator(const System& system, Context* context)
     : system_(system), context_(context) {
@@ -41,17 +58,13 @@ bool Integrator::EvalGuards(double t, const double* x, double* values) noexcept 
     guard_function_(*context_, values);
     for (int i = 0; i < num_guards(); ++i) {
       if (!std::isfinite(values[i])) {
-        if (!pending_failure_) {
-          pending_cause_ = "a witness function is not finite";
-          pending_failure_ = std::make_exception_ptr(SimulationError(t, pending_cause_));
-        }
-        return false;
+        return RecordFailure(&pending_failure_, &pending_cause_, t,
+                             "a witness function is not finite");
       }
     }
     return true;
   } catch (...) {
-    if (!pending_failure_) pending_failure_ = std::current_exception();
-    return false;
+    return RecordFailure(&pending_failure_, &pending_cause_, t, nullptr);
   }
 }
 
@@ -79,16 +92,12 @@ bool Integrator::EvalDerivatives(double t, const double* x, double* xdot) noexce
     Eigen::Map<Eigen::VectorXd> out(xdot, system_.num_continuous_states());
     system_.CalcTimeDerivatives(*context_, out);
     if (!out.allFinite()) {
-      if (!pending_failure_) {
-        pending_cause_ = "the right-hand side is not finite (NaN or Inf in the derivative)";
-        pending_failure_ = std::make_exception_ptr(SimulationError(t, pending_cause_));
-      }
-      return false;
+      return RecordFailure(&pending_failure_, &pending_cause_, t,
+                           "the right-hand side is not finite (NaN or Inf in the derivative)");
     }
     return true;
   } catch (...) {
-    if (!pending_failure_) pending_failure_ = std::current_exception();
-    return false;
+    return RecordFailure(&pending_failure_, &pending_cause_, t, nullptr);
   }
 }
 
