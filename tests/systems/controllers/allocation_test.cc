@@ -24,6 +24,7 @@
 #include "systems/trajectories/helix_trajectory.h"
 #include "systems/trajectories/minimum_jerk_trajectory.h"
 #include "tests/common/allocation_counter.h"
+#include "tests/systems/controllers/paper_loop_wiring.h"
 
 namespace slung {
 namespace {
@@ -104,15 +105,8 @@ TEST(ControlAllocationTest, ClosedLoopRightHandSideDoesNotAllocate) {
     dp.wind_input = variant == 1;
     auto* drag = b.AddSystem<DragDisturbance>(dp);
     auto* zero3 = b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(3), "zero3");
-    b.Connect(plant->GetOutputPort("state"), att->GetInputPort("state"));
-    b.Connect(plant->GetOutputPort("state"), pos->GetInputPort("state"));
+    test::ConnectPaperLoop(&b, *plant, *att, *pos, *est, *traj);
     b.Connect(plant->GetOutputPort("state"), drag->GetInputPort("state"));
-    b.Connect(traj->GetOutputPort("reference"), pos->GetInputPort("reference"));
-    b.Connect(est->GetOutputPort("mass_estimate"), pos->GetInputPort("mass_estimate"));
-    b.Connect(pos->GetOutputPort("u_q"), est->GetInputPort("u_q"));
-    b.Connect(pos->GetOutputPort("desired_attitude"), att->GetInputPort("desired_attitude"));
-    b.Connect(pos->GetOutputPort("thrust"), plant->GetInputPort("thrust"));
-    b.Connect(att->GetOutputPort("torque"), plant->GetInputPort("torque"));
     b.Connect(drag->GetOutputPort("force"), plant->GetInputPort("force_quadrotor"));
     b.Connect(zero3->get_output_port(), plant->GetInputPort("force_payload"));
     if (variant == 1) {

@@ -16,6 +16,7 @@
 #include "systems/simulation/simulator.h"
 #include "systems/trajectories/helix_trajectory.h"
 #include "systems/trajectories/set_point_trajectory.h"
+#include "tests/systems/controllers/paper_loop_wiring.h"
 
 namespace slung {
 namespace {
@@ -43,14 +44,7 @@ ClosedLoop Build(double payload_mass, const Eigen::VectorXd& x0,
   auto* traj = b.AddSystem(std::move(trajectory));
   auto* zero_payload_force =
       b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(3), "zero_payload_force");
-  b.Connect(plant->GetOutputPort("state"), att->GetInputPort("state"));
-  b.Connect(plant->GetOutputPort("state"), pos->GetInputPort("state"));
-  b.Connect(traj->GetOutputPort("reference"), pos->GetInputPort("reference"));
-  b.Connect(est->GetOutputPort("mass_estimate"), pos->GetInputPort("mass_estimate"));
-  b.Connect(pos->GetOutputPort("u_q"), est->GetInputPort("u_q"));
-  b.Connect(pos->GetOutputPort("desired_attitude"), att->GetInputPort("desired_attitude"));
-  b.Connect(pos->GetOutputPort("thrust"), plant->GetInputPort("thrust"));
-  b.Connect(att->GetOutputPort("torque"), plant->GetInputPort("torque"));
+  test::ConnectPaperLoop(&b, *plant, *att, *pos, *est, *traj);
   b.Connect(zero_payload_force->get_output_port(), plant->GetInputPort("force_payload"));
   if (drag) {
     auto* d = b.AddSystem<DragDisturbance>();
