@@ -8,13 +8,16 @@
 #include "systems/actuators/rotor_mixer.h"
 #include "systems/baseline/input_shaper.h"
 #include "systems/baseline/sliding_mode_controller.h"
+#include "systems/controllers/disturbance_adaptive_position_controller.h"
 #include "systems/controllers/geometric_attitude_controller.h"
 #include "systems/controllers/parameter_adaptive_position_controller.h"
 #include "systems/disturbances/drag_disturbance.h"
 #include "systems/disturbances/wind_model.h"
+#include "systems/estimators/disturbance_estimator.h"
 #include "systems/estimators/mass_estimator.h"
 #include "systems/estimators/swing_kalman_filter.h"
 #include "systems/framework/diagram_builder.h"
+#include "systems/primitives/adder.h"
 #include "systems/primitives/constant_vector_source.h"
 #include "systems/primitives/zero_order_hold.h"
 #include "systems/sensors/state_sensor.h"
@@ -60,6 +63,7 @@ struct Wiring {
   PositionController* position = nullptr;
   const OutputPort* reference_for_controller = nullptr;  // the task, or its shaped version
   MassEstimator* estimator = nullptr;
+  DisturbanceEstimator* disturbance_estimator = nullptr;  // disturbance_adaptive only
   bool freeze_estimator = false;
   GeometricAttitudeController* attitude = nullptr;
   const OutputPort* wind = nullptr;  // null in calm air
@@ -73,6 +77,7 @@ struct Wiring {
   const OutputPort* torque = nullptr;
   const OutputPort* saturated = nullptr;  // null with ideal actuators
   const LeafSystem* rotors = nullptr;
+  const OutputPort* freeze = nullptr;  // the sampled saturation flag, when it holds m̂
 };
 
 void AddPlantAndReference(Wiring* w) {
@@ -106,6 +111,13 @@ void AddPositionController(Wiring* w) {
                                           initial_reference, 0.0, "reference_shaper");
     w->builder.Connect(w->trajectory->get_output_port(), input_shaper->GetInputPort("u"));
     w->reference_for_controller = &input_shaper->GetOutputPort("y");
+  } else if (s.controller == ControllerType::kDisturbanceAdaptive) {
+    DisturbanceCompensation compensation;
+    compensation.drag_compensation = s.drag_compensation;
+    compensation.drag.linear = s.drag_mu1;
+    compensation.drag.quadratic = s.drag_mu2;
+    w->position = w->builder.AddSystem<DisturbanceAdaptivePositionController>(
+        model, *s.gain_schedule, compensation);
   } else {
     w->position =
         w->builder.AddSystem<ParameterAdaptivePositionController>(model, *s.gain_schedule);
@@ -119,8 +131,16 @@ void AddEstimatorAndAttitude(Wiring* w) {
   estimator_options.initial_estimate = s.initial_mass_estimate;
   estimator_options.max_estimate = s.max_mass_estimate;
   estimator_options.freeze_input = s.rotors.enabled && s.rotors.freeze_estimator_when_saturated;
+  // The disturbance-adaptive controller also holds both estimates while the cable is slack.
+  const bool adaptive = s.controller == ControllerType::kDisturbanceAdaptive;
+  if (adaptive) estimator_options.freeze_input = true;
   w->freeze_estimator = estimator_options.freeze_input;
   w->estimator = w->builder.AddSystem<MassEstimator>(*s.gain_schedule, estimator_options);
+  if (adaptive) {
+    DisturbanceEstimatorParameters parameters = s.disturbance_estimator;
+    parameters.freeze_input = true;
+    w->disturbance_estimator = w->builder.AddSystem<DisturbanceEstimator>(parameters);
+  }
 
   GeometricAttitudeControllerOptions attitude_options;
   attitude_options.inertia_diagonal = s.vehicle.inertia_diagonal;
@@ -240,9 +260,29 @@ void AddActuators(Wiring* w) {
         s.measurement.enabled ? s.measurement.sensor.sample_period : kSaturationCheckPeriod;
     auto* check = builder.AddSystem<ZeroOrderHold>(period, 1, "saturation_check");
     builder.Connect(*w->saturated, check->GetInputPort("u"));
-    builder.Connect(check->GetOutputPort("y"), w->estimator->GetInputPort("freeze"));
+    w->freeze = &check->GetOutputPort("y");
   }
   w->rotors = rotors;
+}
+
+// What holds the estimates: the sampled saturation flag, and for the disturbance-adaptive
+// controller also the cable mode (1 while slack; it changes only at events, so it cannot
+// chatter). Either one above 0.5 holds.
+void ConnectEstimatorFreeze(Wiring* w) {
+  DiagramBuilder& builder = w->builder;
+  const OutputPort* freeze = w->freeze;
+  if (w->disturbance_estimator != nullptr) {
+    if (freeze != nullptr) {
+      auto* either = builder.AddSystem<Adder>(2, 1, "estimator_hold");
+      builder.Connect(*freeze, either->GetInputPort("u0"));
+      builder.Connect(w->plant->mode_output(), either->GetInputPort("u1"));
+      freeze = &either->GetOutputPort("sum");
+    } else {
+      freeze = &w->plant->mode_output();
+    }
+    builder.Connect(*freeze, w->disturbance_estimator->GetInputPort("freeze"));
+  }
+  if (freeze != nullptr) builder.Connect(*freeze, w->estimator->GetInputPort("freeze"));
 }
 
 void ConnectControllersAndPlant(Wiring* w) {
@@ -253,6 +293,11 @@ void ConnectControllersAndPlant(Wiring* w) {
   builder.Connect(w->estimator->GetOutputPort("mass_estimate"),
                   position->GetInputPort("mass_estimate"));
   builder.Connect(position->GetOutputPort("u_q"), w->estimator->GetInputPort("u_q"));
+  if (w->disturbance_estimator != nullptr) {
+    builder.Connect(w->disturbance_estimator->GetOutputPort("disturbance_estimate"),
+                    position->GetInputPort("disturbance_estimate"));
+    builder.Connect(position->GetOutputPort("u_q"), w->disturbance_estimator->GetInputPort("u_q"));
+  }
   builder.Connect(*w->attitude_state, w->attitude->GetInputPort("state"));
   builder.Connect(position->GetOutputPort("desired_attitude"),
                   w->attitude->GetInputPort("desired_attitude"));
@@ -311,6 +356,7 @@ ClosedLoop BuildClosedLoop(const Scenario& s, bool log) {
   AddDisturbances(&w);
   AddMeasurement(&w);
   AddActuators(&w);
+  ConnectEstimatorFreeze(&w);
   ConnectControllersAndPlant(&w);
   ClosedLoop loop;
   if (log) loop.logger = AddLogging(&w);
@@ -318,6 +364,7 @@ ClosedLoop BuildClosedLoop(const Scenario& s, bool log) {
   loop.position_controller = w.position;
   loop.mass_estimator = w.estimator;
   loop.rotors = w.rotors;
+  loop.disturbance_estimator = w.disturbance_estimator;
   loop.diagram = w.builder.Build(s.name);
   return loop;
 }

@@ -16,8 +16,9 @@ struct ClosedLoop {
   const QuadrotorSlungLoadPlant* plant = nullptr;
   const PositionController* position_controller = nullptr;
   const LeafSystem* mass_estimator = nullptr;
-  const LeafSystem* rotors = nullptr;     // null with ideal actuators
-  const VectorLogSink* logger = nullptr;  // null when built without logging
+  const LeafSystem* rotors = nullptr;                 // null with ideal actuators
+  const LeafSystem* disturbance_estimator = nullptr;  // disturbance_adaptive only
+  const VectorLogSink* logger = nullptr;              // null when built without logging
 };
 
 /// Assembles trajectory → position controller (+ mass estimator) → attitude controller →

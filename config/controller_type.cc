@@ -7,9 +7,10 @@ namespace slung {
 namespace {
 
 // The one name table.
-constexpr std::array<std::pair<ControllerType, const char*>, 2> kNames = {{
+constexpr std::array<std::pair<ControllerType, const char*>, 3> kNames = {{
     {ControllerType::kVarParam, "var_param"},
     {ControllerType::kSmc, "smc"},
+    {ControllerType::kDisturbanceAdaptive, "disturbance_adaptive"},
 }};
 
 }  // namespace

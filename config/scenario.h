@@ -13,6 +13,7 @@
 #include "systems/baseline/sliding_mode_design.h"
 #include "systems/controllers/gain_schedule.h"
 #include "systems/disturbances/wind_model.h"
+#include "systems/estimators/disturbance_estimator.h"
 #include "systems/estimators/swing_kalman_filter.h"
 #include "systems/plant/slung_load_parameters.h"
 #include "systems/sensors/state_sensor.h"
@@ -125,6 +126,10 @@ struct Scenario {
   double attitude_natural_frequency = 30.0;            // rad/s (docs/controllers.md)
   double attitude_damping_ratio = 0.9;
   SmcSpec smc;  // used when controller == ControllerType::kSmc
+  /// The force estimator and drag feedforward of controller.type disturbance_adaptive
+  /// (docs/disturbance.md).
+  DisturbanceEstimatorParameters disturbance_estimator;
+  bool drag_compensation = false;  // feed the modelled drag (μ1, μ2) forward
 
   // Disturbance (eq. 94).
   bool drag_enabled = true;

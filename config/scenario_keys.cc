@@ -92,6 +92,29 @@ void CheckKalmanSwingNoise(const ConfigReader& r, const std::string& leaf, const
   }
 }
 
+void CheckDisturbanceRate(const ConfigReader& r, const std::string& leaf, const Scenario& s) {
+  const Eigen::Vector3d& c = s.disturbance_estimator.rate;
+  if (!((c.array() >= 0.0).all() && (c.array() <= 100.0).all())) {
+    r.Fail(leaf, "expected 3 adaptation rates [c_x, c_y, c_z], each in [0, 100] (1/s)");
+  }
+}
+
+void CheckDisturbanceLeakage(const ConfigReader& r, const std::string& leaf, const Scenario& s) {
+  const DisturbanceEstimatorParameters& p = s.disturbance_estimator;
+  if (!((p.leakage.array() >= 0.0).all() && (p.leakage.array() <= 100.0).all())) {
+    r.Fail(leaf, "expected 3 leakage rates [sigma_x, sigma_y, sigma_z], each in [0, 100] (1/s)");
+  }
+  if (p.rate.z() > 0.0 && !(p.leakage.z() > 0.0)) {
+    r.Fail(leaf,
+           "expected a positive vertical leakage sigma_z with a vertical rate c_z > 0 (a "
+           "vertical force and a mass error are not separable in hover)");
+  }
+}
+
+bool UsesDisturbanceEstimate(const Scenario& s) {
+  return s.controller == ControllerType::kDisturbanceAdaptive;
+}
+
 bool KalmanSwingEstimator(const Scenario& s) { return s.measurement.swing_kalman_filter; }
 bool MeasuredSwingRates(const Scenario& s) { return !s.measurement.swing_kalman_filter; }
 
@@ -168,8 +191,9 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
              [](Scenario& s) { return s.initial_body_rates.data(); }),
       Choice(
           "controller.type", "`var_param`",
-          "the paper's parameter-adaptive controller (eq. 50–52, 67–69), or `smc`: the "
-          "sliding-mode + input-shaping baseline",
+          "the paper's parameter-adaptive controller (eq. 50–52, 67–69), `smc`: the "
+          "sliding-mode + input-shaping baseline, or `disturbance_adaptive`: var_param with an "
+          "adaptive estimate of the external force ([disturbance.md](disturbance.md))",
           ControllerTypeNames, [](const Scenario& s) { return static_cast<int>(s.controller); },
           [](Scenario& s, int i) { s.controller = static_cast<ControllerType>(i); }),
       Custom("controller.gain_schedule", "`paper`", "",
@@ -196,6 +220,31 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
       AtMost(Positive("controller.attitude.damping_ratio", "0.9", "", "same",
                       [](Scenario& s) -> double& { return s.attitude_damping_ratio; }),
              10.0),
+      UsedIf(Checked(Vector("controller.disturbance.rate", 3, "[1, 1, 0]", "1/s",
+                            "adaptation rates $c$ of the disturbance estimate "
+                            "$\\dot{\\hat\\delta} = -c \\odot u_q - \\sigma \\odot \\hat\\delta$, "
+                            "each 0 to 100",
+                            [](Scenario& s) { return s.disturbance_estimator.rate.data(); }),
+                     CheckDisturbanceRate),
+             UsesDisturbanceEstimate, "used with `controller.type: disturbance_adaptive`"),
+      UsedIf(Checked(Vector("controller.disturbance.leakage", 3, "[0, 0, 1]", "1/s",
+                            "leakage $\\sigma$, each 0 to 100; the vertical one must be positive "
+                            "when the vertical rate is (a vertical force and a mass error are not "
+                            "separable in hover)",
+                            [](Scenario& s) { return s.disturbance_estimator.leakage.data(); }),
+                     CheckDisturbanceLeakage),
+             UsesDisturbanceEstimate, "used with `controller.type: disturbance_adaptive`"),
+      UsedIf(AtMost(Positive("controller.disturbance.max_acceleration", "5", "m/s²",
+                             "bound on every component of $\\hat\\delta$",
+                             [](Scenario& s) -> double& {
+                               return s.disturbance_estimator.max_acceleration;
+                             }),
+                    100.0),
+             UsesDisturbanceEstimate, "used with `controller.type: disturbance_adaptive`"),
+      UsedIf(Flag("controller.drag_compensation", "false",
+                  "feed the modelled drag (`disturbance.drag.mu1`, `mu2`, in still air) forward",
+                  [](Scenario& s) -> bool& { return s.drag_compensation; }),
+             UsesDisturbanceEstimate, "used with `controller.type: disturbance_adaptive`"),
       Custom("controller.smc", "`tuning: match_var_param`", "",
              "the sliding-mode baseline's keys (used with `type: smc`), listed in "
              "[baseline.md](baseline.md) §6",

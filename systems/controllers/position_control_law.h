@@ -46,6 +46,18 @@ class PositionControlLaw {
                        double mass_estimate, PositionControlOutput* out) const = 0;
   virtual std::unique_ptr<PositionControlLaw> Clone() const = 0;
 
+  /// True for a law that cancels an estimated disturbance acceleration δ̂ (m/s²); its block
+  /// then has the input "disturbance_estimate" (3).
+  virtual bool uses_disturbance_estimate() const { return false; }
+  /// Compute with the disturbance estimate δ̂; a law that does not use one ignores it.
+  virtual void ComputeWithDisturbance(const StateVector& state, const ReferenceSample& reference,
+                                      double mass_estimate,
+                                      const Eigen::Vector3d& disturbance_estimate,
+                                      PositionControlOutput* out) const {
+    (void)disturbance_estimate;
+    Compute(state, reference, mass_estimate, out);
+  }
+
   const ControllerModel& model() const { return model_; }
 
   /// Swing angles and rates from the cable direction and its rate (β = asin n_x,

@@ -11,6 +11,9 @@ PositionController::PositionController(std::unique_ptr<PositionControlLaw> law, 
   state_port_ = DeclareVectorInputPort("state", SlungLoadState::kSize).index();
   reference_port_ = DeclareVectorInputPort("reference", Trajectory::kSize).index();
   mass_port_ = DeclareVectorInputPort("mass_estimate", 1).index();
+  if (law_->uses_disturbance_estimate()) {
+    disturbance_port_ = DeclareVectorInputPort("disturbance_estimate", 3).index();
+  }
   law_output_ =
       &DeclareCacheEntry("law output", kLawOutputSize, &PositionController::CalcLawOutput);
   DeclareSliceOutput("thrust", kThrust, 1);
@@ -46,7 +49,12 @@ void PositionController::CalcLawOutput(const Context& context, Eigen::VectorXd* 
   ref.acceleration = r.segment<3>(Trajectory::kAcceleration);
   const double m_hat = get_input_port(mass_port_).Eval(context)(0);
   PositionControlOutput out;
-  law_->Compute(x, ref, m_hat, &out);
+  if (disturbance_port_ >= 0) {
+    const Eigen::Vector3d d_hat = get_input_port(disturbance_port_).Eval(context).head<3>();
+    law_->ComputeWithDisturbance(x, ref, m_hat, d_hat, &out);
+  } else {
+    law_->Compute(x, ref, m_hat, &out);
+  }
   (*packed)(kThrust) = out.thrust;
   packed->segment<9>(kAttitude) =
       Eigen::Map<const Eigen::Matrix<double, 9, 1>>(out.desired_attitude.data());

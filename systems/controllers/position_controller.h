@@ -12,9 +12,10 @@ namespace slung {
 /// every output is a slice of that one evaluation.
 ///
 /// Inputs: "state" (19, SlungLoadState), "reference" (9: p_d, ṗ_d, p̈_d), "mass_estimate"
-/// (1, m̂, kg). Outputs, all direct feedthrough: "thrust" (1, f, N), "desired_attitude"
-/// (9, R_d column-major), "u_q" (3, m/s², for the mass estimator), "force" (3, F_d, N), and
-/// the law's own signal: "u_l" (2, rad/s²) or "surface" (3, s, m/s).
+/// (1, m̂, kg), and "disturbance_estimate" (3, δ̂, m/s²) for a law that uses one. Outputs, all direct
+/// feedthrough: "thrust" (1, f, N), "desired_attitude" (9, R_d column-major), "u_q" (3, m/s², for
+/// the mass estimator), "force" (3, F_d, N), and the law's own signal: "u_l" (2, rad/s²) or
+/// "surface" (3, s, m/s).
 class PositionController : public LeafSystem {
  public:
   /// The output that follows the four common ones.
@@ -46,6 +47,7 @@ class PositionController : public LeafSystem {
   int state_port_ = -1;
   int reference_port_ = -1;
   int mass_port_ = -1;
+  int disturbance_port_ = -1;
   const CacheEntry* law_output_ = nullptr;
 };
 
