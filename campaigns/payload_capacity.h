@@ -22,7 +22,8 @@ struct CapacityCriteria {
 
 /// Settings of FindPayloadCapacity.
 struct CapacityOptions {
-  std::vector<std::string> controllers = ControllerTypeNames();  ///< names, as on the CLI
+  /// Names, as on the CLI (default: the paper's controller and its baseline).
+  std::vector<std::string> controllers = {"var_param", "smc"};
   /// Bracket of the bisection on payload.mass, kg. NaN max: the static hover bound
   /// 4 f_max / g − m_q (no heavier payload can hover).
   double mass_min = 0.05;

@@ -75,8 +75,8 @@ Eigen::VectorXd VerticalDisturbanceCharacteristicPolynomial(const PositionGains&
   const double kp = gains.kpq.z(), kd = gains.kdq.z();
   const double a = gains.km * model.gravity / (model.quadrotor_mass + payload_mass);
   const double s = leakage;
-  return Poly({1.0, s + kd, kp + kd * (s + a + rate), kp * (s + a + rate) + kd * a * s,
-               kp * a * s});
+  return Poly(
+      {1.0, s + kd, kp + kd * (s + a + rate), kp * (s + a + rate) + kd * a * s, kp * a * s});
 }
 
 std::vector<StabilityCondition> PolynomialHurwitzConditions(const Eigen::VectorXd& p,
@@ -122,16 +122,14 @@ std::vector<StabilityCondition> DisturbanceAdaptiveConditions(
   auto append = [&all](std::vector<StabilityCondition> c) {
     all.insert(all.end(), c.begin(), c.end());
   };
-  append(PolynomialHurwitzConditions(
-      HorizontalDisturbanceCharacteristicPolynomial(XBetaGains(gains), model.cable_length,
-                                                    model.gravity, estimator.rate.x(),
-                                                    estimator.leakage.x()),
-      "x-beta-d"));
-  append(PolynomialHurwitzConditions(
-      HorizontalDisturbanceCharacteristicPolynomial(YAlphaGains(gains), model.cable_length,
-                                                    model.gravity, estimator.rate.y(),
-                                                    estimator.leakage.y()),
-      "y-alpha-d"));
+  append(PolynomialHurwitzConditions(HorizontalDisturbanceCharacteristicPolynomial(
+                                         XBetaGains(gains), model.cable_length, model.gravity,
+                                         estimator.rate.x(), estimator.leakage.x()),
+                                     "x-beta-d"));
+  append(PolynomialHurwitzConditions(HorizontalDisturbanceCharacteristicPolynomial(
+                                         YAlphaGains(gains), model.cable_length, model.gravity,
+                                         estimator.rate.y(), estimator.leakage.y()),
+                                     "y-alpha-d"));
   append(PolynomialHurwitzConditions(
       VerticalDisturbanceCharacteristicPolynomial(gains, payload_mass, model, estimator.rate.z(),
                                                   estimator.leakage.z()),

@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "common/string_format.h"
+#include "stability/disturbance_closed_loop.h"
 
 namespace slung {
 namespace {
@@ -67,14 +68,20 @@ StabilityCertificate CertifyGainSchedule(const GainSchedule& schedule,
     MassCertificate c;
     c.payload_mass = m;
     c.gains = schedule.Evaluate(m);
-    const Matrix10d a = ClosedLoopMatrix(c.gains, options.cable_length, options.gravity);
+    const Eigen::MatrixXd a =
+        options.disturbance_adaptive
+            ? Eigen::MatrixXd(
+                  DisturbanceAdaptiveClosedLoopMatrix(c.gains, m, model, options.disturbance))
+            : Eigen::MatrixXd(ClosedLoopMatrix(c.gains, options.cable_length, options.gravity));
     Eigen::VectorXcd ev = a.eigenvalues();
     std::sort(ev.data(), ev.data() + ev.size(), [](const auto& x, const auto& y) {
       return x.real() != y.real() ? x.real() > y.real() : x.imag() > y.imag();
     });
     c.eigenvalues = ev;
     c.spectral_abscissa = ev(0).real();
-    c.conditions = RouthHurwitzConditions(c.gains, options.cable_length, options.gravity);
+    c.conditions = options.disturbance_adaptive
+                       ? DisturbanceAdaptiveConditions(c.gains, m, model, options.disturbance)
+                       : RouthHurwitzConditions(c.gains, options.cable_length, options.gravity);
     c.routh_hurwitz_pass = AllConditionsPass(c.conditions);
     c.lyapunov = SolveContinuousLyapunov(a);
     c.lyapunov.p.resize(0, 0);
@@ -89,16 +96,31 @@ StabilityCertificate CertifyGainSchedule(const GainSchedule& schedule,
 
 std::string FormatCertificateText(const StabilityCertificate& cert) {
   std::ostringstream out;
-  out << "Stability certificate of the linear closed loop A2 (eq. 70)\n"
-      << "  schedule: " << cert.schedule << "\n"
+  const bool adaptive = cert.options.disturbance_adaptive;
+  if (adaptive) {
+    const DisturbanceEstimatorParameters& d = cert.options.disturbance;
+    out << "Stability certificate of the disturbance-adaptive linear closed loop (A2 with m_hat "
+           "and delta_hat, 14 states; docs/disturbance.md)\n"
+        << "  rate c = [" << StrFormat("%.6g, %.6g, %.6g", d.rate.x(), d.rate.y(), d.rate.z())
+        << "] 1/s, leakage sigma = ["
+        << StrFormat("%.6g, %.6g, %.6g", d.leakage.x(), d.leakage.y(), d.leakage.z()) << "] 1/s\n"
+        << "  pass = all Hurwitz conditions of the x-beta, y-alpha quintics and the z quartic > 0 "
+           "and max Re(lambda) <= -sigma; P solves A^T P + P A = -I\n";
+  } else {
+    out << "Stability certificate of the linear closed loop A2 (eq. 70)\n";
+  }
+  out << "  schedule: " << cert.schedule << "\n"
       << "  L = " << StrFormat("%.6g", cert.options.cable_length)
       << " m, g = " << StrFormat("%.6g", cert.options.gravity)
-      << " m/s^2, margin sigma = " << StrFormat("%.6g", cert.options.margin) << " 1/s\n"
-      << "  pass = all 14 Routh-Hurwitz conditions > 0 and max Re(lambda) <= -sigma\n"
-      << "  P2 solves A2^T P2 + P2 A2 = -I (eq. 81); residual = ||A2^T P2 + P2 A2 + I||_F, "
-         "rounding-level when P2 is exact\n"
-      << "  est. loop abs. = max Re(lambda) of the 11x11 loop with the mass estimator (eq. 69) "
-         "as a state; informational, not part of pass\n\n";
+      << " m/s^2, margin sigma = " << StrFormat("%.6g", cert.options.margin) << " 1/s\n";
+  if (!adaptive) {
+    out << "  pass = all 14 Routh-Hurwitz conditions > 0 and max Re(lambda) <= -sigma\n"
+        << "  P2 solves A2^T P2 + P2 A2 = -I (eq. 81); residual = ||A2^T P2 + P2 A2 + I||_F, "
+           "rounding-level when P2 is exact\n"
+        << "  est. loop abs. = max Re(lambda) of the 11x11 loop with the mass estimator (eq. 69) "
+           "as a state; informational, not part of pass\n";
+  }
+  out << "\n";
   out << StrFormat("%10s %12s %6s %12s %12s %12s %14s  %s\n", "m_p [kg]", "max Re(lam)", "RH",
                    "min eig P2", "max eig P2", "residual", "est. loop abs.", "result");
   for (const auto& c : cert.masses) {
@@ -135,6 +157,12 @@ nlohmann::json CertificateToJson(const StabilityCertificate& cert) {
                   {"gravity", cert.options.gravity},
                   {"margin", cert.options.margin},
                   {"quadrotor_mass", cert.options.quadrotor_mass}};
+  if (cert.options.disturbance_adaptive) {
+    const DisturbanceEstimatorParameters& d = cert.options.disturbance;
+    j["options"]["controller"] = "disturbance_adaptive";
+    j["options"]["rate"] = {d.rate.x(), d.rate.y(), d.rate.z()};
+    j["options"]["leakage"] = {d.leakage.x(), d.leakage.y(), d.leakage.z()};
+  }
   j["pass"] = cert.pass;
   nlohmann::json masses = nlohmann::json::array();
   for (const auto& c : cert.masses) {

@@ -10,6 +10,7 @@
 #include "stability/lyapunov.h"
 #include "stability/routh_hurwitz.h"
 #include "systems/controllers/gain_schedule.h"
+#include "systems/estimators/disturbance_estimator.h"
 
 namespace slung {
 
@@ -18,7 +19,12 @@ struct CertificateOptions {
   double cable_length = 1.0;      ///< L, m
   double gravity = 9.81;          ///< g, m/s²
   double margin = 0.0;            ///< σ ≥ 0: pass requires spectral abscissa ≤ −σ, 1/s
-  double quadrotor_mass = 1.008;  ///< m_q, kg (only for the informational estimator loop)
+  double quadrotor_mass = 1.008;  ///< m_q, kg (the estimator loops)
+  /// Certify the disturbance-adaptive loop instead of A2: the 14×14
+  /// DisturbanceAdaptiveClosedLoopMatrix with `disturbance`'s rates and leakage, the Hurwitz
+  /// conditions of its x–β, y–α quintics and vertical quartic, and its Lyapunov matrix.
+  bool disturbance_adaptive = false;
+  DisturbanceEstimatorParameters disturbance;
 };
 
 /// The certificate of A2 (eq. 70) at one payload mass.

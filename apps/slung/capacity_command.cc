@@ -23,7 +23,7 @@ CommandRunner AddCapacityCommand(CLI::App& app) {
   struct Options {
     std::string scenario;
     std::string out = "out/capacity";
-    std::vector<std::string> controllers = ControllerTypeNames();
+    std::vector<std::string> controllers = {"var_param", "smc"};
     double min = 0.05;
     double max = std::numeric_limits<double>::quiet_NaN();
     double tolerance = 0.01;

@@ -24,6 +24,9 @@ CommandRunner AddVerifyCommand(CLI::App& app) {
     double margin = 0.0;
     std::string out;
     bool quiet = false;
+    std::string controller = "var_param";
+    std::vector<double> rate = {1.0, 1.0, 0.0};
+    std::vector<double> leakage = {0.0, 0.0, 1.0};
   };
   auto options = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -48,6 +51,17 @@ CommandRunner AddVerifyCommand(CLI::App& app) {
                   "Also write the certificate as JSON to this file (written atomically; "
                   "nothing is written without --out)");
   cmd->add_flag("--quiet,-q", options->quiet, "Print nothing but errors and the final verdict");
+  cmd->add_option("--controller", options->controller,
+                  "var_param (A2) or disturbance_adaptive (A2 with the mass and disturbance "
+                  "estimates as states, docs/disturbance.md)")
+      ->capture_default_str();
+  cmd->add_option("--rate", options->rate,
+                  "disturbance_adaptive: adaptation rates c_x c_y c_z (1/s, each in [0, 100])")
+      ->expected(3);
+  cmd->add_option("--leakage", options->leakage,
+                  "disturbance_adaptive: leakage sigma_x sigma_y sigma_z (1/s, each in [0, 100]; "
+                  "sigma_z > 0 when c_z > 0)")
+      ->expected(3);
   cmd->footer(
       "Exit codes: 0 every mass passes; 4 some mass is not certified (the message names the "
       "first); "
@@ -73,6 +87,29 @@ CommandRunner AddVerifyCommand(CLI::App& app) {
     }
     CertificateOptions certificate_options;
     certificate_options.margin = options->margin;
+    if (options->controller == "disturbance_adaptive") {
+      certificate_options.disturbance_adaptive = true;
+      for (int i = 0; i < 3; ++i) {
+        const double c = options->rate[i], sigma = options->leakage[i];
+        if (!(c >= 0.0 && c <= 100.0)) {
+          throw BadInput{"--rate: expected 3 numbers in [0, 100] (1/s), got " + std::to_string(c)};
+        }
+        if (!(sigma >= 0.0 && sigma <= 100.0)) {
+          throw BadInput{"--leakage: expected 3 numbers in [0, 100] (1/s), got " +
+                         std::to_string(sigma)};
+        }
+        certificate_options.disturbance.rate(i) = c;
+        certificate_options.disturbance.leakage(i) = sigma;
+      }
+      if (options->rate[2] > 0.0 && !(options->leakage[2] > 0.0)) {
+        throw BadInput{
+            "--leakage: expected sigma_z > 0 with c_z > 0 (a vertical force and a "
+            "mass error are not separable in hover)"};
+      }
+    } else if (options->controller != "var_param") {
+      throw BadInput{"--controller: expected var_param or disturbance_adaptive, got '" +
+                     options->controller + "'"};
+    }
     const StabilityCertificate certificate =
         CertifyGainSchedule(*schedule, masses, certificate_options);
     if (!options->out.empty()) {

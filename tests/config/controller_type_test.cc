@@ -12,8 +12,10 @@ namespace {
 using ::testing::HasSubstr;
 
 TEST(ControllerTypeTest, NamesRoundTrip) {
-  EXPECT_THAT(ControllerTypeNames(), ::testing::ElementsAre("var_param", "smc"));
-  for (ControllerType t : {ControllerType::kVarParam, ControllerType::kSmc}) {
+  EXPECT_THAT(ControllerTypeNames(),
+              ::testing::ElementsAre("var_param", "smc", "disturbance_adaptive"));
+  for (ControllerType t :
+       {ControllerType::kVarParam, ControllerType::kSmc, ControllerType::kDisturbanceAdaptive}) {
     EXPECT_EQ(ParseControllerType(ControllerTypeName(t)), t);
   }
   EXPECT_FALSE(ParseControllerType("pid").has_value());
@@ -29,8 +31,10 @@ TEST(ControllerTypeTest, ScenarioReadsAndWritesTheName) {
     ParseScenario("controller: {type: smd}\n", "s.yaml");
     ADD_FAILURE();
   } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(),
-                HasSubstr("expected one of var_param, smc, got 'smd'; did you mean 'smc'?"));
+    EXPECT_THAT(
+        e.what(),
+        HasSubstr("expected one of var_param, smc, disturbance_adaptive, got 'smd'; did you "
+                  "mean 'smc'?"));
   }
 }
 

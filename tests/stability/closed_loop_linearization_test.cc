@@ -15,7 +15,9 @@
 #include "config/scenario.h"
 #include "stability/augmented_closed_loop.h"
 #include "stability/closed_loop_matrix.h"
+#include "stability/disturbance_closed_loop.h"
 #include "stability/linearization.h"
+#include "stability/lyapunov.h"
 #include "systems/controllers/geometric_attitude_controller.h"
 #include "systems/controllers/paper_gain_schedule.h"
 #include "systems/plant/slung_load_state.h"
@@ -56,13 +58,18 @@ struct HoverModel {
 };
 
 // Linearises BuildClosedLoop(scenario) at its initial state. With `estimator_free` the mass
-// estimate is a coordinate (last); otherwise it is held at its initial value.
-HoverModel LinearizeHover(const Scenario& scenario, bool estimator_free) {
+// estimate is a coordinate (after the 16 local ones); otherwise it is held at its initial
+// value. With `disturbance_free` (disturbance_adaptive only) δ̂ follows it (3 coordinates).
+HoverModel LinearizeHover(const Scenario& scenario, bool estimator_free,
+                          bool disturbance_free = false) {
   const ClosedLoop loop = BuildClosedLoop(scenario, /*log=*/false);
   const Diagram& d = *loop.diagram;
   auto context = d.CreateDefaultContext();
   const int plant = d.continuous_state_offset(d.GetSubsystemIndex(*loop.plant));
   const int estimator = d.continuous_state_offset(d.GetSubsystemIndex(*loop.mass_estimator));
+  const int disturbance =
+      disturbance_free ? d.continuous_state_offset(d.GetSubsystemIndex(*loop.disturbance_estimator))
+                       : -10;
   HoverModel out;
   out.num_states = d.num_continuous_states();
 
@@ -71,7 +78,8 @@ HoverModel LinearizeHover(const Scenario& scenario, bool estimator_free) {
   std::vector<int> held;
   for (int i = 0; i < out.num_states; ++i) {
     const bool is_plant = i >= plant && i < plant + SlungLoadState::kSize;
-    if (!is_plant && !(estimator_free && i == estimator)) held.push_back(i);
+    const bool is_disturbance = i >= disturbance && i < disturbance + 3;
+    if (!is_plant && !(estimator_free && i == estimator) && !is_disturbance) held.push_back(i);
   }
   options.state_indices = StateIndicesExcept(out.num_states, held);
   const LinearModel full = Linearize(d, *context, options);
@@ -82,7 +90,7 @@ HoverModel LinearizeHover(const Scenario& scenario, bool estimator_free) {
     return static_cast<int>(std::find(full.state_indices.begin(), full.state_indices.end(), i) -
                             full.state_indices.begin());
   };
-  const int nz = kNumLocal + (estimator_free ? 1 : 0);
+  const int nz = kNumLocal + (estimator_free ? 1 : 0) + (disturbance_free ? 3 : 0);
   // ∂x/∂z at hover (γ = 0, γ̇ = 0, R = I): n = [sβ, −cβ sα, −cβ cα] gives ∂n/∂α = −e_y,
   // ∂n/∂β = e_x and ṅ = (∂n/∂γ) γ̇; q = (cos(|δθ|/2), sin(|δθ|/2) δθ/|δθ|) gives ∂q_xyz/∂δθ = I/2.
   Eigen::MatrixXd phi = Eigen::MatrixXd::Zero(static_cast<int>(full.state_indices.size()), nz);
@@ -99,6 +107,9 @@ HoverModel LinearizeHover(const Scenario& scenario, bool estimator_free) {
   phi(row(plant + S::kCableRate + 1), Q::kSwingRate + 0) = -1.0;        // α̇
   phi(row(plant + S::kCableRate + 0), Q::kSwingRate + 1) = 1.0;         // β̇
   if (estimator_free) phi(row(estimator), kNumLocal) = 1.0;
+  if (disturbance_free) {
+    for (int k = 0; k < 3; ++k) phi(row(disturbance + k), nz - 3 + k) = 1.0;
+  }
   const LinearModel local = ExpressInCoordinates(full, phi, &out.invariance_residual);
   out.a = local.a;
   return out;
@@ -357,6 +368,87 @@ TEST(ClosedLoopLinearizationTest, FreeMassEstimateMatchesTheAugmentedLoop) {
     // simulated estimator has none.
     EXPECT_LT(lin.real().maxCoeff(), 0.0) << mp;
   }
+}
+
+TEST(ClosedLoopLinearizationTest, DisturbanceAdaptiveLoopMatchesTheAugmentedMatrix) {
+  // With m̂ and δ̂ free, the linearisation of the disturbance-adaptive diagram is the 14×14
+  // DisturbanceAdaptiveClosedLoopMatrix up to the attitude lag; the rows of the estimators and
+  // the entries through which δ̂ acts do not involve the tilt and are compared exactly.
+  for (double mp : {0.5, 1.0}) {
+    Scenario s = HoverScenario(mp, 1000.0);
+    s.controller = ControllerType::kDisturbanceAdaptive;
+    s.disturbance_estimator.rate = Eigen::Vector3d(1.0, 0.7, 1.5);
+    s.disturbance_estimator.leakage = Eigen::Vector3d(0.0, 0.2, 0.8);
+    LinearModelParameters model;
+    model.quadrotor_mass = s.vehicle.quadrotor_mass;
+    model.cable_length = s.vehicle.cable_length;
+    model.gravity = s.vehicle.gravity;
+    const Matrix14d aug = DisturbanceAdaptiveClosedLoopMatrix(PaperGainSchedule().Evaluate(mp), mp,
+                                                              model, s.disturbance_estimator);
+    const HoverModel h = LinearizeHover(s, true, true);
+    ASSERT_EQ(h.a.rows(), kNumLocal + 4);
+    EXPECT_LT(h.max_abs_xdot0, 1e-9);
+    // Map of the 14 coordinates of `aug` into the linearisation's.
+    int map[14];
+    for (int i = 0; i < 10; ++i) map[i] = i;
+    for (int i = 10; i < 14; ++i) map[i] = kNumLocal + (i - 10);
+    const int z = ClosedLoopState::kPositionError + 2, vz = ClosedLoopState::kVelocityError + 2;
+    for (int i : {z, vz, 10, 11, 12, 13}) {
+      for (int j : {0, 1, 2, 3, 4, 5, 10, 11, 12, 13}) {
+        EXPECT_NEAR(h.a(map[i], map[j]), aug(i, j), 1e-6) << mp << " " << i << " " << j;
+      }
+    }
+    // All 14 slow eigenvalues, to the first-order attitude-lag bound used for A2.
+    const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> solver(h.a.cast<std::complex<double>>());
+    double gap = 0;
+    const std::vector<int> slow = SlowestModes(solver.eigenvalues(), 14, &gap);
+    Eigen::VectorXcd lin(14);
+    for (int k = 0; k < 14; ++k) lin(k) = solver.eigenvalues()(slow[k]);
+    const double lag = 2.0 * s.attitude_damping_ratio / s.attitude_natural_frequency;
+    const double r = A2Eigenvalues(mp, s).cwiseAbs().maxCoeff();
+    EXPECT_LT(testing::EigenvalueSetDistance(lin, aug.eigenvalues()), lag * r * r) << mp;
+    // The closed forms of the blocks' characteristic polynomials have the matrix's roots, and
+    // their Hurwitz conditions agree with the eigenvalues.
+    const Eigen::VectorXcd ev = aug.eigenvalues();
+    for (const auto& [p, count] :
+         {std::pair{HorizontalDisturbanceCharacteristicPolynomial(
+                        XBetaGains(PaperGainSchedule().Evaluate(mp)), 1.0, 9.81,
+                        s.disturbance_estimator.rate.x(), s.disturbance_estimator.leakage.x()),
+                    5},
+          std::pair{VerticalDisturbanceCharacteristicPolynomial(
+                        PaperGainSchedule().Evaluate(mp), mp, model,
+                        s.disturbance_estimator.rate.z(), s.disturbance_estimator.leakage.z()),
+                    4}}) {
+      int roots = 0;
+      for (int k = 0; k < 14; ++k) {
+        std::complex<double> value = 0.0;
+        for (int c = 0; c < p.size(); ++c) value = value * ev(k) + p(c);
+        if (std::abs(value) < 1e-8 * (1.0 + std::pow(std::abs(ev(k)), p.size() - 1))) ++roots;
+      }
+      EXPECT_GE(roots, count) << mp;
+    }
+    const bool hurwitz = aug.eigenvalues().real().maxCoeff() < 0.0;
+    EXPECT_EQ(AllConditionsPass(DisturbanceAdaptiveConditions(PaperGainSchedule().Evaluate(mp), mp,
+                                                              model, s.disturbance_estimator)),
+              hurwitz);
+    EXPECT_TRUE(hurwitz);
+  }
+  // A rate the quintic's Hurwitz conditions reject is unstable in the matrix too.
+  DisturbanceEstimatorParameters fast;
+  fast.rate = Eigen::Vector3d(4.0, 4.0, 0.0);
+  const LinearModelParameters model;
+  const PositionGains gains = PaperGainSchedule().Evaluate(1.0);
+  EXPECT_FALSE(AllConditionsPass(DisturbanceAdaptiveConditions(gains, 1.0, model, fast)));
+  EXPECT_GT(
+      DisturbanceAdaptiveClosedLoopMatrix(gains, 1.0, model, fast).eigenvalues().real().maxCoeff(),
+      0.0);
+  // The Lyapunov matrix of the stable loop (eq. 81 for the augmented state) is positive.
+  DisturbanceEstimatorParameters nominal;
+  const LyapunovSolution lyapunov =
+      SolveContinuousLyapunov(DisturbanceAdaptiveClosedLoopMatrix(gains, 1.0, model, nominal));
+  EXPECT_TRUE(lyapunov.unique);
+  EXPECT_GT(lyapunov.min_eigenvalue, 0.0);
+  EXPECT_LT(lyapunov.residual_norm, 1e-8);
 }
 
 TEST(ClosedLoopLinearizationTest, FrozenWrongEstimateMatchesTheMassErrorLoop) {

@@ -1,0 +1,249 @@
+// The disturbance-adaptive controller (docs/disturbance.md): its estimator and law as pure
+// functions, the closed loop's equilibrium under a constant force (analytic), identifiability
+// of a vertical force against a mass error, anti-windup, the keys, and the augmented linear
+// loop against the numerical linearisation of the simulated diagram.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "closed_loop/closed_loop.h"
+#include "config/config_error.h"
+#include "config/scenario.h"
+#include "stability/disturbance_closed_loop.h"
+#include "systems/controllers/disturbance_adaptive_control_law.h"
+#include "systems/controllers/paper_gain_schedule.h"
+#include "systems/estimators/disturbance_estimator.h"
+#include "systems/plant/slung_load_dynamics.h"
+#include "systems/simulation/simulator.h"
+
+namespace slung {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+TEST(DisturbanceEstimatorTest, RateLawBoundAndHold) {
+  DisturbanceEstimatorParameters p;
+  p.rate = Eigen::Vector3d(1.0, 2.0, 3.0);
+  p.leakage = Eigen::Vector3d(0.0, 0.5, 1.0);
+  p.max_acceleration = 2.0;
+  const DisturbanceEstimator e(p);
+  const Eigen::Vector3d u(0.4, -0.2, 0.1);
+  const Eigen::Vector3d d(0.3, 0.6, -1.0);
+  const Eigen::Vector3d r = e.EstimateRate(d, u, false);
+  EXPECT_DOUBLE_EQ(r.x(), -1.0 * 0.4);
+  EXPECT_DOUBLE_EQ(r.y(), -2.0 * -0.2 - 0.5 * 0.6);
+  EXPECT_DOUBLE_EQ(r.z(), -3.0 * 0.1 - 1.0 * -1.0);
+  EXPECT_EQ(e.EstimateRate(d, u, true), Eigen::Vector3d::Zero());
+  // At the bound an outward rate is cut, an inward one kept.
+  const Eigen::Vector3d at_bound(2.0, -2.0, 0.0);
+  const Eigen::Vector3d r2 = e.EstimateRate(at_bound, Eigen::Vector3d(-1.0, 1.0, 0.0), false);
+  EXPECT_EQ(r2.x(), 0.0);
+  EXPECT_EQ(r2.y(), 0.0);
+  EXPECT_GT(e.EstimateRate(at_bound, Eigen::Vector3d(1.0, 0.0, 0.0), false).x(), 0.0 - 1e-300);
+  EXPECT_LT(e.EstimateRate(at_bound, Eigen::Vector3d(1.0, 0.0, 0.0), false).x(), 0.0);
+  // A vertical rate without leakage would leave the vertical force / mass direction neutral.
+  p.leakage.z() = 0.0;
+  EXPECT_THROW(DisturbanceEstimator{p}, std::invalid_argument);
+  p.leakage.z() = 1.0;
+  p.rate.x() = -1.0;
+  EXPECT_THROW(DisturbanceEstimator{p}, std::invalid_argument);
+}
+
+TEST(DisturbanceAdaptiveControlLawTest, IsVarParamMinusTheEstimatedForce) {
+  const ControllerModel model;
+  const PaperGainSchedule schedule;
+  const ParameterAdaptiveControlLaw nominal(model, schedule);
+  DisturbanceCompensation compensation;
+  const DisturbanceAdaptiveControlLaw law(model, schedule, compensation);
+  compensation.drag_compensation = true;
+  const DisturbanceAdaptiveControlLaw with_drag(model, schedule, compensation);
+  SlungLoadDynamics::SwingVector swing;
+  swing << 0.2, -0.1, 0.3, 0.4;
+  const auto x = SlungLoadDynamics::MakeState(Eigen::Vector3d(0.1, -0.2, 0.3),
+                                              Eigen::Vector3d(0.5, -0.4, 0.2), swing);
+  ReferenceSample ref;
+  ref.position = Eigen::Vector3d(1, 1, 1);
+  ref.velocity = Eigen::Vector3d(0.1, 0, 0);
+  ref.acceleration = Eigen::Vector3d(0, 0.2, 0);
+  const double m_hat = 0.7;
+  const Eigen::Vector3d d_hat(0.3, -0.5, 0.8);
+  PositionControlOutput a, b, c, zero;
+  nominal.Compute(x, ref, m_hat, &a);
+  law.Compute(x, ref, m_hat, &zero);
+  law.ComputeWithDisturbance(x, ref, m_hat, d_hat, &b);
+  with_drag.ComputeWithDisturbance(x, ref, m_hat, d_hat, &c);
+  EXPECT_EQ(zero.force, a.force);  // δ̂ = 0: the var-param law exactly
+  const Eigen::Vector3d n = x.segment<3>(SlungLoadState::kCableDirection).normalized();
+  const Eigen::Vector3d expected =
+      a.force -
+      (model.quadrotor_mass * Eigen::Matrix3d::Identity() + m_hat * n * n.transpose()) * d_hat;
+  EXPECT_LT((b.force - expected).norm(), 1e-12);
+  EXPECT_NEAR(b.thrust, b.force.norm(), 1e-12);
+  EXPECT_LT((b.desired_attitude.col(2) - b.force.normalized()).norm(), 1e-12);
+  EXPECT_EQ(b.u_q, a.u_q);  // the estimators see the same u_q
+  const Eigen::Vector3d v = x.segment<3>(SlungLoadState::kVelocity);
+  const Eigen::Vector3d drag = -0.172 * v - 0.0025 * v.norm() * v;
+  EXPECT_LT((c.force - (b.force - drag)).norm(), 1e-12);
+}
+
+// A steady wind on a vehicle at rest is a constant force F = μ1 w + μ2 |w| w on the quadrotor
+// (no payload drag). Flies `yaml` for `duration` and returns plant position, m̂ and δ̂.
+struct Equilibrium {
+  Eigen::Vector3d position, disturbance;
+  double mass = 0.0;
+};
+
+Equilibrium Fly(const Scenario& s, double duration) {
+  ClosedLoop loop = BuildClosedLoop(s, false);
+  Simulator simulator(*loop.diagram, nullptr, s.integrator);
+  simulator.Initialize();
+  simulator.AdvanceTo(duration);
+  const Context& root = simulator.get_context();
+  Equilibrium e;
+  e.position = loop.diagram->GetSubsystemContext(*loop.plant, root)
+                   .get_continuous_state()
+                   .segment<3>(SlungLoadState::kPosition);
+  e.mass = loop.diagram->GetSubsystemContext(*loop.mass_estimator, root).get_continuous_state()(0);
+  e.disturbance =
+      loop.diagram->GetSubsystemContext(*loop.disturbance_estimator, root).get_continuous_state();
+  return e;
+}
+
+constexpr const char* kSteadyForce = R"(
+payload: {mass: 0.5}
+initial_state: {position: [1, 1, 1]}
+trajectory: {type: set_point, position: [1, 1, 1]}
+controller:
+  type: disturbance_adaptive
+  initial_mass_estimate: 0.5
+  disturbance: {rate: [1, 1, 1], leakage: [0, 0, 1]}
+wind: {mean: [2, -1.5, 1]}
+simulation: {duration: 100}
+)";
+
+TEST(DisturbanceAdaptiveFlightTest, NoSteadyOffsetUnderAConstantForceInEveryAxis) {
+  const Scenario s = ParseScenario(kSteadyForce, "force.yaml");
+  const Eigen::Vector3d w = s.wind.mean;
+  const Eigen::Vector3d force = s.drag_mu1 * w + s.drag_mu2 * w.norm() * w;
+  const Equilibrium e = Fly(s, 100.0);
+  EXPECT_LT((e.position - Eigen::Vector3d::Ones()).norm(), 1e-5);
+  // The predicted pair of docs/disturbance.md §4.
+  const double mq = s.vehicle.quadrotor_mass, g = s.vehicle.gravity;
+  EXPECT_NEAR(e.disturbance.x(), force.x() / mq, 1e-5);
+  EXPECT_NEAR(e.disturbance.y(), force.y() / mq, 1e-5);
+  EXPECT_NEAR(e.disturbance.z(), 0.0, 1e-5);
+  EXPECT_NEAR(e.mass, 0.5 - force.z() / g, 1e-5);
+  // The paper's controller keeps the horizontal offset F/(m_q k_p) (vertical: m̂ absorbs it).
+  Scenario var_param = s;
+  var_param.controller = ControllerType::kVarParam;
+  ClosedLoop loop = BuildClosedLoop(var_param, false);
+  Simulator simulator(*loop.diagram, nullptr, var_param.integrator);
+  simulator.Initialize();
+  simulator.AdvanceTo(100.0);
+  const Eigen::Vector3d p = loop.diagram->GetSubsystemContext(*loop.plant, simulator.get_context())
+                                .get_continuous_state()
+                                .segment<3>(SlungLoadState::kPosition);
+  EXPECT_NEAR(p.x() - 1.0, force.x() / mq, 1e-3);  // k_p = 1
+  EXPECT_NEAR(p.y() - 1.0, force.y() / mq, 1e-3);
+}
+
+TEST(DisturbanceAdaptiveFlightTest, VerticalForceAndUnknownMassConvergeToThePredictedPair) {
+  // From m̂ = 0 with an upward force: the mass estimate takes the steady part (m_p − F_z/g),
+  // the leaky vertical estimate returns to zero, and neither drifts over a long flight.
+  Scenario s = ParseScenario(kSteadyForce, "force.yaml");
+  s.initial_mass_estimate = 0.0;
+  s.wind.mean = Eigen::Vector3d(0.0, 0.0, 2.0);
+  s.disturbance_estimator.rate = Eigen::Vector3d(1.0, 1.0, 2.0);
+  s.disturbance_estimator.leakage = Eigen::Vector3d(0.0, 0.0, 0.5);
+  const double fz = s.drag_mu1 * 2.0 + s.drag_mu2 * 4.0;
+  const double predicted = 0.5 - fz / s.vehicle.gravity;
+  s.duration = 100.0;
+  const Equilibrium at100 = Fly(s, 100.0);
+  s.duration = 200.0;
+  const Equilibrium at200 = Fly(s, 200.0);
+  EXPECT_NEAR(at100.mass, predicted, 1e-6);
+  EXPECT_NEAR(at100.disturbance.z(), 0.0, 1e-6);
+  EXPECT_NEAR(at200.mass, at100.mass, 1e-7);
+  EXPECT_NEAR(at200.disturbance.z(), at100.disturbance.z(), 1e-7);
+  EXPECT_LT((at200.position - Eigen::Vector3d::Ones()).norm(), 1e-6);
+  // Without leakage the vertical loop has an eigenvalue at zero: the direction is neutral.
+  const PaperGainSchedule schedule;
+  LinearModelParameters model;
+  const Eigen::VectorXd neutral =
+      VerticalDisturbanceCharacteristicPolynomial(schedule.Evaluate(0.5), 0.5, model, 2.0, 0.0);
+  EXPECT_EQ(neutral(4), 0.0);
+  const Eigen::VectorXd leaky =
+      VerticalDisturbanceCharacteristicPolynomial(schedule.Evaluate(0.5), 0.5, model, 2.0, 0.5);
+  EXPECT_GT(leaky(4), 0.0);
+}
+
+TEST(DisturbanceAdaptiveFlightTest, EstimatesHeldWhileRotorsSaturate) {
+  // The thrust-limited climb: the rotors saturate early on. The estimates stay bounded and the
+  // flight converges once the rotors are free again.
+  const Scenario s = ParseScenario(R"(
+payload: {mass: 1.2}
+trajectory: {type: set_point, position: [1, 1, 1]}
+controller: {type: disturbance_adaptive}
+rotors: {frame: x, arm_length: 0.17, yaw_coefficient: 0.016, max_thrust: 6.0, time_constant: 0.02}
+simulation: {duration: 40}
+)",
+                                   "limited.yaml");
+  ClosedLoop loop = BuildClosedLoop(s, false);
+  Simulator simulator(*loop.diagram, nullptr, s.integrator);
+  int saturated_samples = 0, moved_while_held = 0;
+  Eigen::Vector3d last = Eigen::Vector3d::Zero();
+  double last_time = 0.0;
+  bool held_before = false;
+  const System& hold = loop.diagram->GetSubsystemByName("saturation_check");
+  simulator.set_monitor([&](const Context& root) {
+    const Eigen::Vector3d d =
+        loop.diagram->GetSubsystemContext(*loop.disturbance_estimator, root).get_continuous_state();
+    const bool held = loop.diagram->GetSubsystemContext(hold, root).get_discrete_state()(0) > 0.5;
+    if (held && held_before && root.get_time() > last_time && (d - last).norm() > 1e-12) {
+      ++moved_while_held;
+    }
+    saturated_samples += held ? 1 : 0;
+    held_before = held;
+    last = d;
+    last_time = root.get_time();
+  });
+  simulator.Initialize();
+  simulator.AdvanceTo(40.0);
+  EXPECT_GT(saturated_samples, 0);
+  EXPECT_EQ(moved_while_held, 0);
+  const Context& root = simulator.get_context();
+  const Eigen::Vector3d p = loop.diagram->GetSubsystemContext(*loop.plant, root)
+                                .get_continuous_state()
+                                .segment<3>(SlungLoadState::kPosition);
+  EXPECT_LT((p - Eigen::Vector3d::Ones()).norm(), 1e-2);
+  const Eigen::Vector3d d =
+      loop.diagram->GetSubsystemContext(*loop.disturbance_estimator, root).get_continuous_state();
+  EXPECT_LT(d.cwiseAbs().maxCoeff(), 0.05);  // calm air: nothing left to cancel
+}
+
+TEST(DisturbanceAdaptiveKeysTest, BadGainsNameTheKey) {
+  auto parse = [](const std::string& controller) {
+    return ParseScenario("controller: {type: disturbance_adaptive, " + controller + "}\n",
+                         "gains.yaml");
+  };
+  EXPECT_THAT([&] { parse("disturbance: {rate: [1, -1, 0]}"); },
+              ThrowsMessage<ConfigError>(HasSubstr("key 'controller.disturbance.rate'")));
+  EXPECT_THAT([&] { parse("disturbance: {rate: [1, 1, 2], leakage: [0, 0, 0]}"); },
+              ThrowsMessage<ConfigError>(HasSubstr("key 'controller.disturbance.leakage'")));
+  EXPECT_THAT([&] { parse("disturbance: {max_acceleration: 0}"); },
+              ThrowsMessage<ConfigError>(HasSubstr("controller.disturbance.max_acceleration")));
+  EXPECT_THAT([] { ParseScenario("controller: {drag_compensation: true}\n", "vp.yaml"); },
+              ThrowsMessage<ConfigError>(HasSubstr("controller.drag_compensation")));
+  const Scenario s = parse("drag_compensation: true, disturbance: {rate: [2, 2, 1]}");
+  EXPECT_TRUE(s.drag_compensation);
+  EXPECT_EQ(s.disturbance_estimator.rate, Eigen::Vector3d(2, 2, 1));
+  nlohmann::json resolved = ScenarioToJson(s);
+  EXPECT_EQ(resolved["controller"]["disturbance"]["rate"], nlohmann::json::array({2.0, 2.0, 1.0}));
+  resolved["controller"].erase("gain_schedule_description");
+  EXPECT_EQ(ScenarioToJson(ParseScenario(resolved.dump(), "r.json")), ScenarioToJson(s));
+}
+
+}  // namespace
+}  // namespace slung
