@@ -20,6 +20,7 @@ void ReadSection(const ConfigReader& r, const std::string& section, const std::s
 void ReadController(const ConfigReader& r, const std::string& base, Scenario* s) {
   ReadSection(r, "controller", base, s);
   ReadSection(r.Child("attitude"), "controller.attitude", base, s);
+  ReadSection(r.Child("disturbance"), "controller.disturbance", base, s);
 }
 
 void ReadVehicle(const ConfigReader& r, const std::string& base, Scenario* s) {

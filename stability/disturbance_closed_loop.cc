@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "common/string_format.h"
+
 namespace slung {
 namespace {
 
@@ -85,14 +87,15 @@ std::vector<StabilityCondition> PolynomialHurwitzConditions(const Eigen::VectorX
   std::vector<StabilityCondition> conditions;
   auto add = [&](std::string name, double value, double scale) {
     StabilityCondition c;
-    c.name = std::string(block) + ": " + name;
+    c.name.reserve(block.size() + 2 + name.size());
+    c.name.append(block).append(": ").append(name);
     c.expression = name;
     c.value = value;
     c.scale = scale;
     c.pass = value > kConditionTolerance * scale;
     conditions.push_back(std::move(c));
   };
-  for (int i = 1; i <= n; ++i) add("a" + std::to_string(n - i), p(i), 0.0);
+  for (int i = 1; i <= n; ++i) add(StrFormat("a%d", n - i), p(i), 0.0);
   // Hurwitz matrix H(r, c) = p(2c − r + 1) (0-based), zero outside the coefficients.
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
   Eigen::MatrixXd h_abs = Eigen::MatrixXd::Zero(n, n);
@@ -110,7 +113,7 @@ std::vector<StabilityCondition> PolynomialHurwitzConditions(const Eigen::VectorX
     // costly; the product of row norms is an upper bound by Hadamard's inequality).
     double scale = 1.0;
     for (int r = 0; r < k; ++r) scale *= h_abs.block(r, 0, 1, k).norm();
-    add("Delta" + std::to_string(k), h.topLeftCorner(k, k).determinant(), scale);
+    add(StrFormat("Delta%d", k), h.topLeftCorner(k, k).determinant(), scale);
   }
   return conditions;
 }

@@ -1,7 +1,7 @@
 # A steady 3 m/s wind along x on the paper's point-to-point flight with a 0.8 kg payload (drag on
 # the quadrotor and on the payload, relative to the air), flown by the disturbance-adaptive
 # controller, which estimates and cancels the persistent force (docs/disturbance.md). With
-# `controller.type: var_param` the vehicle settles 0.56 m downwind of the set point.
+# `--set controller.type=var_param` the vehicle settles 0.56 m downwind of the set point.
 name: steady-wind-disturbance-adaptive
 payload:
   mass: 0.8
@@ -10,7 +10,6 @@ trajectory:
   position: [1, 1, 1]
 controller:
   type: disturbance_adaptive
-  disturbance: {rate: [1, 1, 0], leakage: [0, 0, 1], max_acceleration: 5}
 wind:
   mean: [3, 0, 0]                 # m/s
   payload_drag: {enabled: true}

@@ -41,7 +41,7 @@ TEST(DisturbanceEstimatorTest, RateLawBoundAndHold) {
   const Eigen::Vector3d r2 = e.EstimateRate(at_bound, Eigen::Vector3d(-1.0, 1.0, 0.0), false);
   EXPECT_EQ(r2.x(), 0.0);
   EXPECT_EQ(r2.y(), 0.0);
-  EXPECT_GT(e.EstimateRate(at_bound, Eigen::Vector3d(1.0, 0.0, 0.0), false).x(), 0.0 - 1e-300);
+  // An inward rate at the bound is kept.
   EXPECT_LT(e.EstimateRate(at_bound, Eigen::Vector3d(1.0, 0.0, 0.0), false).x(), 0.0);
   // A vertical rate without leakage would leave the vertical force / mass direction neutral.
   p.leakage.z() = 0.0;
@@ -221,6 +221,36 @@ simulation: {duration: 40}
   const Eigen::Vector3d d =
       loop.diagram->GetSubsystemContext(*loop.disturbance_estimator, root).get_continuous_state();
   EXPECT_LT(d.cwiseAbs().maxCoeff(), 0.05);  // calm air: nothing left to cancel
+}
+
+TEST(DisturbanceAdaptiveFlightTest, EstimatesHeldWhileTheCableIsSlack) {
+  // The fast descent of examples/scenarios/fast-descent-slack.yaml slackens the cable: neither
+  // m̂ nor δ̂ may move while it is slack.
+  Scenario s =
+      LoadScenario(std::string(SLUNG_SOURCE_DIR) + "/examples/scenarios/fast-descent-slack.yaml");
+  s.controller = ControllerType::kDisturbanceAdaptive;
+  s.disturbance_estimator.rate = Eigen::Vector3d(1.0, 1.0, 1.0);
+  ClosedLoop loop = BuildClosedLoop(s, false);
+  Simulator simulator(*loop.diagram, nullptr, s.integrator);
+  int slack_steps = 0, moved_while_slack = 0;
+  Eigen::Vector4d last = Eigen::Vector4d::Zero();
+  bool slack_before = false;
+  simulator.set_monitor([&](const Context& root) {
+    Eigen::Vector4d estimates;
+    estimates
+        << loop.diagram->GetSubsystemContext(*loop.mass_estimator, root).get_continuous_state()(0),
+        loop.diagram->GetSubsystemContext(*loop.disturbance_estimator, root).get_continuous_state();
+    const bool slack = loop.plant->mode_output().Eval(
+                           loop.diagram->GetSubsystemContext(*loop.plant, root))(0) > 0.5;
+    if (slack && slack_before && (estimates - last).norm() > 1e-12) ++moved_while_slack;
+    slack_steps += slack ? 1 : 0;
+    slack_before = slack;
+    last = estimates;
+  });
+  simulator.Initialize();
+  simulator.AdvanceTo(s.duration);
+  EXPECT_GT(slack_steps, 0);
+  EXPECT_EQ(moved_while_slack, 0);
 }
 
 TEST(DisturbanceAdaptiveKeysTest, BadGainsNameTheKey) {
