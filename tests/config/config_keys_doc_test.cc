@@ -239,6 +239,11 @@ TEST(ScenarioKeysDocTest, EveryPlainKeyIsReadAndWritten) {
       if (path != "measurement.swing_estimator.type") extra = ", type: kalman";
       yaml = "measurement: {noise: {swing: 0.01}, swing_estimator: {";
     }
+    // The disturbance-adaptive controller's keys need its type.
+    if (path.rfind("controller.disturbance.", 0) == 0) {
+      yaml = "controller: {type: disturbance_adaptive, disturbance: {";
+    }
+    if (path == "controller.drag_compensation") yaml = "controller: {type: disturbance_adaptive, ";
     const Scenario s = ParseScenario(yaml + leaf + ": " + value + extra + close + "\n", "key.yaml");
     std::string pointer = "/" + path;
     std::replace(pointer.begin(), pointer.end(), '.', '/');
