@@ -105,7 +105,9 @@ std::string FormatCertificateText(const StabilityCertificate& cert) {
         << "] 1/s, leakage sigma = ["
         << StrFormat("%.6g, %.6g, %.6g", d.leakage.x(), d.leakage.y(), d.leakage.z()) << "] 1/s\n"
         << "  pass = all Hurwitz conditions of the x-beta, y-alpha quintics and the z quartic > 0 "
-           "and max Re(lambda) <= -sigma; P solves A^T P + P A = -I\n";
+           "and max Re(lambda) <= -sigma; P solves A^T P + P A = -I (columns 'P2')\n"
+        << "  est. loop abs. = max Re(lambda) of the 11x11 loop with the mass estimator only; "
+           "informational, not part of pass\n";
   } else {
     out << "Stability certificate of the linear closed loop A2 (eq. 70)\n";
   }

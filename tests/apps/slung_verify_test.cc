@@ -182,5 +182,25 @@ TEST_F(SlungVerifyTest, UnwritableOutputExits2) {
   EXPECT_THAT(run.output, HasSubstr("no/such/dir/c.json"));
 }
 
+TEST_F(SlungVerifyTest, DisturbanceAdaptiveLoop) {
+  // The default rate is certified over 0.1–2 kg; c = 3 1/s is not at 1 kg (the x–β quintic);
+  // the spectral abscissa printed is that of the 14-state matrix, not of A2.
+  const CommandResult ok =
+      Slung("verify " + kPaper + " --controller disturbance_adaptive --masses 0.1:2:0.1");
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_THAT(ok.output, HasSubstr("disturbance-adaptive"));
+  const CommandResult fast =
+      Slung("verify " + kPaper + " --controller disturbance_adaptive --rate 3 3 0 --masses 1");
+  EXPECT_EQ(fast.exit_code, 4) << fast.output;
+  EXPECT_THAT(fast.output, HasSubstr("x-beta-d: Delta"));
+  EXPECT_EQ(Slung("verify " + kPaper + " --masses 1").exit_code, 0);  // A2 itself is stable
+  for (const std::string bad : {" --rate 1 -1 0", " --rate 1 1 1 --leakage 0 0 0"}) {
+    const CommandResult run =
+        Slung("verify " + kPaper + " --controller disturbance_adaptive" + bad);
+    EXPECT_EQ(run.exit_code, 2) << bad << run.output;
+  }
+  EXPECT_EQ(Slung("verify " + kPaper + " --controller pid").exit_code, 2);
+}
+
 }  // namespace
 }  // namespace slung
