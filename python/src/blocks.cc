@@ -1,0 +1,220 @@
+// The blocks from Python: the plant, controllers, estimators, sensors, actuators,
+// disturbances, trajectories and primitives, with their parameter structs (fields settable
+// by keyword: slung.HelixParameters(radius=2.0)).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bindings.h"
+#include "config/gain_schedule_yaml.h"
+#include "systems/actuators/rotor_mixer.h"
+#include "systems/controllers/geometric_attitude_controller.h"
+#include "systems/controllers/knot_gain_schedule.h"
+#include "systems/controllers/paper_gain_schedule.h"
+#include "systems/controllers/parameter_adaptive_position_controller.h"
+#include "systems/disturbances/drag_disturbance.h"
+#include "systems/disturbances/wind_model.h"
+#include "systems/estimators/mass_estimator.h"
+#include "systems/estimators/swing_kalman_filter.h"
+#include "systems/plant/quadrotor_slung_load_plant.h"
+#include "systems/primitives/adder.h"
+#include "systems/primitives/constant_vector_source.h"
+#include "systems/primitives/gain.h"
+#include "systems/primitives/vector_log_sink.h"
+#include "systems/primitives/zero_order_hold.h"
+#include "systems/sensors/state_sensor.h"
+#include "systems/trajectories/helix_trajectory.h"
+#include "systems/trajectories/minimum_jerk_trajectory.h"
+#include "systems/trajectories/set_point_trajectory.h"
+
+namespace slung::python {
+namespace {
+
+#define SLUNG_FIELD(T, f) .def_readwrite(#f, &T::f)
+
+void BindParameters(py::module_& m) {
+  py::class_<SlungLoadParameters>(m, "SlungLoadParameters")
+      .def(py::init<>()) SLUNG_FIELD(SlungLoadParameters, quadrotor_mass)
+          SLUNG_FIELD(SlungLoadParameters, payload_mass)
+              SLUNG_FIELD(SlungLoadParameters, cable_length)
+                  SLUNG_FIELD(SlungLoadParameters, gravity)
+                      SLUNG_FIELD(SlungLoadParameters, inertia_diagonal)
+                          SLUNG_FIELD(SlungLoadParameters, cable_restitution);
+  py::class_<ControllerModel>(m, "ControllerModel")
+      .def(py::init<>()) SLUNG_FIELD(ControllerModel, quadrotor_mass)
+          SLUNG_FIELD(ControllerModel, cable_length) SLUNG_FIELD(ControllerModel, gravity)
+              SLUNG_FIELD(ControllerModel, heading);
+  py::class_<PositionGains>(m, "PositionGains")
+      .def(py::init<>()) SLUNG_FIELD(PositionGains, kpq) SLUNG_FIELD(PositionGains, kdq)
+          SLUNG_FIELD(PositionGains, kpl) SLUNG_FIELD(PositionGains, kdl)
+              SLUNG_FIELD(PositionGains, km);
+  py::class_<AttitudeGains>(m, "AttitudeGains")
+      .def(py::init<>()) SLUNG_FIELD(AttitudeGains, kr) SLUNG_FIELD(AttitudeGains, komega)
+          .def_static("FromBandwidth", &AttitudeGains::FromBandwidth,
+                      py::arg("inertia_diagonal"), py::arg("natural_frequency") = 30.0,
+                      py::arg("damping_ratio") = 0.9);
+  using AttitudeOptions = GeometricAttitudeControllerOptions;
+  py::class_<AttitudeOptions>(m, "GeometricAttitudeControllerOptions")
+      .def(py::init<>()) SLUNG_FIELD(AttitudeOptions, inertia_diagonal)
+          SLUNG_FIELD(AttitudeOptions, use_default_gains) SLUNG_FIELD(AttitudeOptions, gains)
+              SLUNG_FIELD(AttitudeOptions, desired_rates_input);
+  py::class_<MassEstimatorOptions>(m, "MassEstimatorOptions")
+      .def(py::init<>()) SLUNG_FIELD(MassEstimatorOptions, initial_estimate)
+          SLUNG_FIELD(MassEstimatorOptions, max_estimate)
+              SLUNG_FIELD(MassEstimatorOptions, freeze_input);
+  py::class_<DragParameters>(m, "DragParameters")
+      .def(py::init<>()) SLUNG_FIELD(DragParameters, linear)
+          SLUNG_FIELD(DragParameters, quadratic) SLUNG_FIELD(DragParameters, wind_input);
+  py::class_<HelixParameters>(m, "HelixParameters")
+      .def(py::init<>()) SLUNG_FIELD(HelixParameters, radius)
+          SLUNG_FIELD(HelixParameters, angular_rate) SLUNG_FIELD(HelixParameters, climb_rate)
+              SLUNG_FIELD(HelixParameters, center);
+  py::class_<Waypoint>(m, "Waypoint")
+      .def(py::init<>()) SLUNG_FIELD(Waypoint, time) SLUNG_FIELD(Waypoint, position);
+  py::class_<DrydenParameters>(m, "DrydenParameters")
+      .def(py::init<>()) SLUNG_FIELD(DrydenParameters, sigma)
+          SLUNG_FIELD(DrydenParameters, scale_length) SLUNG_FIELD(DrydenParameters, airspeed)
+              SLUNG_FIELD(DrydenParameters, sample_period) SLUNG_FIELD(DrydenParameters, seed);
+  py::class_<Gust>(m, "Gust")
+      .def(py::init<>()) SLUNG_FIELD(Gust, start) SLUNG_FIELD(Gust, duration)
+          SLUNG_FIELD(Gust, amplitude) SLUNG_FIELD(Gust, direction);
+  py::class_<StateSensorParameters>(m, "StateSensorParameters")
+      .def(py::init<>()) SLUNG_FIELD(StateSensorParameters, sample_period)
+          SLUNG_FIELD(StateSensorParameters, position_std)
+              SLUNG_FIELD(StateSensorParameters, velocity_std)
+                  SLUNG_FIELD(StateSensorParameters, attitude_std)
+                      SLUNG_FIELD(StateSensorParameters, angular_velocity_std)
+                          SLUNG_FIELD(StateSensorParameters, swing_angle_std)
+                              SLUNG_FIELD(StateSensorParameters, swing_rate_std)
+                                  SLUNG_FIELD(StateSensorParameters, seed);
+  py::class_<SwingKalmanFilterParameters>(m, "SwingKalmanFilterParameters")
+      .def(py::init<>()) SLUNG_FIELD(SwingKalmanFilterParameters, cable_length)
+          SLUNG_FIELD(SwingKalmanFilterParameters, gravity)
+              SLUNG_FIELD(SwingKalmanFilterParameters, sample_period)
+                  SLUNG_FIELD(SwingKalmanFilterParameters, angle_std)
+                      SLUNG_FIELD(SwingKalmanFilterParameters, process_noise);
+  py::class_<RotorConfiguration> rotors(m, "RotorConfiguration");
+  py::enum_<RotorConfiguration::Frame>(rotors, "Frame")
+      .value("kX", RotorConfiguration::Frame::kX)
+      .value("kPlus", RotorConfiguration::Frame::kPlus);
+  rotors.def(py::init<>()) SLUNG_FIELD(RotorConfiguration, frame)
+      SLUNG_FIELD(RotorConfiguration, arm_length) SLUNG_FIELD(RotorConfiguration, yaw_coefficient)
+          SLUNG_FIELD(RotorConfiguration, min_thrust) SLUNG_FIELD(RotorConfiguration, max_thrust)
+              SLUNG_FIELD(RotorConfiguration, time_constant);
+}
+
+void BindSchedules(py::module_& m) {
+  py::class_<GainSchedule>(m, "GainSchedule")
+      .def("Evaluate", &GainSchedule::Evaluate, py::arg("payload_mass"))
+      .def("description", &GainSchedule::description);
+  py::class_<PaperGainSchedule, GainSchedule>(m, "PaperGainSchedule").def(py::init<>());
+  py::class_<KnotGainSchedule, GainSchedule>(m, "KnotGainSchedule");
+  m.def("LoadGainSchedule", &LoadGainSchedule, py::arg("path"),
+        "A gain-schedule YAML file (docs/design.md); raises ConfigError for bad input.");
+}
+
+void BindPlantAndControllers(py::module_& m) {
+  using Plant = QuadrotorSlungLoadPlant;
+  py::class_<Plant, LeafSystem>(m, "QuadrotorSlungLoadPlant")
+      .def(py::init<const SlungLoadParameters&, const std::optional<Eigen::VectorXd>&,
+                    std::string>(),
+           py::arg("parameters") = SlungLoadParameters{}, py::arg("initial_state") = py::none(),
+           py::arg("name") = "plant")
+      .def_static("MakeState",
+                  py::overload_cast<const Eigen::Vector3d&, double, double>(&Plant::MakeState),
+                  py::arg("position"), py::arg("alpha") = 0.0, py::arg("beta") = 0.0)
+      .def("SetPayloadMass", &Plant::SetPayloadMass, py::arg("context"), py::arg("mass"));
+  py::class_<ParameterAdaptivePositionController, LeafSystem>(
+      m, "ParameterAdaptivePositionController")
+      .def(py::init<const ControllerModel&, const GainSchedule&, std::string>(),
+           py::arg("model"), py::arg("schedule"), py::arg("name") = "position_controller");
+  py::class_<GeometricAttitudeController, LeafSystem>(m, "GeometricAttitudeController")
+      .def(py::init<const GeometricAttitudeControllerOptions&, std::string>(),
+           py::arg("options") = GeometricAttitudeControllerOptions{},
+           py::arg("name") = "attitude_controller");
+  py::class_<MassEstimator, LeafSystem>(m, "MassEstimator")
+      .def(py::init<const GainSchedule&, const MassEstimatorOptions&, std::string>(),
+           py::arg("schedule"), py::arg("options") = MassEstimatorOptions{},
+           py::arg("name") = "mass_estimator");
+  py::class_<SwingKalmanFilter, LeafSystem>(m, "SwingKalmanFilter")
+      .def(py::init<const SwingKalmanFilterParameters&, const std::optional<Eigen::VectorXd>&,
+                    std::string>(),
+           py::arg("parameters"), py::arg("initial_state") = py::none(),
+           py::arg("name") = "swing_filter");
+  py::class_<StateSensor, LeafSystem>(m, "StateSensor")
+      .def(py::init<const StateSensorParameters&, const std::optional<Eigen::VectorXd>&,
+                    std::string>(),
+           py::arg("parameters"), py::arg("initial_value") = py::none(),
+           py::arg("name") = "state_sensor");
+  py::class_<RotorMixer, LeafSystem>(m, "RotorMixer")
+      .def(py::init<const RotorConfiguration&, std::string>(), py::arg("configuration"),
+           py::arg("name") = "rotors");
+  py::class_<DragDisturbance, LeafSystem>(m, "DragDisturbance")
+      .def(py::init<const DragParameters&, std::string>(),
+           py::arg("parameters") = DragParameters{}, py::arg("name") = "drag");
+  py::class_<WindModel, LeafSystem>(m, "WindModel")
+      .def(py::init<const Eigen::Vector3d&, const DrydenParameters&, std::vector<Gust>,
+                    std::string>(),
+           py::arg("mean_wind"), py::arg("dryden") = DrydenParameters{},
+           py::arg("gusts") = std::vector<Gust>{}, py::arg("name") = "wind");
+}
+
+void BindTrajectoriesAndPrimitives(py::module_& m) {
+  py::class_<Trajectory, LeafSystem>(m, "Trajectory");
+  py::class_<SetPointTrajectory, Trajectory>(m, "SetPointTrajectory")
+      .def(py::init<const Eigen::Vector3d&, std::string>(), py::arg("position"),
+           py::arg("name") = "trajectory");
+  py::class_<HelixTrajectory, Trajectory>(m, "HelixTrajectory")
+      .def(py::init<const HelixParameters&, std::string>(),
+           py::arg("parameters") = HelixParameters{}, py::arg("name") = "trajectory");
+  py::class_<MinimumJerkTrajectory, Trajectory>(m, "MinimumJerkTrajectory")
+      .def(py::init<std::vector<Waypoint>, std::string>(), py::arg("waypoints"),
+           py::arg("name") = "trajectory");
+  py::class_<ConstantVectorSource, LeafSystem>(m, "ConstantVectorSource")
+      .def(py::init<const Eigen::VectorXd&, std::string>(), py::arg("value"),
+           py::arg("name") = "constant");
+  py::class_<Gain, LeafSystem>(m, "Gain")
+      .def(py::init<const Eigen::MatrixXd&, std::string>(), py::arg("k"),
+           py::arg("name") = "gain")
+      .def(py::init<double, int, std::string>(), py::arg("k"), py::arg("size"),
+           py::arg("name") = "gain");
+  py::class_<Adder, LeafSystem>(m, "Adder")
+      .def(py::init<int, int, std::string>(), py::arg("num_inputs"), py::arg("size"),
+           py::arg("name") = "adder");
+  py::class_<ZeroOrderHold, LeafSystem>(m, "ZeroOrderHold")
+      .def(py::init<double, int, std::string>(), py::arg("period"), py::arg("size"),
+           py::arg("name") = "zoh")
+      .def(py::init<double, const Eigen::VectorXd&, std::string>(), py::arg("period"),
+           py::arg("initial_value"), py::arg("name") = "zoh");
+  py::class_<VectorLogSink, LeafSystem>(m, "VectorLogSink")
+      .def(py::init<int, double, std::vector<std::string>, std::string>(), py::arg("size"),
+           py::arg("period"), py::arg("labels") = std::vector<std::string>{},
+           py::arg("name") = "logger")
+      .def(
+          "FindLog",
+          [](const VectorLogSink& sink, const Context& root) {
+            // A copy: the recording keeps growing while the simulation runs.
+            const TimeSeries& log = sink.FindLog(root);
+            py::dict out;
+            Eigen::VectorXd t = Eigen::Map<const Eigen::VectorXd>(log.times().data(), log.size());
+            out["t"] = t;
+            for (int c = 0; c < log.width(); ++c) {
+              const std::string label =
+                  log.labels().empty() ? "c" + std::to_string(c) : log.labels()[c];
+              out[py::str(label)] = log.Column(c);
+            }
+            return out;
+          },
+          py::arg("root_context"));
+}
+
+}  // namespace
+
+void BindBlocks(py::module_& m) {
+  BindParameters(m);
+  BindSchedules(m);
+  BindPlantAndControllers(m);
+  BindTrajectoriesAndPrimitives(m);
+}
+
+}  // namespace slung::python

@@ -1,0 +1,152 @@
+// Flights in one call: scenarios from files or dicts, dotted overrides as the CLI's --set, and
+// a flight's log as numpy views of the recorded TimeSeries.
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bindings.h"
+#include "closed_loop/flight_warnings.h"
+#include "closed_loop/scenario_runner.h"
+#include "common/version.h"
+#include "config/config_error.h"
+#include "config/scenario.h"
+#include "config/scenario_overlay.h"
+
+namespace slung::python {
+namespace {
+
+// A scenario as read: its text, where it came from, the overrides set over it, and the
+// resolved result.
+struct ScenarioHandle {
+  std::string text;
+  std::string path;  // the file; empty for a dict
+  std::string source;
+  std::string base_directory = ".";
+  ScenarioOverlay::Values overrides;  // dotted key -> value as YAML text
+  Scenario scenario;
+};
+
+// One flight with the CLI's summary.json (MakeSummary, the slung build, the warnings).
+struct Flight {
+  Scenario scenario;
+  FlightResult result;
+  nlohmann::json summary;
+  std::vector<std::string> warnings;
+};
+
+std::string SetsSource(const std::string& source, const ScenarioOverlay::Values& values) {
+  std::string s = source + " with";
+  for (const auto& [key, value] : values) s += " --set " + key + "=" + value;
+  return s;
+}
+
+// The overrides' effect, with the messages of `slung simulate --set` for a file.
+Scenario Resolve(const ScenarioHandle& h) {
+  if (h.overrides.empty()) {
+    return h.path.empty() ? ParseScenario(h.text, h.source, h.base_directory)
+                          : LoadScenario(h.path);
+  }
+  const std::string source = SetsSource(h.source, h.overrides);
+  const std::string path =
+      h.path.empty() ? (std::filesystem::path(h.base_directory) / "scenario").string() : h.path;
+  const ScenarioOverlay overlay(h.text, path, h.overrides, source);
+  return overlay.ParseBase(source);
+}
+
+ScenarioHandle LoadFile(const std::string& path) {
+  ScenarioHandle h;
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open the file (missing or unreadable)");
+  std::stringstream text;
+  text << in.rdbuf();
+  h.text = text.str();
+  h.path = path;
+  h.source = path;
+  h.scenario = LoadScenario(path);
+  return h;
+}
+
+ScenarioHandle ParseText(std::string text, std::string source, std::string base_directory) {
+  ScenarioHandle h;
+  h.text = std::move(text);
+  h.source = std::move(source);
+  h.base_directory = std::move(base_directory);
+  h.scenario = Resolve(h);
+  return h;
+}
+
+ScenarioHandle WithOverrides(const ScenarioHandle& base, const ScenarioOverlay::Values& values) {
+  ScenarioHandle h = base;
+  h.overrides.insert(h.overrides.end(), values.begin(), values.end());
+  h.scenario = Resolve(h);
+  return h;
+}
+
+std::unique_ptr<Flight> Fly(const ScenarioHandle& h) {
+  auto flight = std::make_unique<Flight>();
+  flight->scenario = h.scenario;
+  {
+    py::gil_scoped_release release;  // other Python threads run while this one integrates
+    flight->result = RunScenario(flight->scenario);
+    flight->summary = MakeSummary(flight->scenario, flight->result);
+    flight->summary["slung"] = SlungBuildJson();
+    flight->warnings = FlightWarnings(flight->result.log);
+    flight->summary["warnings"] = flight->warnings;
+  }
+  return flight;
+}
+
+// The log: "t" and every trajectory.csv column, as views into the flight's rows (a column is
+// a strided view; the flight object stays alive as long as any view does).
+py::dict LogArrays(py::object self) {
+  const Flight& flight = self.cast<const Flight&>();
+  const TimeSeries& log = flight.result.log;
+  py::dict out;
+  out["t"] = DoubleView(log.times().data(), log.size(), 1, self);
+  for (int c = 0; c < log.width(); ++c) {
+    const double* first = log.size() > 0 ? &log.value(0, c) : nullptr;
+    out[py::str(log.labels()[c])] = DoubleView(first, log.size(), log.width(), self);
+  }
+  return out;
+}
+
+}  // namespace
+
+void BindFlights(py::module_& m) {
+  py::class_<ScenarioHandle>(m, "_ScenarioHandle")
+      .def_readonly("text", &ScenarioHandle::text)
+      .def_readonly("path", &ScenarioHandle::path)
+      .def_readonly("source", &ScenarioHandle::source)
+      .def_readonly("overrides", &ScenarioHandle::overrides)
+      .def_property_readonly("name", [](const ScenarioHandle& h) { return h.scenario.name; })
+      .def_property_readonly("duration",
+                             [](const ScenarioHandle& h) { return h.scenario.duration; })
+      .def("resolved",
+           [](const ScenarioHandle& h) { return JsonToPython(ScenarioToJson(h.scenario)); });
+  m.def("_load_scenario_file", &LoadFile, py::arg("path"));
+  m.def("_parse_scenario_text", &ParseText, py::arg("text"), py::arg("source"),
+        py::arg("base_directory") = ".");
+  m.def("_with_overrides", &WithOverrides, py::arg("scenario"), py::arg("values"));
+  m.def("_fly", &Fly, py::arg("scenario"));
+
+  py::class_<Flight>(m, "_Flight")
+      .def("log", &LogArrays)
+      .def("columns",
+           [](const Flight& f) {
+             std::vector<std::string> c = {"t"};
+             c.insert(c.end(), f.result.log.labels().begin(), f.result.log.labels().end());
+             return c;
+           })
+      .def("summary", [](const Flight& f) { return JsonToPython(f.summary); })
+      .def("summary_json", [](const Flight& f) { return f.summary.dump(2); })
+      .def_readonly("warnings", &Flight::warnings)
+      .def_property_readonly("wall_time", [](const Flight& f) { return f.result.wall_time; })
+      .def_property_readonly("simulated_time",
+                             [](const Flight& f) { return f.result.simulated_time; });
+}
+
+}  // namespace slung::python

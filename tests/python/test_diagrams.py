@@ -1,0 +1,152 @@
+"""Diagrams from Python: the closed loop by hand, builder errors, LeafSystem subclasses."""
+import math
+
+import numpy as np
+import pytest
+
+import slung
+
+
+class PyDrag(slung.LeafSystem):
+    """The drag law of DragDisturbance (eq. 94 as read in docs/paper-errata.md), in Python."""
+
+    def __init__(self, mu1=0.172, mu2=0.0025):
+        super().__init__("drag")
+        self.mu1, self.mu2 = mu1, mu2
+        self.state = self.DeclareVectorInputPort("state", 19)
+        self.DeclareVectorOutputPort("force", 3, self.calc_force, slung.DirectFeedthrough.kYes)
+
+    def calc_force(self, context, force):
+        v = self.state.Eval(context)[3:6]
+        force[:] = -(self.mu1 + self.mu2 * math.sqrt(v @ v)) * v
+
+
+class Integrator(slung.LeafSystem):
+    """dx/dt = u with continuous state: checks state, derivatives and outputs."""
+
+    def __init__(self, x0):
+        super().__init__("integrator")
+        self.u = self.DeclareVectorInputPort("u", len(x0))
+        self.DeclareContinuousState(np.asarray(x0, float))
+        self.DeclareVectorOutputPort("y", len(x0), self.calc_y, slung.DirectFeedthrough.kNo)
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        derivatives[:] = self.u.Eval(context)
+
+    def calc_y(self, context, y):
+        y[:] = context.get_continuous_state()
+
+
+def closed_loop(drag, payload_mass=1.0, duration=4.0):
+    """The paper's point-to-point loop (examples/cpp/first_closed_loop.cc) with `drag`."""
+    vehicle = slung.SlungLoadParameters(payload_mass=payload_mass)
+    table2 = slung.PaperGainSchedule()
+    b = slung.DiagramBuilder()
+    plant = b.AddSystem(slung.QuadrotorSlungLoadPlant(
+        vehicle, slung.QuadrotorSlungLoadPlant.MakeState([0, 0, 0])))
+    ref = b.AddSystem(slung.SetPointTrajectory([1, 1, 1]))
+    pos = b.AddSystem(slung.ParameterAdaptivePositionController(slung.ControllerModel(), table2))
+    est = b.AddSystem(slung.MassEstimator(table2))
+    att = b.AddSystem(slung.GeometricAttitudeController())
+    b.AddSystem(drag)
+    zero = b.AddSystem(slung.ConstantVectorSource(np.zeros(3), "payload_force"))
+    log = b.AddSystem(slung.VectorLogSink(19, 0.01, [], "logger"))
+    b.Connect(plant.GetOutputPort("state"), pos.GetInputPort("state"))
+    b.Connect(ref.GetOutputPort("reference"), pos.GetInputPort("reference"))
+    b.Connect(est.GetOutputPort("mass_estimate"), pos.GetInputPort("mass_estimate"))
+    b.Connect(pos.GetOutputPort("u_q"), est.GetInputPort("u_q"))
+    b.Connect(plant.GetOutputPort("state"), att.GetInputPort("state"))
+    b.Connect(pos.GetOutputPort("desired_attitude"), att.GetInputPort("desired_attitude"))
+    b.Connect(pos.GetOutputPort("thrust"), plant.GetInputPort("thrust"))
+    b.Connect(att.GetOutputPort("torque"), plant.GetInputPort("torque"))
+    b.Connect(plant.GetOutputPort("state"), drag.GetInputPort("state"))
+    b.Connect(drag.GetOutputPort("force"), plant.GetInputPort("force_quadrotor"))
+    b.Connect(zero.get_output_port(0), plant.GetInputPort("force_payload"))
+    b.Connect(plant.GetOutputPort("state"), log.get_input_port(0))
+    diagram = b.Build("loop")
+    sim = slung.Simulator(diagram)
+    sim.AdvanceTo(duration)
+    return log.FindLog(sim.get_context()), sim
+
+
+def test_python_leaf_evaluates_the_cpp_law_to_1e12():
+    cpp, py = slung.DragDisturbance(), PyDrag()
+    cc, pc = cpp.CreateDefaultContext(), py.CreateDefaultContext()
+    rng = np.random.default_rng(1)
+    for _ in range(200):
+        x = rng.normal(scale=5.0, size=19)
+        cpp.GetInputPort("state").FixValue(cc, x)
+        py.GetInputPort("state").FixValue(pc, x)
+        f_cpp = cpp.GetOutputPort("force").Eval(cc)
+        f_py = py.GetOutputPort("force").Eval(pc)
+        assert np.max(np.abs(f_cpp - f_py)) <= 1e-12 * max(1.0, np.max(np.abs(f_cpp)))
+
+
+def test_python_leaf_inside_a_cpp_diagram_flies_like_the_cpp_block():
+    log_cpp, _ = closed_loop(slung.DragDisturbance())
+    log_py, sim = closed_loop(PyDrag())
+    np.testing.assert_array_equal(log_cpp["t"], log_py["t"])
+    for c in log_cpp:
+        np.testing.assert_allclose(log_py[c], log_cpp[c], rtol=0, atol=1e-12)
+    assert sim.statistics().steps > 0
+    # The flight is a real one: it closes in on the set point.
+    end = np.array([log_py[f"c{i}"][-1] for i in range(3)])
+    assert np.linalg.norm(end - 1.0) < 0.5
+
+
+def test_python_continuous_state_against_the_closed_form():
+    b = slung.DiagramBuilder()
+    src = b.AddSystem(slung.ConstantVectorSource(np.array([2.0, -1.0]), "rate"))
+    integ = b.AddSystem(Integrator([1.0, 0.5]))
+    b.Connect(src.get_output_port(0), integ.GetInputPort("u"))
+    b.ExportOutput(integ.GetOutputPort("y"), "y")
+    diagram = b.Build()
+    for config in (slung.SimulatorConfig(),
+                   slung.SimulatorConfig(integrator=slung.SimulatorConfig.Integrator.kRungeKutta4,
+                                         rk4_step_size=0.01)):
+        sim = slung.Simulator(diagram, config)
+        sim.AdvanceTo(3.0)
+        y = diagram.GetOutputPort("y").Eval(sim.get_context())
+        np.testing.assert_allclose(y, [1.0 + 2.0 * 3.0, 0.5 - 3.0], rtol=1e-9)
+
+
+def test_builder_errors_are_python_exceptions_with_the_builders_text():
+    b = slung.DiagramBuilder()
+    plant = b.AddSystem(slung.QuadrotorSlungLoadPlant())
+    gain = b.AddSystem(slung.Gain(2.0, 4, "g"))
+    b.Connect(plant.GetOutputPort("state"), gain.get_input_port(0))  # 19 -> 4
+    with pytest.raises(RuntimeError) as error:
+        b.Build()
+    text = str(error.value)
+    assert "Connect: size mismatch: output 'state' of 'plant' (19) -> input 'u' of 'g' (4)" in text
+    assert "not connected" in text or "neither connected nor exported" in text
+    with pytest.raises(Exception, match="already"):
+        b.AddSystem(slung.Gain(1.0, 1))
+
+
+def test_ports_by_name_and_a_system_added_twice():
+    g = slung.Gain(1.0, 3, "g")
+    with pytest.raises(IndexError, match="nope"):
+        g.GetInputPort("nope")
+    b = slung.DiagramBuilder()
+    b.AddSystem(g)
+    with pytest.raises(ValueError, match="already belongs"):
+        slung.DiagramBuilder().AddSystem(g)
+
+
+def test_python_exception_in_a_callback_becomes_a_simulation_error():
+    class Broken(Integrator):
+        def DoCalcTimeDerivatives(self, context, derivatives):
+            if context.get_time() > 0.5:
+                raise ZeroDivisionError("the prototype divided by zero")
+            derivatives[:] = 0.0
+
+    b = slung.DiagramBuilder()
+    src = b.AddSystem(slung.ConstantVectorSource(np.zeros(1), "rate"))
+    leaf = b.AddSystem(Broken([0.0]))
+    b.Connect(src.get_output_port(0), leaf.GetInputPort("u"))
+    sim = slung.Simulator(b.Build())
+    with pytest.raises(slung.SimulationError) as error:
+        sim.AdvanceTo(1.0)
+    assert "the prototype divided by zero" in str(error.value)
+    assert 0.5 <= error.value.time <= 1.0
