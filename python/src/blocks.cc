@@ -120,9 +120,14 @@ void BindPlantAndControllers(py::module_& m) {
                     std::string>(),
            py::arg("parameters") = SlungLoadParameters{}, py::arg("initial_state") = py::none(),
            py::arg("name") = "plant")
-      .def_static("MakeState",
-                  py::overload_cast<const Eigen::Vector3d&, double, double>(&Plant::MakeState),
-                  py::arg("position"), py::arg("alpha") = 0.0, py::arg("beta") = 0.0)
+      .def_static(
+          "MakeState",
+          [](const Eigen::Vector3d& position, double alpha, double beta, double alpha_dot,
+             double beta_dot) {
+            return Plant::MakeState(position, alpha, beta, alpha_dot, beta_dot);
+          },
+          py::arg("position"), py::arg("alpha") = 0.0, py::arg("beta") = 0.0,
+          py::arg("alpha_dot") = 0.0, py::arg("beta_dot") = 0.0)
       .def("SetPayloadMass", &Plant::SetPayloadMass, py::arg("context"), py::arg("mass"));
   py::class_<ParameterAdaptivePositionController, LeafSystem>(
       m, "ParameterAdaptivePositionController")
@@ -199,9 +204,9 @@ void BindTrajectoriesAndPrimitives(py::module_& m) {
             Eigen::VectorXd t = Eigen::Map<const Eigen::VectorXd>(log.times().data(), log.size());
             out["t"] = t;
             for (int c = 0; c < log.width(); ++c) {
-              const std::string label =
-                  log.labels().empty() ? "c" + std::to_string(c) : log.labels()[c];
-              out[py::str(label)] = log.Column(c);
+              py::str label = log.labels().empty() ? py::str("c{}").format(c)
+                                                   : py::str(log.labels()[c]);
+              out[label] = log.Column(c);
             }
             return out;
           },

@@ -1,5 +1,7 @@
 // Flights in one call: scenarios from files or dicts, dotted overrides as the CLI's --set, and
 // a flight's log as numpy views of the recorded TimeSeries.
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -36,6 +38,7 @@ struct Flight {
   FlightResult result;
   nlohmann::json summary;
   std::vector<std::string> warnings;
+  std::vector<double> rows;  // the log's rows, for numpy (LogArrays)
 };
 
 std::string SetsSource(const std::string& source, const ScenarioOverlay::Values& values) {
@@ -100,16 +103,23 @@ std::unique_ptr<Flight> Fly(const ScenarioHandle& h) {
   return flight;
 }
 
-// The log: "t" and every trajectory.csv column, as views into the flight's rows (a column is
-// a strided view; the flight object stays alive as long as any view does).
+// The log: "t" and every trajectory.csv column. "t" is a view of the recorded times; the
+// channels are strided views into one row-major copy of the recorded rows, made once per
+// flight (TimeSeries offers its rows only by value). Views keep the flight alive.
 py::dict LogArrays(py::object self) {
-  const Flight& flight = self.cast<const Flight&>();
+  Flight& flight = self.cast<Flight&>();
   const TimeSeries& log = flight.result.log;
+  if (flight.rows.size() != static_cast<size_t>(log.size()) * log.width()) {
+    flight.rows.resize(static_cast<size_t>(log.size()) * log.width());
+    for (int k = 0; k < log.size(); ++k) {
+      for (int c = 0; c < log.width(); ++c) flight.rows[k * log.width() + c] = log.value(k, c);
+    }
+  }
   py::dict out;
   out["t"] = DoubleView(log.times().data(), log.size(), 1, self);
   for (int c = 0; c < log.width(); ++c) {
-    const double* first = log.size() > 0 ? &log.value(0, c) : nullptr;
-    out[py::str(log.labels()[c])] = DoubleView(first, log.size(), log.width(), self);
+    out[py::str(log.labels()[c])] =
+        DoubleView(flight.rows.data() + c, log.size(), log.width(), self);
   }
   return out;
 }
@@ -132,6 +142,25 @@ void BindFlights(py::module_& m) {
         py::arg("base_directory") = ".");
   m.def("_with_overrides", &WithOverrides, py::arg("scenario"), py::arg("values"));
   m.def("_fly", &Fly, py::arg("scenario"));
+  // For bench/python_bench.py: the fastest of `repeats` in-process C++ flights (RunScenario,
+  // MakeSummary, warnings), with no Python in between, in seconds.
+  m.def(
+      "_cpp_flight_seconds",
+      [](const ScenarioHandle& h, int repeats) {
+        py::gil_scoped_release release;
+        double best = 1e300;
+        for (int i = 0; i < repeats; ++i) {
+          const auto start = std::chrono::steady_clock::now();
+          const FlightResult result = RunScenario(h.scenario);
+          nlohmann::json summary = MakeSummary(h.scenario, result);
+          summary["warnings"] = FlightWarnings(result.log);
+          best = std::min(best, std::chrono::duration<double>(
+                                    std::chrono::steady_clock::now() - start)
+                                    .count());
+        }
+        return best;
+      },
+      py::arg("scenario"), py::arg("repeats"));
 
   py::class_<Flight>(m, "_Flight")
       .def("log", &LogArrays)

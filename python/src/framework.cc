@@ -75,6 +75,15 @@ class PyLeafSystem : public LeafSystem {
   py::object self_;
 };
 
+// The Python-declared system behind `s`; C++ blocks declare everything in their constructors.
+PyLeafSystem& AsPy(LeafSystem& s) {
+  auto* py_leaf = dynamic_cast<PyLeafSystem*>(&s);
+  if (py_leaf == nullptr) {
+    throw std::logic_error("'" + s.name() + "' is a C++ block: its ports and state are fixed");
+  }
+  return *py_leaf;
+}
+
 // A builder that remembers whether it was built, so AddSystem never hands over a system it
 // would then destroy.
 struct Builder {
@@ -177,15 +186,32 @@ void BindSystems(py::module_& m) {
       .def("__repr__", [](const System& s) { return "<System '" + s.name() + "'>"; });
   py::class_<LeafSystem, PyLeafSystem, System>(m, "LeafSystem")
       .def(py::init_alias<std::string>(), py::arg("name"))
-      .def("DeclareContinuousState", &PyLeafSystem::DeclareState, py::arg("initial_value"))
-      .def("DeclareDiscreteState", &PyLeafSystem::DeclareDiscrete, py::arg("initial_value"))
-      .def("DeclareNumericParameters", &PyLeafSystem::DeclareParameters,
-           py::arg("default_value"))
-      .def("DeclareVectorInputPort", &PyLeafSystem::DeclareInput, internal, py::arg("name"),
-           py::arg("size"))
-      .def("DeclareVectorOutputPort", &PyLeafSystem::DeclareOutput, internal, py::arg("name"),
-           py::arg("size"), py::arg("calc"),
-           py::arg("direct_feedthrough") = DirectFeedthrough::kYes);
+      .def(
+          "DeclareContinuousState",
+          [](LeafSystem& s, const Eigen::VectorXd& x0) { AsPy(s).DeclareState(x0); },
+          py::arg("initial_value"))
+      .def(
+          "DeclareDiscreteState",
+          [](LeafSystem& s, const Eigen::VectorXd& x0) { AsPy(s).DeclareDiscrete(x0); },
+          py::arg("initial_value"))
+      .def(
+          "DeclareNumericParameters",
+          [](LeafSystem& s, const Eigen::VectorXd& p0) { AsPy(s).DeclareParameters(p0); },
+          py::arg("default_value"))
+      .def(
+          "DeclareVectorInputPort",
+          [](LeafSystem& s, std::string name, int size) -> const InputPort& {
+            return AsPy(s).DeclareInput(std::move(name), size);
+          },
+          internal, py::arg("name"), py::arg("size"))
+      .def(
+          "DeclareVectorOutputPort",
+          [](LeafSystem& s, std::string name, int size, py::function calc,
+             DirectFeedthrough feedthrough) -> const OutputPort& {
+            return AsPy(s).DeclareOutput(std::move(name), size, std::move(calc), feedthrough);
+          },
+          internal, py::arg("name"), py::arg("size"), py::arg("calc"),
+          py::arg("direct_feedthrough") = DirectFeedthrough::kYes);
   py::class_<Diagram, System>(m, "Diagram")
       .def("num_subsystems", &Diagram::num_subsystems)
       .def("GetSubsystemByName", &Diagram::GetSubsystemByName, internal, py::arg("name"))

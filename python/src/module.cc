@@ -24,12 +24,12 @@ py::object JsonToPython(const nlohmann::json& j) {
     case nlohmann::json::value_t::array: {
       py::list list;
       for (const nlohmann::json& item : j) list.append(JsonToPython(item));
-      return std::move(list);
+      return list;
     }
     case nlohmann::json::value_t::object: {
       py::dict dict;
       for (auto it = j.begin(); it != j.end(); ++it) dict[py::str(it.key())] = JsonToPython(*it);
-      return std::move(dict);
+      return dict;
     }
     default:
       return py::none();
@@ -63,7 +63,7 @@ void BindExceptions(py::module_& m) {
     } catch (const ConfigError& e) {
       config_error(e.what());
     } catch (const SimulationError& e) {
-      py::object error = simulation_error(e.what());
+      py::object error = py::handle(simulation_error.ptr())(e.what());
       error.attr("time") = e.time();
       error.attr("cause") = e.cause();
       PyErr_SetObject(simulation_error.ptr(), error.ptr());
