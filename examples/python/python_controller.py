@@ -56,7 +56,8 @@ def fly(make_controller, payload_mass=1.0, duration=20.0):
     attitude = b.AddSystem(slung.GeometricAttitudeController())
     drag = b.AddSystem(slung.DragDisturbance())
     zero = b.AddSystem(slung.ConstantVectorSource(np.zeros(3), "payload_force"))
-    logger = b.AddSystem(slung.VectorLogSink(2, 0.01, ["alpha", "beta"], "swing_log"))
+    logger = b.AddSystem(slung.VectorLogSink(4, 0.01, ["alpha", "beta", "alpha_dot", "beta_dot"],
+                                           "swing_log"))
     b.Connect(plant.GetOutputPort("state"), position.GetInputPort("state"))
     b.Connect(helix.GetOutputPort("reference"), position.GetInputPort("reference"))
     b.Connect(plant.GetOutputPort("state"), attitude.GetInputPort("state"))

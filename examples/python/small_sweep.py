@@ -42,9 +42,9 @@ def main():
     table = np.zeros(len(grid), dtype=[("payload_mass", "f8"), ("initial_estimate", "f8"),
                                        ("iae_x", "f8"), ("iae_z", "f8"), ("peak_swing", "f8"),
                                        ("final_estimate", "f8")])
-    for row, (mass, estimate), s in zip(table, grid, summaries):
-        row[:] = (mass, estimate, s["iae"]["x"], s["iae"]["z"], s["peak_swing"],
-                  s["final_mass_estimate"])
+    for i, ((mass, estimate), s) in enumerate(zip(grid, summaries)):
+        table[i] = (mass, estimate, s["iae"]["x"], s["iae"]["z"], s["peak_swing"],
+                    s["final_mass_estimate"])
     csv = out / "sweep.csv"
     np.savetxt(csv, table, delimiter=",", header=",".join(table.dtype.names), comments="",
                fmt="%.10g")

@@ -21,7 +21,8 @@ void BindBlocks(py::module_& m);
 void BindAnalysis(py::module_& m);
 
 /// A JSON value as Python objects (dict, list, float, int, bool, str, None); doubles keep
-/// every bit, so a summary equals the parsed summary.json exactly.
+/// every bit and non-finite ones become None (JSON's null), so a summary equals the parsed
+/// summary.json exactly.
 py::object JsonToPython(const nlohmann::json& j);
 
 /// A numpy view of `size` doubles at `data` spaced `stride` doubles apart, kept valid by

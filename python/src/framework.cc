@@ -55,7 +55,9 @@ class PyLeafSystem : public LeafSystem {
       f(py::cast(&c, py::return_value_policy::reference),
         DoubleView(out, n, 1, py::none(), /*writeable=*/true));
     } catch (py::error_already_set& e) {
-      throw std::runtime_error(e.what());
+      // "ZeroDivisionError: ..." without the traceback, which names only this module's frames.
+      throw std::runtime_error(py::str(e.type().attr("__name__")).cast<std::string>() + ": " +
+                               py::str(e.value()).cast<std::string>());
     }
   }
   void Call(size_t i, const Context& c, double* out, Eigen::Index n) const {

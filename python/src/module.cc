@@ -1,4 +1,5 @@
 // The extension module slung._slung; python/slung/__init__.py re-exports it.
+#include <cmath>
 #include <string>
 
 #include "bindings.h"
@@ -17,8 +18,11 @@ py::object JsonToPython(const nlohmann::json& j) {
       return py::int_(j.get<std::int64_t>());
     case nlohmann::json::value_t::number_unsigned:
       return py::int_(j.get<std::uint64_t>());
-    case nlohmann::json::value_t::number_float:
-      return py::float_(j.get<double>());
+    case nlohmann::json::value_t::number_float: {
+      // As in summary.json, where nlohmann writes a non-finite number as null.
+      const double v = j.get<double>();
+      return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none());
+    }
     case nlohmann::json::value_t::string:
       return py::str(j.get<std::string>());
     case nlohmann::json::value_t::array: {

@@ -148,5 +148,7 @@ def test_python_exception_in_a_callback_becomes_a_simulation_error():
     sim = slung.Simulator(b.Build())
     with pytest.raises(slung.SimulationError) as error:
         sim.AdvanceTo(1.0)
-    assert "the prototype divided by zero" in str(error.value)
-    assert 0.5 <= error.value.time <= 1.0
+    assert "ZeroDivisionError: the prototype divided by zero" in str(error.value)
+    # The time the integration had reached: the step that tried t > 0.5 started before it.
+    assert 0.0 < error.value.time < 1.0
+    assert f"t = {error.value.time:g} s" in str(error.value)
