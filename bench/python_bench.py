@@ -4,7 +4,8 @@ Python-defined leaf system inside a C++ diagram.
 
     PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py [--repeats 15]
 
-Figures are minima over the repeats (the machines are shared and noisy).
+Figures are the least CPU time of the calling thread over the repeats (the machines are
+shared and noisy, so wall time is not a fair measure).
 """
 import argparse
 import math
@@ -32,11 +33,12 @@ class PyDrag(slung.LeafSystem):
 
 
 def best(f, repeats):
+    """The least CPU time of this thread over `repeats` calls of f (the machines are shared)."""
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.thread_time()
         f()
-        times.append(time.perf_counter() - start)
+        times.append(time.thread_time() - start)
     return min(times)
 
 
@@ -79,9 +81,13 @@ def main():
     args = parser.parse_args()
     scenario = slung.load_scenario(ROOT / "examples/scenarios/paper-helix-1kg.yaml")
 
-    cpp = slung._slung._cpp_flight_seconds(scenario._handle, args.repeats)
-    py_call = best(lambda: slung.simulate(scenario), args.repeats)
-    py_full = best(lambda: (lambda r: (r.log, r.summary))(slung.simulate(scenario)), args.repeats)
+    # Interleaved, so that a change of the machine's load hits all three alike.
+    cpp = py_call = py_full = math.inf
+    for _ in range(args.repeats):
+        cpp = min(cpp, slung._slung._cpp_flight_cpu_seconds(scenario._handle, 1))
+        py_call = min(py_call, best(lambda: slung.simulate(scenario), 1))
+        py_full = min(py_full, best(lambda: (lambda r: (r.log, r.summary))(
+            slung.simulate(scenario)), 1))
     print("20-s paper helix, 1 kg (RunScenario + MakeSummary):")
     print(f"  C++ in-process           {cpp * 1e3:8.2f} ms")
     print(f"  slung.simulate()         {py_call * 1e3:8.2f} ms  ({py_call / cpp:.3f}x)")

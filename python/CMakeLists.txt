@@ -39,7 +39,7 @@ execute_process(COMMAND ${Python3_EXECUTABLE} -c
   "import sysconfig; print('dist-packages' if 'dist-packages' in sysconfig.get_path('platlib') else 'site-packages')"
   OUTPUT_VARIABLE slung_site OUTPUT_STRIP_TRAILING_WHITESPACE)
 set(SLUNG_PYTHON_INSTALL_DIR
-    "${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${slung_site}"
+    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${slung_site}"
     CACHE STRING "Where cmake --install puts the slung package (relative to the prefix)")
 install(TARGETS slung_python LIBRARY DESTINATION ${SLUNG_PYTHON_INSTALL_DIR}/slung)
 install(FILES ${SLUNG_PYTHON_FILES} DESTINATION ${SLUNG_PYTHON_INSTALL_DIR}/slung)

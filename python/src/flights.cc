@@ -1,7 +1,7 @@
 // Flights in one call: scenarios from files or dicts, dotted overrides as the CLI's --set, and
 // a flight's log as numpy views of the recorded TimeSeries.
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -40,6 +40,12 @@ struct Flight {
   std::vector<std::string> warnings;
   std::vector<double> rows;  // the log's rows, for numpy (LogArrays)
 };
+
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 std::string SetsSource(const std::string& source, const ScenarioOverlay::Values& values) {
   std::string s = source + " with";
@@ -142,21 +148,20 @@ void BindFlights(py::module_& m) {
         py::arg("base_directory") = ".");
   m.def("_with_overrides", &WithOverrides, py::arg("scenario"), py::arg("values"));
   m.def("_fly", &Fly, py::arg("scenario"));
-  // For bench/python_bench.py: the fastest of `repeats` in-process C++ flights (RunScenario,
-  // MakeSummary, warnings), with no Python in between, in seconds.
+  // For bench/python_bench.py: the least CPU time of this thread over `repeats` in-process
+  // C++ flights (RunScenario, MakeSummary, warnings), with no Python in between, in seconds.
+  // CPU time, because the machines that run it are shared.
   m.def(
-      "_cpp_flight_seconds",
+      "_cpp_flight_cpu_seconds",
       [](const ScenarioHandle& h, int repeats) {
         py::gil_scoped_release release;
         double best = 1e300;
         for (int i = 0; i < repeats; ++i) {
-          const auto start = std::chrono::steady_clock::now();
+          const double start = ThreadCpuSeconds();
           const FlightResult result = RunScenario(h.scenario);
           nlohmann::json summary = MakeSummary(h.scenario, result);
           summary["warnings"] = FlightWarnings(result.log);
-          best = std::min(best, std::chrono::duration<double>(
-                                    std::chrono::steady_clock::now() - start)
-                                    .count());
+          best = std::min(best, ThreadCpuSeconds() - start);
         }
         return best;
       },
