@@ -50,9 +50,8 @@ void BindParameters(py::module_& m) {
               SLUNG_FIELD(PositionGains, km);
   py::class_<AttitudeGains>(m, "AttitudeGains")
       .def(py::init<>()) SLUNG_FIELD(AttitudeGains, kr) SLUNG_FIELD(AttitudeGains, komega)
-          .def_static("FromBandwidth", &AttitudeGains::FromBandwidth,
-                      py::arg("inertia_diagonal"), py::arg("natural_frequency") = 30.0,
-                      py::arg("damping_ratio") = 0.9);
+      .def_static("FromBandwidth", &AttitudeGains::FromBandwidth, py::arg("inertia_diagonal"),
+                  py::arg("natural_frequency") = 30.0, py::arg("damping_ratio") = 0.9);
   using AttitudeOptions = GeometricAttitudeControllerOptions;
   py::class_<AttitudeOptions>(m, "GeometricAttitudeControllerOptions")
       .def(py::init<>()) SLUNG_FIELD(AttitudeOptions, inertia_diagonal)
@@ -63,8 +62,8 @@ void BindParameters(py::module_& m) {
           SLUNG_FIELD(MassEstimatorOptions, max_estimate)
               SLUNG_FIELD(MassEstimatorOptions, freeze_input);
   py::class_<DragParameters>(m, "DragParameters")
-      .def(py::init<>()) SLUNG_FIELD(DragParameters, linear)
-          SLUNG_FIELD(DragParameters, quadratic) SLUNG_FIELD(DragParameters, wind_input);
+      .def(py::init<>()) SLUNG_FIELD(DragParameters, linear) SLUNG_FIELD(DragParameters, quadratic)
+          SLUNG_FIELD(DragParameters, wind_input);
   py::class_<HelixParameters>(m, "HelixParameters")
       .def(py::init<>()) SLUNG_FIELD(HelixParameters, radius)
           SLUNG_FIELD(HelixParameters, angular_rate) SLUNG_FIELD(HelixParameters, climb_rate)
@@ -75,9 +74,8 @@ void BindParameters(py::module_& m) {
       .def(py::init<>()) SLUNG_FIELD(DrydenParameters, sigma)
           SLUNG_FIELD(DrydenParameters, scale_length) SLUNG_FIELD(DrydenParameters, airspeed)
               SLUNG_FIELD(DrydenParameters, sample_period) SLUNG_FIELD(DrydenParameters, seed);
-  py::class_<Gust>(m, "Gust")
-      .def(py::init<>()) SLUNG_FIELD(Gust, start) SLUNG_FIELD(Gust, duration)
-          SLUNG_FIELD(Gust, amplitude) SLUNG_FIELD(Gust, direction);
+  py::class_<Gust>(m, "Gust").def(py::init<>()) SLUNG_FIELD(Gust, start) SLUNG_FIELD(Gust, duration)
+      SLUNG_FIELD(Gust, amplitude) SLUNG_FIELD(Gust, direction);
   py::class_<StateSensorParameters>(m, "StateSensorParameters")
       .def(py::init<>()) SLUNG_FIELD(StateSensorParameters, sample_period)
           SLUNG_FIELD(StateSensorParameters, position_std)
@@ -129,10 +127,10 @@ void BindPlantAndControllers(py::module_& m) {
           py::arg("position"), py::arg("alpha") = 0.0, py::arg("beta") = 0.0,
           py::arg("alpha_dot") = 0.0, py::arg("beta_dot") = 0.0)
       .def("SetPayloadMass", &Plant::SetPayloadMass, py::arg("context"), py::arg("mass"));
-  py::class_<ParameterAdaptivePositionController, LeafSystem>(
-      m, "ParameterAdaptivePositionController")
-      .def(py::init<const ControllerModel&, const GainSchedule&, std::string>(),
-           py::arg("model"), py::arg("schedule"), py::arg("name") = "position_controller");
+  py::class_<ParameterAdaptivePositionController, LeafSystem>(m,
+                                                              "ParameterAdaptivePositionController")
+      .def(py::init<const ControllerModel&, const GainSchedule&, std::string>(), py::arg("model"),
+           py::arg("schedule"), py::arg("name") = "position_controller");
   py::class_<GeometricAttitudeController, LeafSystem>(m, "GeometricAttitudeController")
       .def(py::init<const GeometricAttitudeControllerOptions&, std::string>(),
            py::arg("options") = GeometricAttitudeControllerOptions{},
@@ -155,8 +153,8 @@ void BindPlantAndControllers(py::module_& m) {
       .def(py::init<const RotorConfiguration&, std::string>(), py::arg("configuration"),
            py::arg("name") = "rotors");
   py::class_<DragDisturbance, LeafSystem>(m, "DragDisturbance")
-      .def(py::init<const DragParameters&, std::string>(),
-           py::arg("parameters") = DragParameters{}, py::arg("name") = "drag");
+      .def(py::init<const DragParameters&, std::string>(), py::arg("parameters") = DragParameters{},
+           py::arg("name") = "drag");
   py::class_<WindModel, LeafSystem>(m, "WindModel")
       .def(py::init<const Eigen::Vector3d&, const DrydenParameters&, std::vector<Gust>,
                     std::string>(),
@@ -179,8 +177,7 @@ void BindTrajectoriesAndPrimitives(py::module_& m) {
       .def(py::init<const Eigen::VectorXd&, std::string>(), py::arg("value"),
            py::arg("name") = "constant");
   py::class_<Gain, LeafSystem>(m, "Gain")
-      .def(py::init<const Eigen::MatrixXd&, std::string>(), py::arg("k"),
-           py::arg("name") = "gain")
+      .def(py::init<const Eigen::MatrixXd&, std::string>(), py::arg("k"), py::arg("name") = "gain")
       .def(py::init<double, int, std::string>(), py::arg("k"), py::arg("size"),
            py::arg("name") = "gain");
   py::class_<Adder, LeafSystem>(m, "Adder")
@@ -204,8 +201,8 @@ void BindTrajectoriesAndPrimitives(py::module_& m) {
             Eigen::VectorXd t = Eigen::Map<const Eigen::VectorXd>(log.times().data(), log.size());
             out["t"] = t;
             for (int c = 0; c < log.width(); ++c) {
-              py::str label = log.labels().empty() ? py::str("c{}").format(c)
-                                                   : py::str(log.labels()[c]);
+              py::str label =
+                  log.labels().empty() ? py::str("c{}").format(c) : py::str(log.labels()[c]);
               out[label] = log.Column(c);
             }
             return out;

@@ -67,8 +67,8 @@ class PyLeafSystem : public LeafSystem {
   void DoCalcTimeDerivatives(const Context& c,
                              Eigen::Ref<Eigen::VectorXd> derivatives) const override {
     py::gil_scoped_acquire gil;
-    py::function f = py::get_override(static_cast<const PyLeafSystem*>(this),
-                                      "DoCalcTimeDerivatives");
+    py::function f =
+        py::get_override(static_cast<const PyLeafSystem*>(this), "DoCalcTimeDerivatives");
     if (!f) throw std::logic_error(name() + ": has continuous state but no DoCalcTimeDerivatives");
     Invoke(f, c, derivatives.data(), derivatives.size());
   }
@@ -171,8 +171,7 @@ void BindSystems(py::module_& m) {
       .def("num_input_ports", &System::num_input_ports)
       .def("num_output_ports", &System::num_output_ports)
       .def("num_continuous_states", &System::num_continuous_states)
-      .def("get_input_port", py::overload_cast<int>(&System::get_input_port, py::const_),
-           internal)
+      .def("get_input_port", py::overload_cast<int>(&System::get_input_port, py::const_), internal)
       .def("get_output_port", py::overload_cast<int>(&System::get_output_port, py::const_),
            internal)
       .def("GetInputPort", &System::GetInputPort, internal, py::arg("name"))
@@ -217,9 +216,8 @@ void BindSystems(py::module_& m) {
   py::class_<Diagram, System>(m, "Diagram")
       .def("num_subsystems", &Diagram::num_subsystems)
       .def("GetSubsystemByName", &Diagram::GetSubsystemByName, internal, py::arg("name"))
-      .def("GetSubsystemContext", &Diagram::GetSubsystemContext,
-           py::return_value_policy::reference, py::keep_alive<0, 3>(), py::arg("system"),
-           py::arg("context"))
+      .def("GetSubsystemContext", &Diagram::GetSubsystemContext, py::return_value_policy::reference,
+           py::keep_alive<0, 3>(), py::arg("system"), py::arg("context"))
       .def("GetMutableSubsystemContext", &Diagram::GetMutableSubsystemContext,
            py::return_value_policy::reference, py::keep_alive<0, 3>(), py::arg("system"),
            py::arg("context"));
@@ -236,7 +234,9 @@ void BindSystems(py::module_& m) {
           py::arg("system"))
       .def(
           "Connect",
-          [](Builder& b, const OutputPort& out, const InputPort& in) { b.builder.Connect(out, in); },
+          [](Builder& b, const OutputPort& out, const InputPort& in) {
+            b.builder.Connect(out, in);
+          },
           py::arg("source"), py::arg("destination"))
       .def(
           "ExportInput",

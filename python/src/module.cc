@@ -53,8 +53,7 @@ py::array DoubleView(const double* data, py::ssize_t size, py::ssize_t stride, p
 void BindExceptions(py::module_& m) {
   // ConfigError is bad input, hence a ValueError; SimulationError keeps time and cause.
   static py::exception<ConfigError> config_error(m, "ConfigError", PyExc_ValueError);
-  static py::exception<SimulationError> simulation_error(m, "SimulationError",
-                                                         PyExc_RuntimeError);
+  static py::exception<SimulationError> simulation_error(m, "SimulationError", PyExc_RuntimeError);
   config_error.doc() =
       "Bad input (scenario, gain schedule, override): the message names the file, the key and "
       "the expected range.";
