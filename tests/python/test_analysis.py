@@ -66,3 +66,22 @@ def test_linearize_a_diagram_at_a_context():
     np.testing.assert_allclose(model.B, [[1.0, 2.0], [0.0, -1.0]], atol=1e-9)
     np.testing.assert_allclose(model.C, 3.0 * np.eye(2), atol=1e-9)
     np.testing.assert_allclose(model.xdot0, [0.3 - 0.4, 0.2], atol=1e-12)
+
+
+def test_sweep_rows_are_the_flights_of_their_scenarios():
+    sweep = ROOT / "examples" / "sweeps" / "p2p-mass-grid.yaml"
+    result = slung.sweep(str(sweep), jobs=2, max_flights=6)
+    assert list(result["index"]) == list(range(6))
+    again = slung.sweep(str(sweep), jobs=1, max_flights=6)  # independent of the threads
+    for name, values in result["metrics"].items():
+        np.testing.assert_array_equal(values, again["metrics"][name])
+    masses = result["parameters"]["payload.mass"]
+    assert set(masses) <= {0.25, 0.5, 0.75, 1.0, 1.25, 1.5}
+    for i in range(6):  # each row is the flight of its scenario, flown alone
+        summary = slung.simulate(ROOT / "examples/scenarios/paper-p2p-1kg.yaml", **{
+            "payload.mass": masses[i],
+            "controller.initial_mass_estimate":
+                result["parameters"]["controller.initial_mass_estimate"][i],
+            "seed": int(result["seed"][i])}).summary
+        assert result["metrics"]["final_mass_estimate"][i] == summary["final_mass_estimate"]
+        assert result["metrics"]["peak_swing"][i] == summary["peak_swing"]
