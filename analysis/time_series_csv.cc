@@ -1,29 +1,50 @@
 #include "analysis/time_series_csv.h"
 
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include "common/atomic_file.h"
+#include "common/string_format.h"
 
 namespace slung {
 namespace {
 
-void AppendNumber(double v, int digits, std::string* out) {
-  if (std::isnan(v)) {
-    *out += "nan";
-    return;
+void CheckDigits(int significant_digits) {
+  if (significant_digits < 1 || significant_digits > 17) {
+    throw std::invalid_argument("FormatCsv: significant digits must be in [1, 17]");
   }
-  if (std::isinf(v)) {
-    *out += v > 0 ? "inf" : "-inf";
-    return;
+}
+
+void AppendHeader(const TimeSeries& series, std::string* out) {
+  *out += 't';
+  for (int c = 0; c < series.width(); ++c) {
+    *out += ',';
+    if (series.labels().empty()) {
+      *out += 'c';
+      *out += std::to_string(c);
+    } else {
+      *out += series.labels()[c];
+    }
   }
-  char buffer[64];
-  // snprintf formats in the C locale unless the program called setlocale(LC_NUMERIC, ...).
-  const int n = std::snprintf(buffer, sizeof(buffer), "%.*g", digits, v);
-  out->append(buffer, static_cast<size_t>(n));
+  *out += '\n';
+}
+
+// Sample k as one line, written into `row` (room for width + 1 numbers); returns its end.
+char* WriteRow(const TimeSeries& series, int k, int digits, char* row) {
+  char* p = WriteSignificant(series.time(k), digits, row);
+  for (int c = 0; c < series.width(); ++c) {
+    *p++ = ',';
+    p = WriteSignificant(series.value(k, c), digits, p);
+  }
+  *p++ = '\n';
+  return p;
+}
+
+size_t RowCapacity(const TimeSeries& series) {
+  return static_cast<size_t>(series.width() + 1) * (kMaxSignificantChars + 1) + 1;
 }
 
 std::vector<std::string> SplitCommas(const std::string& line) {
@@ -55,35 +76,35 @@ double ParseNumber(const std::string& field, const std::string& source, int line
 }  // namespace
 
 std::string FormatCsv(const TimeSeries& series, int significant_digits) {
-  if (significant_digits < 1 || significant_digits > 17) {
-    throw std::invalid_argument("FormatCsv: significant digits must be in [1, 17]");
-  }
-  std::string out = "t";
-  for (int c = 0; c < series.width(); ++c) {
-    out += ',';
-    if (series.labels().empty()) {
-      out += 'c';
-      out += std::to_string(c);
-    } else {
-      out += series.labels()[c];
-    }
-  }
-  out += '\n';
-  out.reserve(out.size() + static_cast<size_t>(series.size()) * (series.width() + 1) * 12);
+  CheckDigits(significant_digits);
+  std::string out;
+  AppendHeader(series, &out);
+  std::vector<char> row(RowCapacity(series));
   for (int k = 0; k < series.size(); ++k) {
-    AppendNumber(series.time(k), significant_digits, &out);
-    for (int c = 0; c < series.width(); ++c) {
-      out += ',';
-      AppendNumber(series.value(k, c), significant_digits, &out);
-    }
-    out += '\n';
+    out.append(row.data(), WriteRow(series, k, significant_digits, row.data()));
   }
   return out;
 }
 
 void WriteCsv(const std::string& path, const TimeSeries& series, int significant_digits,
               const AtomicWriteOptions& options) {
-  WriteFileAtomically(path, FormatCsv(series, significant_digits), options);
+  CheckDigits(significant_digits);
+  // Streamed through one buffer: memory stays the log's own, whatever the flight's length.
+  constexpr size_t kChunk = 1 << 16;
+  std::string chunk;
+  chunk.reserve(kChunk + RowCapacity(series));
+  AppendHeader(series, &chunk);
+  std::vector<char> row(RowCapacity(series));
+  AtomicFileWriter writer(path, options);
+  for (int k = 0; k < series.size(); ++k) {
+    chunk.append(row.data(), WriteRow(series, k, significant_digits, row.data()));
+    if (chunk.size() >= kChunk) {
+      writer.Write(chunk);
+      chunk.clear();
+    }
+  }
+  writer.Write(chunk);
+  writer.Commit();
 }
 
 TimeSeries ParseCsv(const std::string& text, const std::string& source) {

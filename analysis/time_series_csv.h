@@ -8,12 +8,13 @@
 namespace slung {
 
 /// CSV text of `series`: a header row "t,<labels...>" (columns without labels are named
-/// c0, c1, ...) and one row per sample, every number printed with printf "%.<digits>g" in the
-/// C locale, so the same inputs always give the same bytes. NaN and infinities print as
-/// nan, inf, -inf. Lines end in '\n'.
+/// c0, c1, ...) and one row per sample, every number as printf "%.<digits>g" prints it in the
+/// C locale (AppendSignificant), so the same inputs always give the same bytes. NaN and infinities
+/// print as nan, inf, -inf. Lines end in '\n'.
 std::string FormatCsv(const TimeSeries& series, int significant_digits = 10);
 
-/// FormatCsv written atomically to `path`.
+/// FormatCsv's bytes written atomically to `path`, streamed through one reused buffer (no
+/// whole-file string: memory beyond the series itself stays constant).
 void WriteCsv(const std::string& path, const TimeSeries& series, int significant_digits = 10,
               const AtomicWriteOptions& options = {});
 

@@ -42,41 +42,65 @@ void FsyncDirectory(const std::string& path) {
 FileError::FileError(std::string path, const std::string& reason)
     : std::runtime_error("'" + path + "': " + reason), path_(std::move(path)) {}
 
-void WriteFileAtomically(const std::string& path, const std::string& contents,
-                         const AtomicWriteOptions& options) {
-  if (path.empty()) throw FileError(path, "cannot write: empty path");
-  std::string temp;
-  int fd = -1;
-  for (int attempt = 0; attempt < 16 && fd < 0; ++attempt) {
-    temp = TemporaryName(path);
-    fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && errno != EEXIST) break;
+AtomicFileWriter::AtomicFileWriter(std::string path, AtomicWriteOptions options)
+    : path_(std::move(path)), options_(options) {
+  if (path_.empty()) throw FileError(path_, "cannot write: empty path");
+  for (int attempt = 0; attempt < 16 && fd_ < 0; ++attempt) {
+    temp_ = TemporaryName(path_);
+    fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd_ < 0 && errno != EEXIST) break;
   }
-  if (fd < 0) {
-    throw FileError(path, "cannot create a temporary file beside it: " + ErrnoText(errno));
+  if (fd_ < 0) {
+    throw FileError(path_, "cannot create a temporary file beside it: " + ErrnoText(errno));
   }
-  auto fail = [&](const std::string& what, int err) {
-    if (fd >= 0) ::close(fd);
-    ::unlink(temp.c_str());
-    throw FileError(path, what + ": " + ErrnoText(err));
-  };
-  const char* data = contents.data();
-  size_t remaining = contents.size();
-  while (remaining > 0) {
-    const ssize_t n = ::write(fd, data, remaining);
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(temp_.c_str());
+  }
+}
+
+void AtomicFileWriter::Fail(const std::string& what, int err) {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  ::unlink(temp_.c_str());
+  throw FileError(path_, what + ": " + ErrnoText(err));
+}
+
+void AtomicFileWriter::Write(const char* data, size_t size) {
+  if (fd_ < 0) throw FileError(path_, "cannot write: the file is already committed or failed");
+  while (size > 0) {
+    const ssize_t n = ::write(fd_, data, size);
     if (n < 0) {
       if (errno == EINTR) continue;
-      fail("cannot write", errno);
+      Fail("cannot write", errno);
     }
     data += n;
-    remaining -= static_cast<size_t>(n);
+    size -= static_cast<size_t>(n);
   }
-  if (options.fsync && ::fsync(fd) != 0) fail("cannot fsync", errno);
-  const int closed = ::close(fd);
-  fd = -1;
-  if (closed != 0) fail("cannot close", errno);
-  if (::rename(temp.c_str(), path.c_str()) != 0) fail("cannot rename the temporary file", errno);
-  if (options.fsync) FsyncDirectory(path);
+}
+
+void AtomicFileWriter::Commit() {
+  if (fd_ < 0) throw FileError(path_, "cannot commit: the file is already committed or failed");
+  if (options_.fsync && ::fsync(fd_) != 0) Fail("cannot fsync", errno);
+  const int closed = ::close(fd_);
+  fd_ = -1;
+  if (closed != 0) Fail("cannot close", errno);
+  if (::rename(temp_.c_str(), path_.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(temp_.c_str());
+    throw FileError(path_, "cannot rename the temporary file: " + ErrnoText(err));
+  }
+  if (options_.fsync) FsyncDirectory(path_);
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& contents,
+                         const AtomicWriteOptions& options) {
+  AtomicFileWriter writer(path, options);
+  writer.Write(contents);
+  writer.Commit();
 }
 
 std::string ReadFile(const std::string& path) {

@@ -22,6 +22,32 @@ struct AtomicWriteOptions {
   bool fsync = false;
 };
 
+/// A file written in pieces that appears at `path` all at once: the pieces go to a new temporary
+/// file in the same directory, and Commit() renames it over `path`. Destroying an uncommitted
+/// writer removes the temporary file, so readers see the old file or the complete new one.
+/// Errors throw FileError naming `path`.
+class AtomicFileWriter {
+ public:
+  explicit AtomicFileWriter(std::string path, AtomicWriteOptions options = {});
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+
+  /// Appends `size` bytes to the temporary file.
+  void Write(const char* data, size_t size);
+  void Write(const std::string& text) { Write(text.data(), text.size()); }
+  /// Closes the temporary file and renames it over `path` (fsync first if asked).
+  void Commit();
+
+ private:
+  [[noreturn]] void Fail(const std::string& what, int err);
+
+  std::string path_;
+  AtomicWriteOptions options_;
+  std::string temp_;
+  int fd_ = -1;
+};
+
 /// Writes `contents` to `path` atomically: into a new temporary file in the same directory
 /// (so the rename cannot cross file systems), then rename(2) over `path`. Readers see either
 /// the old file or the complete new one, never a partial file. On any failure the temporary

@@ -1,8 +1,10 @@
 #include "common/string_format.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <cstring>
 
 namespace slung {
 
@@ -39,6 +41,21 @@ std::string FormatNumber(const char* format, double x) {
   if (std::isnan(x)) return "nan";
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   return StrFormat(format, x);
+}
+
+char* WriteSignificant(double x, int digits, char* out) {
+  if (std::isnan(x)) return static_cast<char*>(std::memcpy(out, "nan", 3)) + 3;
+  if (std::isinf(x)) {
+    return x > 0 ? static_cast<char*>(std::memcpy(out, "inf", 3)) + 3
+                 : static_cast<char*>(std::memcpy(out, "-inf", 4)) + 4;
+  }
+  // "%.17g" of any double fits: sign, 17 digits, point, "e-308".
+  return std::to_chars(out, out + kMaxSignificantChars, x, std::chars_format::general, digits).ptr;
+}
+
+void AppendSignificant(double x, int digits, std::string* out) {
+  char buffer[kMaxSignificantChars];
+  out->append(buffer, WriteSignificant(x, digits, buffer));
 }
 
 }  // namespace slung

@@ -51,6 +51,22 @@ TEST_F(TimeSeriesCsvTest, CsvFormatIsFixedAndRoundTrips) {
   }
 }
 
+TEST_F(TimeSeriesCsvTest, StreamedFileHasTheBytesOfTheWholeText) {
+  // Many buffer-fulls of rows, with numbers of every length, and the header.
+  TimeSeries s(3, {"a", "b", "c"});
+  for (int k = 0; k < 20000; ++k) {
+    const double t = 0.01 * k;
+    s.Append(t, Eigen::Vector3d(std::sin(t) * 1e-7, std::exp(t * 1e-3), k % 7 == 0 ? -0.0 : k));
+  }
+  const std::string path = (dir_ / "long.csv").string();
+  WriteCsv(path, s);
+  EXPECT_EQ(ReadFile(path), FormatCsv(s));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
+  TimeSeries empty(1, {"x"});
+  WriteCsv(path, empty);
+  EXPECT_EQ(ReadFile(path), "t,x\n");
+}
+
 TEST_F(TimeSeriesCsvTest, UnlabelledColumnsGetNames) {
   TimeSeries s(2);
   s.Append(1.0, Eigen::Vector2d(2.0, 3.0));

@@ -26,6 +26,26 @@ TEST_F(AtomicFileTest, WritesAndReplacesWholeFile) {
   EXPECT_EQ(Listing(), std::set<std::string>{"out.txt"});  // no temporary left behind
 }
 
+TEST_F(AtomicFileTest, WriterAppearsOnlyOnCommit) {
+  const std::string path = (dir_ / "pieces.txt").string();
+  WriteFileAtomically(path, "old\n");
+  {
+    AtomicFileWriter writer(path);
+    writer.Write("new ");
+    writer.Write("text\n");
+    EXPECT_EQ(ReadFile(path), "old\n");  // still the old file while pieces are written
+    writer.Commit();
+    EXPECT_THROW(writer.Write("more"), FileError);
+  }
+  EXPECT_EQ(ReadFile(path), "new text\n");
+  {
+    AtomicFileWriter abandoned(path);
+    abandoned.Write("never committed");
+  }
+  EXPECT_EQ(ReadFile(path), "new text\n");
+  EXPECT_EQ(Listing(), std::set<std::string>{"pieces.txt"});  // the temporary is removed
+}
+
 TEST_F(AtomicFileTest, MissingDirectoryThrowsNamingPathAndLeavesNothing) {
   const std::string path = (dir_ / "no_such_dir" / "out.csv").string();
   try {

@@ -3,8 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <limits>
+#include <random>
 #include <string>
+#include <vector>
 
 namespace slung {
 namespace {
@@ -32,6 +37,91 @@ TEST(StringFormatTest, FormatNumberSpellsNonFiniteValuesOneWay) {
   EXPECT_EQ(FormatNumber("%.10g", -std::nan("")), "nan");  // printf: "-nan"
   EXPECT_EQ(FormatNumber("%8.3f", kInf), "inf");           // printf: "     inf"
   EXPECT_EQ(FormatNumber("%g", -kInf), "-inf");
+}
+
+// Independent reference: the C library's printf.
+std::string Printf(double x, int digits) {
+  char buffer[64];
+  const int n = std::snprintf(buffer, sizeof(buffer), "%.*g", digits, x);
+  return std::string(buffer, static_cast<size_t>(n));
+}
+
+// Values that stress "%g": every exponent (random bit patterns), subnormals, the switch
+// between fixed and exponent notation after rounding (9.9999999995e-5, 999999.99995, ...),
+// decimal ties that are not ties in binary, integers and signed zeros.
+std::vector<double> HardValues() {
+  std::vector<double> values = {0.0,
+                                -0.0,
+                                1.0,
+                                -1.0,
+                                0.1,
+                                0.5,
+                                1e-5,
+                                1e-4,
+                                9.9999999995e-5,
+                                99999.999995,
+                                999999.99995,
+                                9999999999.5,
+                                1e16,
+                                1e17,
+                                1e21,
+                                123456789012345678.0,
+                                5e-324,
+                                -5e-324,
+                                2.2250738585072014e-308,
+                                1.7976931348623157e308,
+                                0.30000000000000004,
+                                2.5,
+                                0.125,
+                                1e-300};
+  std::mt19937_64 rng(20260418);
+  std::uniform_real_distribution<double> mantissa(-10.0, 10.0);
+  std::uniform_int_distribution<int> exponent(-12, 12);
+  for (int i = 0; i < 200000; ++i) {
+    uint64_t bits = rng();
+    double x;
+    std::memcpy(&x, &bits, sizeof(x));
+    if (std::isfinite(x)) values.push_back(x);
+    values.push_back(mantissa(rng) * std::pow(10.0, exponent(rng)));
+    // A decimal number with 11 digits ending in 5: the 10-digit rounding tie in decimal.
+    values.push_back((static_cast<double>(rng() % 100000000000ull) * 10 + 5) *
+                     std::pow(10.0, exponent(rng) - 11));
+  }
+  for (int k = -20; k <= 20; ++k) {
+    const double p = std::pow(10.0, k);
+    values.insert(values.end(), {p, std::nextafter(p, 0.0), std::nextafter(p, 1e300), -p});
+  }
+  return values;
+}
+
+TEST(StringFormatTest, AppendSignificantWritesPrintfsBytesForEveryPrecision) {
+  const std::vector<double> values = HardValues();
+  int mismatches = 0;
+  for (int digits = 1; digits <= 17; ++digits) {
+    // All precisions on a sample, the CSV's 10 digits on everything.
+    const size_t step = digits == 10 ? 1 : 13;
+    for (size_t i = 0; i < values.size(); i += step) {
+      std::string ours = "x";
+      AppendSignificant(values[i], digits, &ours);
+      const std::string expected = "x" + Printf(values[i], digits);
+      if (ours != expected && ++mismatches <= 5) {
+        ADD_FAILURE() << "%." << digits << "g of " << Printf(values[i], 17) << ": " << ours
+                      << " != " << expected;
+      }
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+
+TEST(StringFormatTest, AppendSignificantSpellsNonFiniteValuesAsFormatNumber) {
+  for (double x : {std::nan(""), -std::nan(""), kInf, -kInf}) {
+    std::string ours;
+    AppendSignificant(x, 10, &ours);
+    EXPECT_EQ(ours, FormatNumber("%.10g", x));
+  }
+  char buffer[kMaxSignificantChars];
+  const double widest = -2.2250738585072014e-308;
+  EXPECT_LE(WriteSignificant(widest, 17, buffer) - buffer, kMaxSignificantChars);
 }
 
 }  // namespace
