@@ -122,26 +122,44 @@ list(TRANSFORM SLUNG_LAYER_NAMES PREPEND slung_ OUTPUT_VARIABLE SLUNG_LAYER_TARG
 target_link_libraries(slung INTERFACE ${SLUNG_LAYER_TARGETS})
 set_target_properties(slung PROPERTIES EXPORT_NAME slung)
 
-# The command-line tool.
+# The command-line tool: two programs from the same sources. `slung` runs every command but
+# `design` and sweeps under an MPI launcher, which it hands (execv, same arguments) to
+# `slung-full` beside it, so that the other commands neither load nor initialise Open MPI,
+# Ipopt, MUMPS and NLopt (apps/slung/full_process.h).
 file(GLOB SLUNG_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/slung/*.cc)
 if(SLUNG_APP_SOURCES)
-  add_executable(slung_cli ${SLUNG_APP_SOURCES})
+  set(SLUNG_APP_SWEEP ${PROJECT_SOURCE_DIR}/apps/slung/sweep_command.cc)
+  set(SLUNG_APP_DESIGN_RUN ${PROJECT_SOURCE_DIR}/apps/slung/design_run.cc)
+  list(REMOVE_ITEM SLUNG_APP_SOURCES ${SLUNG_APP_SWEEP} ${SLUNG_APP_DESIGN_RUN})
+  add_library(slung_cli_objects OBJECT ${SLUNG_APP_SOURCES})
+  target_link_libraries(slung_cli_objects PRIVATE slung CLI11::CLI11 slung_options)
+  add_executable(slung_full $<TARGET_OBJECTS:slung_cli_objects> ${SLUNG_APP_SWEEP}
+                 ${SLUNG_APP_DESIGN_RUN} ${PROJECT_SOURCE_DIR}/apps/slung/handoff/full.cc)
+  set_target_properties(slung_full PROPERTIES OUTPUT_NAME slung-full)
+  target_link_libraries(slung_full PRIVATE slung CLI11::CLI11 slung_options)
+  add_executable(slung_cli $<TARGET_OBJECTS:slung_cli_objects> ${SLUNG_APP_SWEEP}
+                 ${PROJECT_SOURCE_DIR}/apps/slung/handoff/light.cc)
   set_target_properties(slung_cli PROPERTIES OUTPUT_NAME slung)
   target_link_libraries(slung_cli PRIVATE slung CLI11::CLI11 slung_options)
+  # Only the libraries `slung` calls become its DT_NEEDED entries (not the optimisers that
+  # the design layer declares for slung-full).
+  target_link_options(slung_cli PRIVATE LINKER:--as-needed)
+  add_dependencies(slung_cli slung_full)
 endif()
 
-# Optional MPI (Open MPI from Debian) for `mpirun -n K slung sweep`: only the CLI links it,
+# Optional MPI (Open MPI from Debian) for `mpirun -n K slung sweep`: only slung-full links it,
 # the library stays MPI-free. Without it, sweeps run on threads in one process.
 option(SLUNG_WITH_MPI "Build slung sweep with MPI support if MPI is found" ON)
-if(SLUNG_WITH_MPI AND TARGET slung_cli)
+if(SLUNG_WITH_MPI AND TARGET slung_full)
   find_package(MPI COMPONENTS CXX QUIET)
   if(MPI_CXX_FOUND)
-    target_compile_definitions(slung_cli PRIVATE SLUNG_WITH_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
-    target_link_libraries(slung_cli PRIVATE MPI::MPI_CXX)
+    target_compile_definitions(slung_full PRIVATE SLUNG_WITH_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+    target_compile_definitions(slung_cli PRIVATE SLUNG_MPI_IN_FULL_PROCESS)
+    target_link_libraries(slung_full PRIVATE MPI::MPI_CXX)
     # Ipopt's MUMPS (libdmumps_seq) exports stubs of MPI_Init, MPI_Comm_rank and MPI_Finalize
     # (its sequential libmpiseq), and the dynamic linker binds each name to the first library
     # in the executable's DT_NEEDED list: Open MPI's libraries must come first.
-    target_link_options(slung_cli BEFORE PRIVATE LINKER:--push-state,--no-as-needed
+    target_link_options(slung_full BEFORE PRIVATE LINKER:--push-state,--no-as-needed
                         ${MPI_CXX_LIBRARIES} LINKER:--pop-state)
     message(STATUS "slung sweep: MPI support (${MPIEXEC_EXECUTABLE})")
   else()
@@ -177,7 +195,7 @@ install(TARGETS slung ${SLUNG_LAYER_TARGETS} EXPORT slungTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 if(TARGET slung_cli)
-  install(TARGETS slung_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(TARGETS slung_cli slung_full RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 install(EXPORT slungTargets NAMESPACE slung:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/slung)
 configure_package_config_file(cmake/slungConfig.cmake.in

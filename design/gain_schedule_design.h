@@ -117,11 +117,4 @@ struct DesignResult {
 double SmoothStageCost(const GainSchedule& schedule, const std::vector<double>& masses,
                        double margin, double cable_length, double gravity);
 
-/// Runs the design: start point (config.start), the Ipopt smooth stage (if start is
-/// "smooth"), the optional NLopt ISRES global stage, then NLopt COBYLA on the simulated
-/// objective. Every simulation-based evaluation is checked; the result is the best FEASIBLE
-/// point seen (never an infeasible one when a feasible point was evaluated). Deterministic:
-/// the same config gives the same schedule bytes whatever `options.jobs`.
-DesignResult DesignGainSchedule(const DesignConfig& config, const DesignOptions& options = {});
-
 }  // namespace slung

@@ -1,6 +1,7 @@
 #include "apps/slung/cli_common.h"
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -37,6 +38,11 @@ void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets) {
 
 std::string JoinPath(const std::string& directory, const std::string& file) {
   return (std::filesystem::path(directory) / file).string();
+}
+
+bool LaunchedByMpiLauncher() {
+  return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMI_SIZE") != nullptr ||
+         std::getenv("PMIX_RANK") != nullptr;
 }
 
 }  // namespace slung::cli

@@ -27,6 +27,9 @@ void PrepareOutputDirectory(const std::string& directory);
 /// Adds `--set KEY=VALUE` (repeatable) to `cmd`: scenario keys set over the scenario file.
 void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets);
 
+/// True when an MPI launcher (mpirun, mpiexec; PMI or PMIx) started this process.
+bool LaunchedByMpiLauncher();
+
 /// Joins a directory and a file name.
 std::string JoinPath(const std::string& directory, const std::string& file);
 

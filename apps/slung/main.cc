@@ -8,6 +8,7 @@
 
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
+#include "apps/slung/full_process.h"
 #include "common/atomic_file.h"
 #include "common/version.h"
 #include "config/config_error.h"
@@ -39,6 +40,7 @@ void ReportUnknownCommand(const CLI::App& app, const std::string& word) {
 
 int main(int argc, char** argv) {
   using namespace slung::cli;
+  HandOffToFullProcess(argc, argv);
   CLI::App app{
       "slung: a quadrotor carrying a cable-suspended payload of unknown mass through wind.\n"
       "Exit codes: 0 success, 1 internal error, 2 bad input (command line, configuration file, "

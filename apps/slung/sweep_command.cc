@@ -19,6 +19,7 @@
 
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
+#include "apps/slung/full_process.h"
 #include "campaigns/sweep_campaign.h"
 #include "campaigns/sweep_journal.h"
 #include "common/atomic_file.h"
@@ -42,9 +43,7 @@ class World {
   World() {
 #ifdef SLUNG_WITH_MPI
     // Only under a launcher: a plain run never initialises MPI (no singleton start-up cost).
-    const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr ||
-                          std::getenv("PMI_SIZE") != nullptr || std::getenv("PMIX_RANK") != nullptr;
-    if (launched) {
+    if (LaunchedByMpiLauncher()) {
       int provided = 0;
       MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
       MPI_Comm_rank(MPI_COMM_WORLD, &rank_);

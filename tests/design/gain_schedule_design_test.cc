@@ -1,11 +1,10 @@
-#include "design/gain_schedule_design.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "config/design_config.h"
 #include "config/gain_schedule_yaml.h"
+#include "design/gain_schedule_optimizer.h"
 #include "stability/closed_loop_matrix.h"
 #include "stability/stability_certificate.h"
 #include "systems/controllers/paper_gain_schedule.h"
