@@ -1,0 +1,154 @@
+// The slung program as a user runs it, one whole process per iteration: `slung --help`
+// (start-up alone), `slung simulate` of the 1-kg helix for 20, 200 and 2,000 simulated seconds
+// (reading, flying, writing trajectory.csv and summary.json), and the sweep's cost per flight
+// on examples/sweeps/p2p-monte-carlo.yaml with one thread. Each simulate row also reports
+// `vs_integration`: its wall time over that of the same flight integrated in this process
+// without a log (the BM_HelixFlightDiagram work of helix_flight_bench), measured in the same
+// run, and the process's peak resident memory.
+#include <benchmark/benchmark.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fcntl.h>
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "closed_loop/closed_loop.h"
+#include "config/scenario.h"
+#include "systems/simulation/simulator.h"
+
+extern char** environ;
+
+namespace slung {
+namespace {
+
+const std::string kSource = SLUNG_SOURCE_DIR;
+const std::string kHelix = kSource + "/examples/scenarios/paper-helix-1kg.yaml";
+
+struct ProcessRun {
+  double wall = 0.0;       // s
+  double peak_rss = 0.0;   // MB
+};
+
+// Runs `args` (args[0] the program) with stdout and stderr discarded; throws unless it exits 0.
+ProcessRun Run(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  const auto start = std::chrono::steady_clock::now();
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) throw std::runtime_error("cannot run " + args[0]);
+  int status = 0;
+  struct rusage usage {};
+  wait4(pid, &status, 0, &usage);
+  ProcessRun r;
+  r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.peak_rss = usage.ru_maxrss / 1024.0;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw std::runtime_error(args[0] + " " + args[1] + " failed");
+  }
+  return r;
+}
+
+std::string ScratchDirectory(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("slung-bench-" + name);
+  std::filesystem::remove_all(dir);
+  return dir.string();
+}
+
+// Seconds to integrate the helix for `duration` in this process, no log (median of 3).
+double IntegrationTime(double duration) {
+  static std::map<double, double> cache;
+  if (auto it = cache.find(duration); it != cache.end()) return it->second;
+  Scenario s = LoadScenario(kHelix);
+  s.duration = duration;
+  const ClosedLoop loop = BuildClosedLoop(s, /*log=*/false);
+  std::vector<double> walls;
+  for (int i = 0; i < 3; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    Simulator sim(*loop.diagram, nullptr, s.integrator);
+    sim.AdvanceTo(s.duration);
+    walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(walls.begin(), walls.end());
+  return cache[duration] = walls[1];
+}
+
+void Report(benchmark::State& state, const std::vector<ProcessRun>& runs) {
+  double wall = 0.0, rss = 0.0;
+  for (const ProcessRun& r : runs) {
+    wall += r.wall;
+    rss = std::max(rss, r.peak_rss);
+  }
+  state.counters["wall_ms"] = 1e3 * wall / runs.size();
+  state.counters["peak_rss_MB"] = rss;
+}
+
+void BM_SlungHelp(benchmark::State& state) {
+  std::vector<ProcessRun> runs;
+  for (auto _ : state) {
+    runs.push_back(Run({SLUNG_CLI, "--help"}));
+    state.SetIterationTime(runs.back().wall);
+  }
+  Report(state, runs);
+}
+
+void BM_SlungSimulateHelix(benchmark::State& state, double duration) {
+  const double integration = IntegrationTime(duration);
+  const std::string out = ScratchDirectory("simulate");
+  std::vector<ProcessRun> runs;
+  for (auto _ : state) {
+    runs.push_back(Run({SLUNG_CLI, "simulate", kHelix, "--quiet", "--set",
+                        "simulation.duration=" + std::to_string(static_cast<int>(duration)), "--out", out}));
+    state.SetIterationTime(runs.back().wall);
+  }
+  Report(state, runs);
+  state.counters["integration_ms"] = 1e3 * integration;
+  state.counters["vs_integration"] = state.counters["wall_ms"] / (1e3 * integration);
+  std::filesystem::remove_all(out);
+}
+
+void BM_SweepPerFlight(benchmark::State& state) {
+  constexpr int kFlights = 1000;  // examples/sweeps/p2p-monte-carlo.yaml
+  std::vector<ProcessRun> runs;
+  for (auto _ : state) {
+    const std::string out = ScratchDirectory("sweep");  // empty: no journal to resume from
+    runs.push_back(Run({SLUNG_CLI, "sweep", kSource + "/examples/sweeps/p2p-monte-carlo.yaml",
+                        "--jobs", "1", "--no-plots", "--quiet", "--out", out}));
+    state.SetIterationTime(runs.back().wall);
+    std::filesystem::remove_all(out);
+  }
+  Report(state, runs);
+  state.counters["ms_per_flight"] = state.counters["wall_ms"] / kFlights;
+  state.counters["flights_per_s"] = 1e3 / state.counters["ms_per_flight"];
+}
+
+BENCHMARK(BM_SlungHelp)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
+BENCHMARK_CAPTURE(BM_SlungSimulateHelix, 20s, 20.0)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10);
+BENCHMARK_CAPTURE(BM_SlungSimulateHelix, 200s, 200.0)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_SlungSimulateHelix, 2000s, 2000.0)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK(BM_SweepPerFlight)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+}  // namespace slung
