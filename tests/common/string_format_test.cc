@@ -42,8 +42,8 @@ TEST(StringFormatTest, FormatNumberSpellsNonFiniteValuesOneWay) {
 // Independent reference: the C library's printf.
 std::string Printf(double x, int digits) {
   char buffer[64];
-  const int n = std::snprintf(buffer, sizeof(buffer), "%.*g", digits, x);
-  return std::string(buffer, static_cast<size_t>(n));
+  std::snprintf(buffer, sizeof(buffer), "%.*g", digits, x);
+  return std::string(buffer);
 }
 
 // Values that stress "%g": every exponent (random bit patterns), subnormals, the switch
@@ -103,7 +103,8 @@ TEST(StringFormatTest, AppendSignificantWritesPrintfsBytesForEveryPrecision) {
     for (size_t i = 0; i < values.size(); i += step) {
       std::string ours = "x";
       AppendSignificant(values[i], digits, &ours);
-      const std::string expected = "x" + Printf(values[i], digits);
+      std::string expected = "x";
+      expected.append(Printf(values[i], digits));
       if (ours != expected && ++mismatches <= 5) {
         ADD_FAILURE() << "%." << digits << "g of " << Printf(values[i], 17) << ": " << ours
                       << " != " << expected;
