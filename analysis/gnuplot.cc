@@ -182,6 +182,14 @@ std::string MakeGnuplotScript(const std::vector<Figure>& panels, const std::stri
         s += "set xtics autofreq\n";
       }
     }
+    for (size_t i = 0; i < f.shaded.size(); ++i) {
+      char line[200];
+      std::snprintf(line, sizeof(line),
+                    "set object %zu rect from first %.9g, graph 0 to first %.9g, graph 1 behind "
+                    "fillcolor rgb '#d9d9d9' fillstyle solid 1.0 noborder\n",
+                    i + 1, f.shaded[i].first, f.shaded[i].second);
+      s += line;
+    }
     s += "plot ";
     for (size_t i = 0; i < f.series.size(); ++i) {
       if (i > 0) s += ", \\\n     ";
@@ -191,6 +199,7 @@ std::string MakeGnuplotScript(const std::vector<Figure>& panels, const std::stri
                                  : "title " + GnuplotQuote(f.series[i].label));
     }
     s += "\n";
+    if (!f.shaded.empty()) s += "unset object\n";
   }
   s += "unset multiplot\n";
   s += "set output\n";

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace slung {
@@ -19,6 +20,8 @@ struct Figure {
   std::string xlabel;
   std::string ylabel;
   std::vector<PlotSeries> series;
+  /// x intervals [from, to] shaded grey behind the curves (e.g. a slack cable's intervals).
+  std::vector<std::pair<double, double>> shaded = {};
 };
 
 /// Where a panel's legend goes. A panel with one curve never has one (its title and axis

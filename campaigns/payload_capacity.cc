@@ -152,6 +152,13 @@ CapacityFlight FlyCapacityFlight(const Scenario& scenario, ControllerType contro
     const FlightResult result = RunScenario(s);
     f.simulated_time = result.simulated_time;
     Judge(result.log, criteria, &f);
+    f.peak_tension = result.cable.at("peak_tension").get<double>();
+    if (f.completes && !(f.peak_tension <= criteria.max_peak_tension)) {
+      f.completes = false;
+      f.reason = "peak tension " + FormatFinite("%.3g", f.peak_tension) + " N > " +
+                 FormatFinite("%g", criteria.max_peak_tension) + " N";
+      f.failure_time = result.cable.at("peak_tension_time").get<double>();
+    }
   } catch (const SimulationError& e) {
     f.reason = e.cause();
     f.failure_time = e.time();
@@ -213,6 +220,9 @@ CapacityOptions ResolveCapacityOptions(const Scenario& scenario, const CapacityO
   }
   if (!(o.criteria.max_final_error > 0.0) || !std::isfinite(o.criteria.max_final_error)) {
     throw std::invalid_argument("--final-error: expected > 0 m");
+  }
+  if (!(o.criteria.max_peak_tension > 0.0)) {
+    throw std::invalid_argument("--max-snatch-load: expected > 0 N");
   }
   return o;
 }

@@ -18,6 +18,9 @@ struct CapacityCriteria {
   double max_error_growth = 1.0;
   /// ‖e_p(T)‖ ≤ max_final_error at the end of the scenario, m: it reached the task.
   double max_final_error = 0.1;
+  /// Peak cable tension (summary.json's cable.peak_tension, the snatch load) ≤ this, N: what
+  /// the cable and the hook are rated for. Infinite: no limit.
+  double max_peak_tension = std::numeric_limits<double>::infinity();
 };
 
 /// Settings of FindPayloadCapacity.
@@ -52,6 +55,7 @@ struct CapacityFlight {
   double final_position_error = 0.0;  ///< m (NaN after a SimulationError)
   double final_mass_estimate = 0.0;   ///< kg
   double max_thrust = 0.0;            ///< N, produced (after the rotors)
+  double peak_tension = 0.0;          ///< N, over every step and event (the snatch load)
   double saturated_fraction = 0.0;    ///< of the log samples with a clipped rotor command
 };
 

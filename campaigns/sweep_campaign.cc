@@ -42,6 +42,11 @@ double Metric(const std::string& name, const RunMetrics& m, const FlightResult& 
   if (name == "final_mass_estimate") return m.final_mass_estimate;
   if (name == "relative_mass_error") return m.relative_mass_error;
   if (name == "solver_steps") return static_cast<double>(result.statistics.steps);
+  // The cable's events (summary.json's "cable"): the snatch load and the time slack.
+  if (name == "peak_tension") return result.cable.at("peak_tension").get<double>();
+  if (name == "slack_time") return result.cable.at("slack_time").get<double>();
+  if (name == "slack_intervals") return result.cable.at("slack_intervals").get<double>();
+  if (name == "impact_energy") return result.cable.at("impact_energy").get<double>();
   throw std::logic_error("SweepCampaign: unknown metric " + name);
 }
 

@@ -25,9 +25,34 @@ void CableEventLog::Record(const Context& root) {
   }
 }
 
+namespace {
+
+// The cable is slack in the air and on the ground alike.
+bool Slack(CableMode mode) { return mode == CableMode::kSlack || mode == CableMode::kOnGroundSlack; }
+
+const char* ModeName(CableMode mode) {
+  switch (mode) {
+    case CableMode::kTaut:
+      return "taut";
+    case CableMode::kSlack:
+      return "slack";
+    case CableMode::kOnGroundSlack:
+      return "on_ground_slack";
+    case CableMode::kOnGroundTaut:
+      return "on_ground_taut";
+  }
+  return "unknown";
+}
+
+}  // namespace
+
 int CableEventLog::slack_intervals() const {
   int n = 0;
-  for (const ModeChange& m : changes_) n += (m.mode == CableMode::kSlack);
+  bool slack = false;
+  for (const ModeChange& m : changes_) {
+    n += Slack(m.mode) && !slack;
+    slack = Slack(m.mode);
+  }
   return n;
 }
 
@@ -35,9 +60,9 @@ double CableEventLog::slack_time(double end_time) const {
   double total = 0.0, since = 0.0;
   bool slack = false;
   for (const ModeChange& m : changes_) {
-    if (m.mode == CableMode::kSlack && !slack) since = m.time;
-    if (m.mode != CableMode::kSlack && slack) total += m.time - since;
-    slack = m.mode == CableMode::kSlack;
+    if (Slack(m.mode) && !slack) since = m.time;
+    if (!Slack(m.mode) && slack) total += m.time - since;
+    slack = Slack(m.mode);
   }
   if (slack) total += end_time - since;
   return total;
@@ -47,7 +72,7 @@ nlohmann::json CableEventLog::ToJson(const Context& root, double end_time) const
   const Context& c = diagram_.GetSubsystemContext(plant_, root);
   nlohmann::json changes = nlohmann::json::array();
   for (const ModeChange& m : changes_) {
-    changes.push_back({{"time", m.time}, {"mode", m.mode == CableMode::kSlack ? "slack" : "taut"}});
+    changes.push_back({{"time", m.time}, {"mode", ModeName(m.mode)}});
   }
   return {{"mode_changes", changes},
           {"slack_intervals", slack_intervals()},

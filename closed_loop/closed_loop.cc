@@ -25,6 +25,11 @@
 namespace slung {
 
 Eigen::VectorXd InitialPlantState(const Scenario& s) {
+  if (s.payload_on_ground) {
+    return QuadrotorSlungLoadPlant::MakeGroundState(s.initial_position, s.initial_velocity,
+                                                    s.vehicle.cable_length,
+                                                    s.vehicle.ground_height);
+  }
   SlungLoadDynamics::SwingVector swing;
   swing << s.initial_swing[0], s.initial_swing[1], s.initial_swing_rate[0], s.initial_swing_rate[1];
   return QuadrotorSlungLoadPlant::MakeState(s.initial_position, s.initial_velocity, swing,
@@ -76,8 +81,8 @@ struct Wiring {
 };
 
 void AddPlantAndReference(Wiring* w) {
-  w->plant =
-      w->builder.AddSystem<QuadrotorSlungLoadPlant>(w->s.vehicle, InitialPlantState(w->s), "plant");
+  w->plant = w->builder.AddSystem<QuadrotorSlungLoadPlant>(
+      w->s.vehicle, InitialPlantState(w->s), "plant", w->s.payload_on_ground);
   w->trajectory = w->builder.AddSystem(MakeTrajectory(w->s.trajectory));
   w->reference_for_controller = &w->trajectory->get_output_port();
   w->measured_state = &w->plant->state_output();
@@ -120,7 +125,22 @@ void AddEstimatorAndAttitude(Wiring* w) {
   estimator_options.max_estimate = s.max_mass_estimate;
   estimator_options.freeze_input = s.rotors.enabled && s.rotors.freeze_estimator_when_saturated;
   w->freeze_estimator = estimator_options.freeze_input;
+  estimator_options.cable_taut_input = s.hold_estimate_when_slack;
   w->estimator = w->builder.AddSystem<MassEstimator>(*s.gain_schedule, estimator_options);
+  if (s.hold_estimate_when_slack) {
+    // The load cell's "cable taut" flag: sampled with the sensors in a sampled loop; in the
+    // continuous loop read as it is (it changes only at the plant's events, so unlike the
+    // saturation flag it cannot chatter; docs/real-conditions.md).
+    const OutputPort* taut = &w->plant->cable_taut_output();
+    if (s.measurement.enabled) {
+      auto* check = w->builder.AddSystem<ZeroOrderHold>(
+          s.measurement.sensor.sample_period,
+          Eigen::VectorXd::Constant(1, s.payload_on_ground ? 0.0 : 1.0), "taut_check");
+      w->builder.Connect(*taut, check->GetInputPort("u"));
+      taut = &check->GetOutputPort("y");
+    }
+    w->builder.Connect(*taut, w->estimator->GetInputPort("cable_taut"));
+  }
 
   GeometricAttitudeControllerOptions attitude_options;
   attitude_options.inertia_diagonal = s.vehicle.inertia_diagonal;

@@ -33,7 +33,7 @@ const std::vector<FlightLogChannelDoc>& FlightLogChannelDocs() {
       {"xl", "m", "inertial", "payload position p_l = p_q + L n"},
       {"yl", "m", "inertial", "payload position p_l"},
       {"zl", "m", "inertial", "payload position p_l"},
-      {"tension", "N", "cable", "cable tension (> 0 while taut, 0 while slack)"},
+      {"tension", "N", "cable", "cable tension (> 0 while taut, 0 while slack; on the ground, the tether's pull)"},
       {"m_hat", "kg", "—", "payload mass estimate m̂ (eq. 69)"},
       {"x_d", "m", "inertial", "reference position p_d of the task (unshaped, also for smc)"},
       {"y_d", "m", "inertial", "reference position p_d"},
@@ -53,7 +53,7 @@ const std::vector<FlightLogChannelDoc>& FlightLogChannelDocs() {
       {"beta_seen", "rad", "cable", "swing angle β as the position controller sees it"},
       {"alpha_dot_seen", "rad/s", "cable", "rate of α as the position controller sees it"},
       {"beta_dot_seen", "rad/s", "cable", "rate of β as the position controller sees it"},
-      {"mode", "", "—", "cable mode: 0 taut, 1 slack (docs/model.md, slack cable)"},
+      {"mode", "", "—", "cable mode: 0 taut, 1 slack, 2 payload on the ground with the cable slack, 3 on the ground with the cable taut (tension below the weight) (docs/model.md, slack cable)"},
   };
   // clang-format on
   return docs;

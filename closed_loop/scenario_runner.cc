@@ -27,16 +27,26 @@ FlightResult RunScenario(const Scenario& scenario) {
   Simulator simulator(*loop.diagram, nullptr, scenario.integrator);
   CableEventLog cable(*loop.diagram, *loop.plant);
   simulator.set_monitor([&cable](const Context& root) { cable.Record(root); });
+  nlohmann::json releases = nlohmann::json::array();
   for (const Scenario::PayloadChange& change : scenario.payload_changes) {
     simulator.AdvanceTo(change.time);
+    Context& plant_context =
+        loop.diagram->GetMutableSubsystemContext(*loop.plant, &simulator.get_mutable_context());
+    if (change.release) {
+      // The payload flies on by itself from here (not simulated): where it left the hook.
+      const Eigen::VectorXd payload = loop.plant->payload_output().Eval(plant_context);
+      releases.push_back({{"time", change.time},
+                          {"payload_mass", loop.plant->payload_mass(plant_context)},
+                          {"position", {payload[0], payload[1], payload[2]}},
+                          {"velocity", {payload[3], payload[4], payload[5]}}});
+    }
     // The simulator notices the changed parameter and restarts the integrator from it.
-    loop.plant->SetPayloadMass(
-        &loop.diagram->GetMutableSubsystemContext(*loop.plant, &simulator.get_mutable_context()),
-        change.mass);
+    loop.plant->SetPayloadMass(&plant_context, change.mass);
   }
   simulator.AdvanceTo(scenario.duration);
   FlightResult result = CollectFlightResult(loop, simulator, start);
   result.cable = cable.ToJson(simulator.get_context(), result.simulated_time);
+  if (!releases.empty()) result.cable["releases"] = releases;
   return result;
 }
 

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "common/string_format.h"
 #include "config/config_reader.h"
 #include "config/scenario_keys.h"
 #include "config/smc_setup.h"
@@ -53,6 +54,24 @@ Scenario Read(const ConfigReader& root, const std::string& base) {
   for (const Gust& g : s.wind.gusts) {
     if (g.start >= s.duration) {
       root.Child("wind").Fail("gusts", "expected every gust to start before simulation.duration");
+    }
+  }
+  for (Scenario::PayloadChange& change : s.payload_changes) {
+    if (change.release) change.mass = s.hook_mass;
+  }
+  if (s.payload_on_ground) {
+    const double height = s.initial_position.z() - s.vehicle.ground_height;
+    if (!(height > 0.0 && height < s.vehicle.cable_length)) {
+      root.Child("initial_state")
+          .Fail("position", "with payload.initial: on_ground, expected the vehicle above the "
+                            "ground by less than the cable's length: z in (" +
+                                StrFormat("%g", s.vehicle.ground_height) + ", " +
+                                StrFormat("%g", s.vehicle.ground_height + s.vehicle.cable_length) +
+                                ") m, got " + StrFormat("%g", s.initial_position.z()));
+    }
+    if (s.initial_swing.norm() != 0.0 || s.initial_swing_rate.norm() != 0.0) {
+      root.Child("initial_state")
+          .Fail("swing", "not used with payload.initial: on_ground (the payload rests below)");
     }
   }
   if (!s.payload_changes.empty() && s.payload_changes.back().time >= s.duration) {

@@ -97,11 +97,20 @@ struct Scenario {
 
   /// Payload mass changes in flight (pick-up, release): at `time` the true mass becomes `mass`
   /// (the payload keeps its position and velocity). Times strictly increasing, in (0, duration).
+  /// With `release` the payload detaches: what stays on the cable is the hook, `hook_mass`.
   struct PayloadChange {
     double time = 0.0;  // s
-    double mass = 0.0;  // kg
+    double mass = 0.0;  // kg (the hook's mass after a release)
+    bool release = false;
   };
   std::vector<PayloadChange> payload_changes;
+  /// The payload starts resting on the ground (at vehicle.ground_height, straight below the
+  /// vehicle) instead of hanging from a taut cable (docs/model.md §8).
+  bool payload_on_ground = false;
+  /// Mass left on the cable by a release (the hook), kg.
+  double hook_mass = 0.05;
+  /// The mass estimate is held while the cable is slack (a load-cell flag).
+  bool hold_estimate_when_slack = true;
   /// The true payload mass at the end of the flight.
   double final_payload_mass() const {
     return payload_changes.empty() ? vehicle.payload_mass : payload_changes.back().mass;

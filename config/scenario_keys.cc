@@ -145,10 +145,22 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
       Custom("payload.changes", "none", "",
              "pick-up / release in flight: list of `{time, mass}` (s, kg), times increasing and "
              "before `duration`; the payload keeps its position and velocity, and the simulator "
-             "restarts the integrator at each change. A release leaves a light hook (mass > 0): "
-             "the slung-load model needs a cable with a mass on it. Example: "
-             "`examples/scenarios/payload-pickup-release.yaml`",
+             "restarts the integrator at each change. `{time, release: true}` releases the "
+             "payload: it detaches and the hook (`hook_mass`) stays on the cable. Examples: "
+             "`examples/scenarios/payload-pickup-release.yaml`, `release-mid-flight.yaml`",
              sec::ReadPayloadChanges, sec::WritePayloadChanges),
+      AtMost(Positive("payload.hook_mass", "0.05", "kg",
+                      "what stays on the cable after a release (the model needs a mass at the "
+                      "cable's end)",
+                      [](Scenario& s) -> double& { return s.hook_mass; }),
+             100.0),
+      Custom("payload.initial", "`hanging`", "",
+             "`hanging` (from a taut cable, `initial_state.swing`) or `on_ground`: resting on "
+             "the ground straight below the vehicle, which must be above the ground by less "
+             "than the cable's length; the payload lifts off when the cable's pull exceeds its "
+             "weight ([docs/model.md](model.md) §8). Example: `examples/scenarios/pickup-from-ground.yaml`",
+             sec::ReadPayloadInitial, sec::WritePayloadInitial),
+      Custom("payload.ground_height", "0", "m", "height of the ground (with `initial: on_ground`)"),
       Vector("initial_state.position", 3, "[0, 0, 0]", "m",
              "Sec. IV-A $p_0$ (the helix files set [1, 0, 0], Sec. IV-B)",
              [](Scenario& s) { return s.initial_position.data(); }),
@@ -179,6 +191,10 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
              "not given by the paper: the payload is unknown at take-off; at most "
              "`max_mass_estimate`",
              sec::ReadInitialMassEstimate, sec::WriteInitialMassEstimate),
+      Flag("controller.hold_estimate_when_slack", "true",
+           "the mass estimate is held while the cable is slack (a load cell's \"cable taut\" "
+           "flag, [real-conditions.md](real-conditions.md))",
+           [](Scenario& s) -> bool& { return s.hold_estimate_when_slack; }),
       AtMost(Positive("controller.max_mass_estimate", "2.0", "kg",
                       "clamp of the estimate, $[0, m_{max}]$",
                       [](Scenario& s) -> double& { return s.max_mass_estimate; }),

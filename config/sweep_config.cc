@@ -326,7 +326,11 @@ const std::vector<std::string>& SweepMetricNames() {
                                                  "thrust_effort",
                                                  "final_mass_estimate",
                                                  "relative_mass_error",
-                                                 "solver_steps"};
+                                                 "solver_steps",
+                                                 "peak_tension",
+                                                 "slack_time",
+                                                 "slack_intervals",
+                                                 "impact_energy"};
   return names;
 }
 

@@ -23,6 +23,7 @@ nlohmann::json CapacityToJson(const CapacityResult& r) {
                           {"final_position_error", Number(f.final_position_error)},
                           {"final_mass_estimate", Number(f.final_mass_estimate)},
                           {"max_thrust", Number(f.max_thrust)},
+                          {"peak_tension", Number(f.peak_tension)},
                           {"saturated_fraction", f.saturated_fraction}};
   };
   nlohmann::json controllers = nlohmann::json::array();
@@ -55,7 +56,10 @@ nlohmann::json CapacityToJson(const CapacityResult& r) {
         {"tolerance", o.tolerance},
         {"check_points", o.check_points},
         {"max_error_growth", o.criteria.max_error_growth},
-        {"max_final_error", o.criteria.max_final_error}}},
+        {"max_final_error", o.criteria.max_final_error},
+        {"max_peak_tension", std::isfinite(o.criteria.max_peak_tension)
+                                 ? nlohmann::json(o.criteria.max_peak_tension)
+                                 : nlohmann::json(nullptr)}}},
       {"controllers", controllers}};
 }
 
@@ -98,8 +102,12 @@ std::string CapacityMarkdown(const CapacityResult& r, const std::string& source)
      << " kg. A flight completes when it raises no simulation error (slack cable, non-finite "
         "state, solver failure), max ‖e_p‖ ≤ ‖e_p(0)‖ + "
      << FormatFinite("%g", o.criteria.max_error_growth) << " m, the final ‖e_p‖ ≤ "
-     << FormatFinite("%g", o.criteria.max_final_error)
-     << " m, and the final mass estimate is finite. Definitions: `docs/capacity.md`.\n\n";
+     << FormatFinite("%g", o.criteria.max_final_error) << " m"
+     << (std::isfinite(o.criteria.max_peak_tension)
+             ? ", the peak cable tension ≤ " + FormatFinite("%g", o.criteria.max_peak_tension) +
+                   " N"
+             : std::string())
+     << ", and the final mass estimate is finite. Definitions: `docs/capacity.md`.\n\n";
   md << "| controller | capacity [kg] | T/W at capacity | next mass [kg] | why it failed | "
         "bracket | monotone |\n|---|---:|---:|---:|---|---|---|\n";
   for (const ControllerCapacity& c : r.controllers) {

@@ -51,9 +51,14 @@ std::string Conditions(const Scenario& s) {
   if (!s.payload_changes.empty()) {
     std::string p = "payload " + Format(s.vehicle.payload_mass, 2) + " kg";
     for (const Scenario::PayloadChange& c : s.payload_changes) {
-      p += " → " + Format(c.mass, 2) + " kg at " + Format(c.time, 0) + " s";
+      p += c.release ? ", released at " + Format(c.time, 0) + " s (hook " + Format(c.mass, 2) + " kg)"
+                     : " → " + Format(c.mass, 2) + " kg at " + Format(c.time, 0) + " s";
     }
     parts.push_back(p);
+  }
+  if (s.payload_on_ground) {
+    parts.push_back("payload " + Format(s.vehicle.payload_mass, 2) +
+                    " kg on the ground, picked up");
   }
   if (s.measurement.enabled) {
     const MeasurementSpec& m = s.measurement;
@@ -83,6 +88,29 @@ std::vector<double> TrueMass(const Scenario& s, const std::vector<double>& t) {
     m[k] = mass;
   }
   return m;
+}
+
+// The intervals in which the cable was slack (in the air or on the ground), from the mode
+// changes of summary.json's "cable".
+std::vector<std::pair<double, double>> SlackIntervals(const FlightResult& result) {
+  std::vector<std::pair<double, double>> intervals;
+  if (result.cable.is_null()) return intervals;
+  bool slack = false;
+  double since = 0.0;
+  for (const nlohmann::json& change : result.cable["mode_changes"]) {
+    const std::string mode = change["mode"].get<std::string>();
+    const bool now = mode == "slack" || mode == "on_ground_slack";
+    const double t = change["time"].get<double>();
+    if (now && !slack) since = t;
+    if (!now && slack) intervals.emplace_back(since, t);
+    slack = now;
+  }
+  if (slack) intervals.emplace_back(since, result.simulated_time);
+  return intervals;
+}
+
+bool HasCableEvents(const FlightResult& result) {
+  return !result.cable.is_null() && !result.cable["mode_changes"].empty();
 }
 
 std::vector<Figure> Panels(const RealConditionsFlight& f) {
@@ -128,14 +156,46 @@ std::vector<Figure> Panels(const RealConditionsFlight& f) {
     }
     panels.push_back(wind);
   }
+  if (HasCableEvents(f.result)) {
+    Figure tension{"cable tension (slack shaded)", "t [s]", "tension [N]", {}};
+    tension.series.push_back({"tension", t, ToVector(log.Column("tension"))});
+    tension.shaded = SlackIntervals(f.result);
+    panels.push_back(tension);
+  }
   return panels;
+}
+
+// The flights whose cable went slack or rested on the ground: summary.json's "cable".
+void CableEventsTable(const std::vector<RealConditionsFlight>& flights, std::ostringstream& md) {
+  std::ostringstream rows;
+  for (const RealConditionsFlight& f : flights) {
+    if (!f.failure.empty() || !HasCableEvents(f.result)) continue;
+    const nlohmann::json& c = f.result.cable;
+    rows << "| `" << f.scenario.name << "` | " << c["slack_intervals"].get<int>() << " | "
+         << Format(c["slack_time"].get<double>(), 3) << " | "
+         << Format(c["peak_tension"].get<double>(), 2) << " at "
+         << Format(c["peak_tension_time"].get<double>(), 3) << " s | "
+         << Format(f.scenario.vehicle.payload_mass * f.scenario.vehicle.gravity, 2) << " | "
+         << c["impacts"].get<int>() << " | " << Format(c["impact_energy"].get<double>(), 3)
+         << " |\n";
+  }
+  if (rows.str().empty()) return;
+  md << "\nCable events (docs/model.md §8): the flights whose cable went slack or whose payload "
+        "rested on the ground. The peak tension is over every integrator step and event, so it "
+        "includes the tension right after a snatch; the payload's weight m_p g is for scale. "
+        "The figures show the tension with the slack intervals shaded.\n\n"
+        "| scenario | slack intervals | slack time [s] | peak tension [N] | m_p g [N] | impacts | "
+        "energy dissipated [J] |\n|---|---:|---:|---:|---:|---:|---:|\n"
+     << rows.str();
 }
 
 }  // namespace
 
 const std::vector<std::string>& RealConditionsExampleNames() {
-  static const std::vector<std::string> names = {"gusty-wind", "payload-pickup-release",
-                                                 "thrust-limited-heavy-payload", "noisy-sensors"};
+  static const std::vector<std::string> names = {
+      "gusty-wind",         "payload-pickup-release", "thrust-limited-heavy-payload",
+      "noisy-sensors",      "fast-descent-slack",     "pickup-from-ground",
+      "release-mid-flight", "gust-slack"};
   return names;
 }
 
@@ -210,6 +270,7 @@ ReportSection RealConditionsSection(const std::vector<RealConditionsFlight>& fli
         "(tests/closed_loop/real_conditions_test.cc measures the wind-up without the freeze). In "
         "the noisy-sensor flight the controller never sees the true swing: the figure shows the "
         "filter's estimate next to it.\n";
+  CableEventsTable(flights, md);
 
   if (figures) {
     if (!IsGnuplotAvailable()) {

@@ -29,6 +29,7 @@ CommandRunner AddCapacityCommand(CLI::App& app) {
     double tolerance = 0.01;
     int check_points = 3;
     double max_error_growth = 1.0;
+    double max_snatch_load = std::numeric_limits<double>::infinity();
     double final_error = 0.1;
     int jobs = 0;
     bool quiet = false;
@@ -67,6 +68,9 @@ CommandRunner AddCapacityCommand(CLI::App& app) {
   cmd->add_option("--final-error", options->final_error,
                   "A flight fails if the final |e_p| exceeds this, m")
       ->capture_default_str();
+  cmd->add_option("--max-snatch-load", options->max_snatch_load,
+                  "A flight fails if the peak cable tension (the snatch load) exceeds this, N "
+                  "(default: no limit)");
   cmd->add_option("--jobs,-j", options->jobs,
                   "Controllers searched in parallel (0: one per core); results do not depend on it")
       ->check(CLI::NonNegativeNumber)
@@ -90,6 +94,7 @@ CommandRunner AddCapacityCommand(CLI::App& app) {
     capacity.check_points = options->check_points;
     capacity.criteria.max_error_growth = options->max_error_growth;
     capacity.criteria.max_final_error = options->final_error;
+    capacity.criteria.max_peak_tension = options->max_snatch_load;
     capacity.jobs = options->jobs;
     if (!options->quiet) {
       capacity.progress = [](const std::string& message) {

@@ -100,7 +100,9 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
   cmd->add_option("--conditions", options->conditions,
                   "Scenario files flown in the report's real-flight-conditions section (default: "
                   "examples/scenarios/{gusty-wind,payload-pickup-release,"
-                  "thrust-limited-heavy-payload,noisy-sensors}.yaml in the working directory or "
+                  "thrust-limited-heavy-payload,noisy-sensors,fast-descent-slack,"
+                  "pickup-from-ground,release-mid-flight,gust-slack}.yaml in the working "
+                  "directory or "
                   "the source tree)");
   cmd->add_flag("--no-conditions", options->no_conditions,
                 "Leave out the real-flight-conditions section");

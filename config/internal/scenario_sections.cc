@@ -47,12 +47,19 @@ void WriteName(const Scenario& s, nlohmann::json* j) { (*j)["name"] = s.name; }
 
 void ReadPayloadChanges(const ConfigReader& payload, const std::string&, Scenario* s) {
   for (const ConfigReader& c : payload.Sequence("changes")) {
-    c.ExpectKeys({"time", "mass"});
+    c.ExpectKeys({"time", "mass", "release"});
     if (!c.Has("time")) c.Fail("time", "missing (s)");
-    if (!c.Has("mass")) c.Fail("mass", "missing (kg)");
     Scenario::PayloadChange change;
     change.time = c.GetPositive("time", 0.0, "s");
-    change.mass = c.GetPositive("mass", 0.0, "kg; a release leaves a light hook, not zero");
+    change.release = c.GetBool("release", false);
+    if (change.release && c.Has("mass")) {
+      c.Fail("mass", "not used with release: true (the hook's mass is payload.hook_mass)");
+    }
+    if (!change.release && !c.Has("mass")) c.Fail("mass", "missing (kg), or release: true");
+    // A release's mass is the hook's, set once payload.hook_mass is read.
+    if (!change.release) {
+      change.mass = c.GetPositive("mass", 0.0, "kg; a release leaves a light hook, not zero");
+    }
     if (!s->payload_changes.empty() && change.time <= s->payload_changes.back().time) {
       c.Fail("time", "expected change times strictly increasing");
     }
@@ -63,8 +70,31 @@ void ReadPayloadChanges(const ConfigReader& payload, const std::string&, Scenari
 void WritePayloadChanges(const Scenario& s, nlohmann::json* j) {
   if (s.payload_changes.empty()) return;
   nlohmann::json changes = nlohmann::json::array();
-  for (const auto& c : s.payload_changes) changes.push_back({{"time", c.time}, {"mass", c.mass}});
+  for (const auto& c : s.payload_changes) {
+    nlohmann::json change = {{"time", c.time}, {"mass", c.mass}};
+    if (c.release) change["release"] = true;
+    changes.push_back(change);
+  }
   (*j)["payload"]["changes"] = changes;
+}
+
+void ReadPayloadInitial(const ConfigReader& payload, const std::string&, Scenario* s) {
+  const std::string initial = payload.GetString("initial", "hanging");
+  if (initial != "hanging" && initial != "on_ground") {
+    payload.Fail("initial", "expected `hanging` or `on_ground`, got '" + initial + "'");
+  }
+  s->payload_on_ground = initial == "on_ground";
+  if (payload.Has("ground_height") && !s->payload_on_ground) {
+    payload.Fail("ground_height", "used only with initial: on_ground");
+  }
+  if (s->payload_on_ground) {
+    s->vehicle.ground_height = payload.GetDouble("ground_height", 0.0, -1e4, 1e4, "m");
+  }
+}
+
+void WritePayloadInitial(const Scenario& s, nlohmann::json* j) {
+  (*j)["payload"]["initial"] = s.payload_on_ground ? "on_ground" : "hanging";
+  if (s.payload_on_ground) (*j)["payload"]["ground_height"] = s.vehicle.ground_height;
 }
 
 void ReadQuaternion(const ConfigReader& r, const std::string&, Scenario* s) {

@@ -16,6 +16,8 @@ void ReadName(const ConfigReader& root, const std::string& base, Scenario* s);
 void WriteName(const Scenario& s, nlohmann::json* j);
 void ReadPayloadChanges(const ConfigReader& payload, const std::string& base, Scenario* s);
 void WritePayloadChanges(const Scenario& s, nlohmann::json* j);
+void ReadPayloadInitial(const ConfigReader& payload, const std::string& base, Scenario* s);
+void WritePayloadInitial(const Scenario& s, nlohmann::json* j);
 void ReadQuaternion(const ConfigReader& initial_state, const std::string& base, Scenario* s);
 void WriteQuaternion(const Scenario& s, nlohmann::json* j);
 void ReadGainSchedule(const ConfigReader& controller, const std::string& base, Scenario* s);

@@ -19,6 +19,9 @@ MassEstimator::MassEstimator(const GainSchedule& schedule, const MassEstimatorOp
   DeclareContinuousState(Eigen::VectorXd::Constant(1, options_.initial_estimate));
   uq_port_ = DeclareVectorInputPort("u_q", 3).index();
   if (options_.freeze_input) freeze_port_ = DeclareVectorInputPort("freeze", 1).index();
+  if (options_.cable_taut_input) {
+    cable_taut_port_ = DeclareVectorInputPort("cable_taut", 1).index();
+  }
   DeclareVectorOutputPort("mass_estimate", 1, &MassEstimator::CalcEstimate, DirectFeedthrough::kNo);
 }
 
@@ -34,7 +37,9 @@ void MassEstimator::DoCalcTimeDerivatives(const Context& context,
                                           Eigen::Ref<Eigen::VectorXd> derivatives) const {
   const double m_hat = context.get_continuous_state()(0);
   const double u_qz = get_input_port(uq_port_).Eval(context)(2);
-  const bool frozen = freeze_port_ >= 0 && get_input_port(freeze_port_).Eval(context)(0) > 0.5;
+  const bool frozen =
+      (freeze_port_ >= 0 && get_input_port(freeze_port_).Eval(context)(0) > 0.5) ||
+      (cable_taut_port_ >= 0 && get_input_port(cable_taut_port_).Eval(context)(0) < 0.5);
   derivatives(0) = EstimateRate(m_hat, u_qz, frozen);
 }
 

@@ -14,6 +14,9 @@ struct MassEstimatorOptions {
   double max_estimate = 2.0;      // m_max, kg: upper clamp
   /// Adds input "freeze" (1): while its value is > 0.5 the estimate is held.
   bool freeze_input = false;
+  /// Adds input "cable_taut" (1): while its value is < 0.5 (the cable is slack, the payload
+  /// exerts no force) the estimate is held.
+  bool cable_taut_input = false;
 };
 
 /// Payload-mass adaptation (eq. 69 with the sign corrected; docs/controllers.md):
@@ -26,7 +29,7 @@ struct MassEstimatorOptions {
 /// The clamp: the derivative is zero at a bound when it would push outward, and the output is
 /// the state clamped to the interval (integration can step marginally across a bound).
 ///
-/// Input "u_q" (3, m/s²), optionally "freeze" (1). Output "mass_estimate" (1, kg; no direct
+/// Input "u_q" (3, m/s²), optionally "freeze" (1) and "cable_taut" (1). Output "mass_estimate" (1, kg; no direct
 /// feedthrough). Continuous state: m̂ (1).
 class MassEstimator final : public LeafSystem {
  public:
@@ -47,6 +50,7 @@ class MassEstimator final : public LeafSystem {
   MassEstimatorOptions options_;
   int uq_port_ = -1;
   int freeze_port_ = -1;
+  int cable_taut_port_ = -1;
 };
 
 }  // namespace slung

@@ -34,6 +34,22 @@ class HybridCable {
   static inline void EvaluateSlack(const SlungLoadParameters& parameters, const StateVector& x,
                                    const SlungLoadInput& u, SlungLoadEvaluation* result);
 
+  /// Equations of motion with the payload resting on the ground (fixed, held by friction): the
+  /// vehicle flies freely (slack) or on a taut tether to the payload (`taut`, |s| = 1):
+  ///   T = m_q L |ṡ|² − n·(f R e3 + F_q − m_q g e3),   m_q p̈_q = f R e3 + F_q − m_q g e3 + T n,
+  /// and s̈ = −p̈_q/L; tension T (0 slack), payload acceleration 0.
+  static inline void EvaluateGrounded(const SlungLoadParameters& parameters, const StateVector& x,
+                                      const SlungLoadInput& u, bool taut,
+                                      SlungLoadEvaluation* result);
+  /// The ground's normal force on a resting payload under tension `tension` along n (s
+  /// normalised) and the external force `force_payload`: N = m_p g + T n_z − F_l,z, N.
+  static double NormalForce(const SlungLoadParameters& parameters, const StateVector& x,
+                            double tension, const Eigen::Vector3d& force_payload) {
+    const double n_z = x[SlungLoadState::kCableDirection + 2] /
+                       x.segment<3>(SlungLoadState::kCableDirection).norm();
+    return parameters.payload_mass * parameters.gravity + tension * n_z - force_payload.z();
+  }
+
   /// |s|² (1 when the cable is exactly at full length).
   static double RelativeDistanceSquared(const StateVector& x) {
     return x.segment<3>(SlungLoadState::kCableDirection).squaredNorm();
@@ -72,6 +88,34 @@ inline void HybridCable::EvaluateSlack(const SlungLoadParameters& parameters, co
   result->quadrotor_acceleration = accel_q;
   result->payload_acceleration = accel_l;
   result->tension = 0.0;
+}
+
+inline void HybridCable::EvaluateGrounded(const SlungLoadParameters& parameters,
+                                          const StateVector& x, const SlungLoadInput& u, bool taut,
+                                          SlungLoadEvaluation* result) {
+  using Eigen::Vector3d;
+  const double mq = parameters.quadrotor_mass;
+  const Eigen::Vector4d q = x.segment<4>(SlungLoadState::kQuaternion).normalized();
+  const Vector3d force = u.thrust * SlungLoadDynamics::RotationMatrix(q).col(2) +
+                         u.force_quadrotor - mq * parameters.gravity * Vector3d::UnitZ();
+  double tension = 0.0;
+  Vector3d accel_q = force / mq;
+  if (taut) {
+    const Vector3d n = x.segment<3>(SlungLoadState::kCableDirection).normalized();
+    const Vector3d s_dot = x.segment<3>(SlungLoadState::kCableRate);
+    tension = mq * parameters.cable_length * s_dot.squaredNorm() - n.dot(force);
+    accel_q += (tension / mq) * n;
+  }
+  StateVector& dx = result->derivative;
+  dx.segment<3>(SlungLoadState::kPosition) = x.segment<3>(SlungLoadState::kVelocity);
+  dx.segment<3>(SlungLoadState::kVelocity) = accel_q;
+  dx.segment<3>(SlungLoadState::kCableDirection) = x.segment<3>(SlungLoadState::kCableRate);
+  dx.segment<3>(SlungLoadState::kCableRate) = -accel_q / parameters.cable_length;
+  SlungLoadDynamics::AttitudeDerivative(
+      parameters, q, x.segment<3>(SlungLoadState::kAngularVelocity), u.torque, &dx);
+  result->quadrotor_acceleration = accel_q;
+  result->payload_acceleration.setZero();
+  result->tension = tension;
 }
 
 }  // namespace slung

@@ -27,7 +27,7 @@ Eigen::Matrix<double, QuadrotorSlungLoadPlant::kNumParameters, 1> ToVector(
     const SlungLoadParameters& p) {
   Eigen::Matrix<double, QuadrotorSlungLoadPlant::kNumParameters, 1> v;
   v << p.quadrotor_mass, p.payload_mass, p.cable_length, p.gravity, p.inertia_diagonal,
-      p.cable_restitution;
+      p.cable_restitution, p.ground_height;
   return v;
 }
 
@@ -39,10 +39,18 @@ SlungLoadParameters FromVector(const VectorXd& v) {
   p.gravity = v[QuadrotorSlungLoadPlant::kGravity];
   p.inertia_diagonal = v.segment<3>(QuadrotorSlungLoadPlant::kInertiaX);
   p.cable_restitution = v[QuadrotorSlungLoadPlant::kCableRestitution];
+  p.ground_height = v[QuadrotorSlungLoadPlant::kGroundHeight];
   return p;
 }
 
-VectorXd ValidatedInitialState(const std::optional<VectorXd>& initial_state) {
+// Tolerance on the payload's height above the ground and on |s| for a payload starting on it.
+constexpr double kGroundTolerance = 1e-9;
+
+VectorXd ValidatedInitialState(const std::optional<VectorXd>& initial_state,
+                               const SlungLoadParameters& parameters, bool on_ground) {
+  if (!initial_state && on_ground) {
+    throw std::invalid_argument("QuadrotorSlungLoadPlant: a payload on the ground needs a state");
+  }
   if (!initial_state) {
     return SlungLoadDynamics::MakeState(Vector3d::Zero(), Vector3d::Zero(),
                                         SlungLoadDynamics::SwingVector::Zero());
@@ -62,19 +70,39 @@ VectorXd ValidatedInitialState(const std::optional<VectorXd>& initial_state) {
   if (!(x.segment<4>(SlungLoadState::kQuaternion).norm() > 0.0)) {
     throw std::invalid_argument("QuadrotorSlungLoadPlant: initial quaternion is zero");
   }
-  return SlungLoadDynamics::Normalized(x);
+  if (!on_ground) return SlungLoadDynamics::Normalized(x);
+  const double L = parameters.cable_length;
+  const double payload_z =
+      x[SlungLoadState::kPosition + 2] + L * x[SlungLoadState::kCableDirection + 2];
+  if (!std::isfinite(parameters.ground_height) ||
+      std::abs(payload_z - parameters.ground_height) > kGroundTolerance * L ||
+      x.segment<3>(SlungLoadState::kCableDirection).norm() >= 1.0) {
+    throw std::invalid_argument(
+        "QuadrotorSlungLoadPlant: a payload on the ground needs a finite ground height, the "
+        "payload at that height and the vehicle closer to it than the cable's length");
+  }
+  VectorXd grounded = x;
+  grounded.segment<4>(SlungLoadState::kQuaternion).normalize();
+  // The payload is at rest: ṡ = (0 − v_q)/L.
+  grounded.segment<3>(SlungLoadState::kCableRate) = -x.segment<3>(SlungLoadState::kVelocity) / L;
+  return grounded;
 }
 
 }  // namespace
 
 QuadrotorSlungLoadPlant::QuadrotorSlungLoadPlant(const SlungLoadParameters& parameters,
                                                  const std::optional<VectorXd>& initial_state,
-                                                 std::string name)
+                                                 std::string name, bool payload_on_ground)
     : LeafSystem(std::move(name)), default_parameters_(parameters) {
   default_parameters_.Validate();
-  DeclareContinuousState(ValidatedInitialState(initial_state));
+  DeclareContinuousState(ValidatedInitialState(initial_state, parameters, payload_on_ground));
   DeclareNumericParameters(ToVector(default_parameters_));
-  DeclareDiscreteState(Eigen::Vector3d::Zero());
+  Eigen::Vector4d discrete = Eigen::Vector4d::Zero();
+  if (payload_on_ground) {
+    discrete[kMode] = static_cast<double>(CableMode::kSlack);
+    discrete[kGrounded] = 1.0;
+  }
+  DeclareDiscreteState(discrete);
   DeclareVectorInputPort("thrust", 1);
   DeclareVectorInputPort("torque", 3);
   DeclareVectorInputPort("force_quadrotor", 3);
@@ -89,16 +117,24 @@ QuadrotorSlungLoadPlant::QuadrotorSlungLoadPlant(const SlungLoadParameters& para
   DeclareVectorOutputPort("tension", 1, &QuadrotorSlungLoadPlant::CalcTension,
                           DirectFeedthrough::kYes);
   DeclareVectorOutputPort("mode", 1, &QuadrotorSlungLoadPlant::CalcMode, DirectFeedthrough::kNo);
+  DeclareVectorOutputPort("cable_taut", 1, &QuadrotorSlungLoadPlant::CalcCableTaut,
+                          DirectFeedthrough::kNo);
   DeclareWitnessFunction("cable slackens", WitnessDirection::kPositiveThenNonPositive,
                          &QuadrotorSlungLoadPlant::SlackeningGuard,
                          &QuadrotorSlungLoadPlant::Slacken);
   DeclareWitnessFunction("cable tightens", WitnessDirection::kPositiveThenNonPositive,
                          &QuadrotorSlungLoadPlant::TighteningGuard,
                          &QuadrotorSlungLoadPlant::Tighten);
+  DeclareWitnessFunction("payload lands", WitnessDirection::kPositiveThenNonPositive,
+                         &QuadrotorSlungLoadPlant::LandingGuard, &QuadrotorSlungLoadPlant::Land);
+  DeclareWitnessFunction("payload lifts off", WitnessDirection::kPositiveThenNonPositive,
+                         &QuadrotorSlungLoadPlant::LiftOffGuard,
+                         &QuadrotorSlungLoadPlant::LiftOff);
 }
 
 QuadrotorSlungLoadPlant::CableMode QuadrotorSlungLoadPlant::mode(const Context& context) const {
   ValidateContext(context);
+  if (IsGrounded(context)) return IsSlack(context) ? CableMode::kOnGroundSlack : CableMode::kOnGroundTaut;
   return IsSlack(context) ? CableMode::kSlack : CableMode::kTaut;
 }
 
@@ -138,16 +174,108 @@ void QuadrotorSlungLoadPlant::Tighten(Context* context) const {
   const Vector3d n = x.segment<3>(SlungLoadState::kCableDirection).normalized();
   const double v_r = p.cable_length * n.dot(x.segment<3>(SlungLoadState::kCableRate));
   const double restitution = (e * v_r < kCaptureSpeed) ? 0.0 : e;
-  const HybridCable::Impact impact = HybridCable::ApplyImpact(p, restitution, &x);
   Eigen::VectorXd& xd = context->get_mutable_discrete_state();
-  xd[kImpacts] += 1.0;
-  xd[kDissipatedEnergy] += impact.dissipated_energy;
+  if (IsGrounded(*context)) {
+    // The snatch lifts the payload off when the free impact gives it an upward speed above the
+    // capture speed; else the ground holds it and the impact is the vehicle's alone (μ = m_q).
+    StateVector lifted = x;
+    const HybridCable::Impact impact = HybridCable::ApplyImpact(p, restitution, &lifted);
+    const double up = lifted[SlungLoadState::kVelocity + 2] +
+                      p.cable_length * lifted[SlungLoadState::kCableRate + 2];
+    xd[kImpacts] += 1.0;
+    if (up > kCaptureSpeed) {
+      xd[kDissipatedEnergy] += impact.dissipated_energy;
+      xd[kGrounded] = 0.0;
+      x = lifted;
+    } else {
+      const Vector3d dv = (1.0 + restitution) * v_r * n;
+      x.segment<3>(SlungLoadState::kVelocity) += dv;
+      x.segment<3>(SlungLoadState::kCableRate) -= dv / p.cable_length;
+      xd[kDissipatedEnergy] +=
+          0.5 * p.quadrotor_mass * (1.0 - restitution * restitution) * v_r * v_r;
+      context->SetContinuousState(x);
+      if (restitution == 0.0) SettleOnGround(context);
+      return;
+    }
+  } else {
+    const HybridCable::Impact impact = HybridCable::ApplyImpact(p, restitution, &x);
+    xd[kImpacts] += 1.0;
+    xd[kDissipatedEnergy] += impact.dissipated_energy;
+  }
   if (restitution > 0.0) {
     context->SetContinuousState(x);
     return;
   }
   // The cable is taut afterwards only if it then pulls; else the bodies drift back together.
   context->SetContinuousState(HybridCable::ToTaut(x));
+  xd[kMode] = static_cast<double>(CableMode::kTaut);
+  if (tension_output().Eval(*context)[0] < 0.0) {
+    context->get_mutable_discrete_state()[kMode] = static_cast<double>(CableMode::kSlack);
+  }
+}
+
+double QuadrotorSlungLoadPlant::LandingGuard(const Context& context) const {
+  const VectorXd& p = context.get_numeric_parameters();
+  if (IsGrounded(context) || !std::isfinite(p[kGroundHeight])) return 1.0;
+  const auto x = context.get_continuous_state();
+  const double payload_z =
+      x[SlungLoadState::kPosition + 2] + p[kCableLength] * x[SlungLoadState::kCableDirection + 2];
+  return (payload_z - p[kGroundHeight]) / p[kCableLength];
+}
+
+double QuadrotorSlungLoadPlant::LiftOffGuard(const Context& context) const {
+  if (!IsGrounded(context) || IsSlack(context)) return 1.0;
+  const SlungLoadParameters p = FromVector(context.get_numeric_parameters());
+  const StateVector x = context.get_continuous_state();
+  const double tension = tension_output().Eval(context)[0];
+  return HybridCable::NormalForce(p, x, tension, force_payload_input().Eval(context)) /
+         (p.payload_mass * p.gravity);
+}
+
+void QuadrotorSlungLoadPlant::Land(Context* context) const {
+  const SlungLoadParameters p = FromVector(context->get_numeric_parameters());
+  StateVector x = context->get_continuous_state();
+  if (!IsSlack(*context)) x = SlungLoadDynamics::Normalized(x);
+  const double L = p.cable_length;
+  // The ground stops the payload (inelastic, held by friction): its kinetic energy is lost.
+  const Vector3d v_l =
+      x.segment<3>(SlungLoadState::kVelocity) + L * x.segment<3>(SlungLoadState::kCableRate);
+  Eigen::VectorXd& xd = context->get_mutable_discrete_state();
+  xd[kDissipatedEnergy] += 0.5 * p.payload_mass * v_l.squaredNorm();
+  xd[kGrounded] = 1.0;
+  x.segment<3>(SlungLoadState::kCableRate) = -x.segment<3>(SlungLoadState::kVelocity) / L;
+  if (IsSlack(*context)) {
+    context->SetContinuousState(x);
+    return;
+  }
+  // A taut cable: a vehicle moving away from the stopped payload is stopped radially by it.
+  const Vector3d n = x.segment<3>(SlungLoadState::kCableDirection);
+  const double v_r = L * n.dot(x.segment<3>(SlungLoadState::kCableRate));
+  if (v_r >= 0.0) {
+    const Vector3d dv = v_r * n;
+    x.segment<3>(SlungLoadState::kVelocity) += dv;
+    x.segment<3>(SlungLoadState::kCableRate) -= dv / L;
+    xd[kDissipatedEnergy] += 0.5 * p.quadrotor_mass * v_r * v_r;
+    if (v_r > 0.0) xd[kImpacts] += 1.0;
+    context->SetContinuousState(x);
+    SettleOnGround(context);
+    return;
+  }
+  context->SetContinuousState(x);
+  xd[kMode] = static_cast<double>(CableMode::kSlack);
+}
+
+void QuadrotorSlungLoadPlant::LiftOff(Context* context) const {
+  context->get_mutable_discrete_state()[kGrounded] = 0.0;
+  context->SetContinuousState(SlungLoadDynamics::Normalized(context->get_continuous_state()));
+  if (tension_output().Eval(*context)[0] < 0.0) {
+    context->get_mutable_discrete_state()[kMode] = static_cast<double>(CableMode::kSlack);
+  }
+}
+
+void QuadrotorSlungLoadPlant::SettleOnGround(Context* context) const {
+  context->SetContinuousState(SlungLoadDynamics::Normalized(context->get_continuous_state()));
+  Eigen::VectorXd& xd = context->get_mutable_discrete_state();
   xd[kMode] = static_cast<double>(CableMode::kTaut);
   if (tension_output().Eval(*context)[0] < 0.0) {
     context->get_mutable_discrete_state()[kMode] = static_cast<double>(CableMode::kSlack);
@@ -195,6 +323,22 @@ VectorXd QuadrotorSlungLoadPlant::MakeState(const Vector3d& position, const Vect
   return SlungLoadDynamics::MakeState(position, velocity, swing, quaternion_wxyz, angular_velocity);
 }
 
+VectorXd QuadrotorSlungLoadPlant::MakeGroundState(const Vector3d& position,
+                                                  const Vector3d& velocity, double cable_length,
+                                                  double ground_height) {
+  const double height = position.z() - ground_height;
+  if (!(height > 0.0 && height < cable_length) || !velocity.allFinite()) {
+    throw std::invalid_argument(
+        "QuadrotorSlungLoadPlant::MakeGroundState: the vehicle must be above the ground and "
+        "closer to it than the cable's length");
+  }
+  VectorXd x = SlungLoadDynamics::MakeState(position, velocity,
+                                            SlungLoadDynamics::SwingVector::Zero());
+  x.segment<3>(SlungLoadState::kCableDirection) = Vector3d(0.0, 0.0, -height / cable_length);
+  x.segment<3>(SlungLoadState::kCableRate) = -velocity / cable_length;
+  return x;
+}
+
 void QuadrotorSlungLoadPlant::Evaluate(const Context& context, SlungLoadEvaluation* result) const {
   const SlungLoadParameters p = FromVector(context.get_numeric_parameters());
   const StateVector x = context.get_continuous_state();
@@ -203,7 +347,9 @@ void QuadrotorSlungLoadPlant::Evaluate(const Context& context, SlungLoadEvaluati
   u.torque = torque_input().Eval(context);
   u.force_quadrotor = force_quadrotor_input().Eval(context);
   u.force_payload = force_payload_input().Eval(context);
-  if (IsSlack(context)) {
+  if (IsGrounded(context)) {
+    HybridCable::EvaluateGrounded(p, x, u, !IsSlack(context), result);
+  } else if (IsSlack(context)) {
     HybridCable::EvaluateSlack(p, x, u, result);
   } else {
     SlungLoadDynamics::Evaluate(p, x, u, result);
@@ -223,6 +369,14 @@ std::string QuadrotorSlungLoadPlant::DoCheckInvariants(const Context& context) c
     std::ostringstream message;
     message << "plant '" << name() << "' state is not finite: [" << x.transpose() << "]";
     return message.str();
+  }
+  const double ground = context.get_numeric_parameters()[kGroundHeight];
+  const double length = context.get_numeric_parameters()[kCableLength];
+  if (!IsGrounded(context) && std::isfinite(ground) &&
+      x[SlungLoadState::kPosition + 2] + length * x[SlungLoadState::kCableDirection + 2] <
+          ground - 1e-6 * length) {
+    return "plant '" + name() + "': the payload is below the ground: a missed \"payload lands\" "
+           "event";
   }
   if (IsSlack(context)) {
     const double excess = x.segment<3>(SlungLoadState::kCableDirection).norm() - 1.0;
@@ -253,11 +407,12 @@ std::string QuadrotorSlungLoadPlant::DoCheckInvariants(const Context& context) c
 
 void QuadrotorSlungLoadPlant::CalcState(const Context& context, VectorXd* value) const {
   const StateVector x = context.get_continuous_state();
-  *value = IsSlack(context) ? HybridCable::DirectionView(x) : SlungLoadDynamics::Normalized(x);
+  *value = IsSlack(context) || IsGrounded(context) ? HybridCable::DirectionView(x)
+                                                   : SlungLoadDynamics::Normalized(x);
 }
 
 void QuadrotorSlungLoadPlant::CalcSwing(const Context& context, VectorXd* value) const {
-  if (IsSlack(context)) {
+  if (IsSlack(context) || IsGrounded(context)) {
     const StateVector view = HybridCable::DirectionView(context.get_continuous_state());
     *value = SlungLoadDynamics::SwingFromCable(view.segment<3>(SlungLoadState::kCableDirection),
                                                view.segment<3>(SlungLoadState::kCableRate));
@@ -270,7 +425,8 @@ void QuadrotorSlungLoadPlant::CalcSwing(const Context& context, VectorXd* value)
 
 void QuadrotorSlungLoadPlant::CalcPayload(const Context& context, VectorXd* value) const {
   const StateVector raw = context.get_continuous_state();
-  const StateVector x = IsSlack(context) ? raw : SlungLoadDynamics::Normalized(raw);
+  const StateVector x =
+      IsSlack(context) || IsGrounded(context) ? raw : SlungLoadDynamics::Normalized(raw);
   const double length = context.get_numeric_parameters()[kCableLength];
   value->head<3>() = x.segment<3>(SlungLoadState::kPosition) +
                      length * x.segment<3>(SlungLoadState::kCableDirection);
@@ -285,7 +441,11 @@ void QuadrotorSlungLoadPlant::CalcAcceleration(const Context& context, VectorXd*
 }
 
 void QuadrotorSlungLoadPlant::CalcMode(const Context& context, VectorXd* value) const {
-  (*value)[0] = context.get_discrete_state()[kMode];
+  (*value)[0] = static_cast<double>(mode(context));
+}
+
+void QuadrotorSlungLoadPlant::CalcCableTaut(const Context& context, VectorXd* value) const {
+  (*value)[0] = IsSlack(context) ? 0.0 : 1.0;
 }
 
 void QuadrotorSlungLoadPlant::CalcTension(const Context& context, VectorXd* value) const {

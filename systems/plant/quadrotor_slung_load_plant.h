@@ -46,19 +46,25 @@ class QuadrotorSlungLoadPlant final : public LeafSystem {
     kInertiaY,
     kInertiaZ,
     kCableRestitution,
+    kGroundHeight,
     kNumParameters
   };
-  /// What the cable is doing (the first discrete state).
-  enum class CableMode { kTaut = 0, kSlack = 1 };
-  /// Index of each entry of the discrete state.
-  enum DiscreteIndex { kMode = 0, kImpacts, kDissipatedEnergy, kNumDiscreteStates };
+  /// What the cable and the payload are doing (the "mode" output): in the air on a taut or a
+  /// slack cable, or resting on the ground with the cable slack or taut (tension below the
+  /// payload's weight).
+  enum class CableMode { kTaut = 0, kSlack = 1, kOnGroundSlack = 2, kOnGroundTaut = 3 };
+  /// Index of each entry of the discrete state: kMode is the cable (0 taut, 1 slack),
+  /// kGrounded 1 while the payload rests on the ground.
+  enum DiscreteIndex { kMode = 0, kImpacts, kDissipatedEnergy, kGrounded, kNumDiscreteStates };
 
   /// Throws std::invalid_argument for invalid parameters or an invalid initial state (wrong
   /// size, non-finite, zero cable direction or quaternion). Default initial state: hovering at
-  /// the origin with the payload straight below, at rest.
+  /// the origin with the payload straight below, at rest. With `payload_on_ground` the payload
+  /// starts resting on the ground (parameters.ground_height finite): the cable slots hold s with
+  /// |s| <= 1 and the payload at the ground's height (MakeGroundState), slack unless |s| = 1.
   explicit QuadrotorSlungLoadPlant(const SlungLoadParameters& parameters = {},
                                    const std::optional<Eigen::VectorXd>& initial_state = {},
-                                   std::string name = "plant");
+                                   std::string name = "plant", bool payload_on_ground = false);
 
   const InputPort& thrust_input() const { return get_input_port(0); }
   const InputPort& torque_input() const { return get_input_port(1); }
@@ -70,6 +76,9 @@ class QuadrotorSlungLoadPlant final : public LeafSystem {
   const OutputPort& acceleration_output() const { return get_output_port(3); }
   const OutputPort& tension_output() const { return get_output_port(4); }
   const OutputPort& mode_output() const { return get_output_port(5); }
+  /// 1 while the cable pulls (taut, in the air or on the ground), 0 while slack: what a load
+  /// cell at the hook reads, thresholded. Not direct feedthrough.
+  const OutputPort& cable_taut_output() const { return get_output_port(6); }
 
   CableMode mode(const Context& context) const;
   /// Number of cable impacts (slack → taut snatches) and the energy they dissipated, J.
@@ -97,6 +106,12 @@ class QuadrotorSlungLoadPlant final : public LeafSystem {
                                    const SlungLoadDynamics::SwingVector& swing,
                                    const Eigen::Vector4d& quaternion_wxyz,
                                    const Eigen::Vector3d& angular_velocity);
+  /// A state with the vehicle at `position`, velocity `velocity` (level, at rest in rotation)
+  /// and the payload resting on the ground at `ground_height` straight below it. Throws
+  /// std::invalid_argument unless 0 < position.z − ground_height <= cable_length.
+  static Eigen::VectorXd MakeGroundState(const Eigen::Vector3d& position,
+                                         const Eigen::Vector3d& velocity, double cable_length,
+                                         double ground_height);
 
  private:
   // Reads parameters, state and inputs from `context` and evaluates the dynamics.
@@ -112,13 +127,23 @@ class QuadrotorSlungLoadPlant final : public LeafSystem {
   void CalcAcceleration(const Context& context, Eigen::VectorXd* value) const;
   void CalcTension(const Context& context, Eigen::VectorXd* value) const;
   void CalcMode(const Context& context, Eigen::VectorXd* value) const;
+  void CalcCableTaut(const Context& context, Eigen::VectorXd* value) const;
 
   // Witness guards (dimensionless) and handlers.
   double SlackeningGuard(const Context& context) const;
   double TighteningGuard(const Context& context) const;
+  double LandingGuard(const Context& context) const;
+  double LiftOffGuard(const Context& context) const;
   void Slacken(Context* context) const;
   void Tighten(Context* context) const;
+  void Land(Context* context) const;
+  void LiftOff(Context* context) const;
+  // After a change of the cable's mode on the ground: taut only if the tether then pulls.
+  void SettleOnGround(Context* context) const;
   static bool IsSlack(const Context& context) { return context.get_discrete_state()[kMode] != 0.0; }
+  static bool IsGrounded(const Context& context) {
+    return context.get_discrete_state()[kGrounded] != 0.0;
+  }
 
   SlungLoadParameters default_parameters_;
 };

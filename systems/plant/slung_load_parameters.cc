@@ -1,6 +1,7 @@
 #include "systems/plant/slung_load_parameters.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -30,6 +31,12 @@ void SlungLoadParameters::Validate() const {
     std::ostringstream message;
     message << "SlungLoadParameters.cable_restitution = " << cable_restitution
             << " is invalid: expected 0 <= cable_restitution <= 1";
+    throw std::invalid_argument(message.str());
+  }
+  if (std::isnan(ground_height) || ground_height == std::numeric_limits<double>::infinity()) {
+    std::ostringstream message;
+    message << "SlungLoadParameters.ground_height = " << ground_height
+            << " is invalid: expected a finite height or -inf (no ground)";
     throw std::invalid_argument(message.str());
   }
 }

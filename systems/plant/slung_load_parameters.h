@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <limits>
 
 namespace slung {
 
@@ -18,9 +19,11 @@ struct SlungLoadParameters {
   /// e, restitution of the cable's snatch when a slack cable tightens: 0 perfectly inelastic
   /// (the payload's radial relative speed is taken out), 1 elastic. In [0, 1].
   double cable_restitution = 0.0;
+  /// Height of the ground plane the payload can rest on, m; −inf (the default): no ground.
+  double ground_height = -std::numeric_limits<double>::infinity();
 
   /// Throws std::invalid_argument naming the first field that is not positive and finite
-  /// (cable_restitution: not in [0, 1]).
+  /// (cable_restitution: not in [0, 1]; ground_height: NaN or +inf).
   void Validate() const;
 };
 

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "closed_loop/scenario_runner.h"
 #include "config/paper_cases.h"
 #include "config/scenario.h"
@@ -46,6 +50,96 @@ TEST(CableEventLogTest, SlackIntervalsAndTimeFollowTheModeChanges) {
       EXPECT_EQ(tension[k], 0.0) << "sample " << k;
     }
   }
+}
+
+// Rows of `log` in mode `mode`.
+std::vector<int> RowsInMode(const TimeSeries& log, double mode) {
+  std::vector<int> rows;
+  const Eigen::VectorXd m = log.Column("mode");
+  for (int k = 0; k < m.size(); ++k) {
+    if (m[k] == mode) rows.push_back(k);
+  }
+  return rows;
+}
+
+TEST(CableEventLogTest, EstimateIsHeldWhileSlackAndWindsOtherwise) {
+  // The fast descent: with the hold the estimate cannot change while the cable is slack;
+  // without it the position loop's demand winds it (the hold is what makes the difference).
+  Scenario s = LoadScenario(SLUNG_SOURCE_DIR "/examples/scenarios/fast-descent-slack.yaml");
+  for (bool hold : {true, false}) {
+    s.hold_estimate_when_slack = hold;
+    const FlightResult result = RunScenario(s);
+    const std::vector<int> slack = RowsInMode(result.log, 1.0);
+    ASSERT_GE(slack.size(), 10u);
+    const Eigen::VectorXd m_hat = result.log.Column("m_hat");
+    double spread = 0.0;
+    for (int k : slack) spread = std::max(spread, std::abs(m_hat[k] - m_hat[slack.front()]));
+    if (hold) {
+      EXPECT_EQ(spread, 0.0);
+    } else {
+      EXPECT_GT(spread, 1e-3);
+    }
+  }
+}
+
+TEST(CableEventLogTest, ControllersSeeThePayloadsDirectionWhileSlack) {
+  // While slack the swing angles the controllers read are those of the unit vector from the
+  // vehicle to the payload, n = (p_l − p_q)/|p_l − p_q| = [sβ, −cβ sα, −cβ cα] (eq. 2).
+  Scenario s = LoadScenario(SLUNG_SOURCE_DIR "/examples/scenarios/fast-descent-slack.yaml");
+  for (ControllerType controller : {ControllerType::kVarParam, ControllerType::kSmc}) {
+    s.controller = controller;
+    const FlightResult result = RunScenario(s);
+    const TimeSeries& log = result.log;
+    const std::vector<int> slack = RowsInMode(log, 1.0);
+    ASSERT_FALSE(slack.empty());
+    for (int k : slack) {
+      const Eigen::Vector3d r(log.value(k, log.ColumnIndex("xl")) - log.value(k, log.ColumnIndex("x")),
+                              log.value(k, log.ColumnIndex("yl")) - log.value(k, log.ColumnIndex("y")),
+                              log.value(k, log.ColumnIndex("zl")) - log.value(k, log.ColumnIndex("z")));
+      ASSERT_LE(r.norm(), s.vehicle.cable_length * (1 + 1e-6));
+      const Eigen::Vector3d n = r.normalized();
+      EXPECT_NEAR(log.value(k, log.ColumnIndex("beta_seen")), std::asin(n.x()), 1e-9);
+      EXPECT_NEAR(log.value(k, log.ColumnIndex("alpha_seen")), std::atan2(-n.y(), -n.z()), 1e-9);
+    }
+  }
+}
+
+TEST(CableEventLogTest, PickUpFromTheGroundSnatchesThePayloadOff) {
+  // The payload rests (at the ground's height, at rest, estimate held) until the cable reaches
+  // its length; the snatch lifts it and the flight goes on taut.
+  const Scenario s = LoadScenario(SLUNG_SOURCE_DIR "/examples/scenarios/pickup-from-ground.yaml");
+  const FlightResult result = RunScenario(s);
+  const nlohmann::json& cable = result.cable;
+  ASSERT_GE(cable["mode_changes"].size(), 2u);
+  EXPECT_EQ(cable["mode_changes"][0]["mode"], "on_ground_slack");
+  EXPECT_EQ(cable["mode_changes"][0]["time"], 0.0);
+  EXPECT_GE(cable["impacts"].get<int>(), 1);
+  EXPECT_EQ(result.log.value(result.log.size() - 1, result.log.ColumnIndex("mode")), 0.0);
+  const TimeSeries& log = result.log;
+  const std::vector<int> grounded = RowsInMode(log, 2.0);
+  ASSERT_GE(grounded.size(), 10u);
+  for (int k : grounded) {
+    EXPECT_NEAR(log.value(k, log.ColumnIndex("zl")), s.vehicle.ground_height, 1e-9);
+    EXPECT_NEAR(log.value(k, log.ColumnIndex("vzl")), 0.0, 1e-9);
+    EXPECT_EQ(log.value(k, log.ColumnIndex("tension")), 0.0);
+    EXPECT_EQ(log.value(k, log.ColumnIndex("m_hat")), s.initial_mass_estimate);
+  }
+  // The payload ends above the ground, carried.
+  EXPECT_GT(log.value(log.size() - 1, log.ColumnIndex("zl")), s.vehicle.ground_height + 1.0);
+}
+
+TEST(CableEventLogTest, ReleaseLeavesTheHookHanging) {
+  // After the release the cable carries the hook alone: hovering at the set point at the end,
+  // the tension is the hook's weight.
+  const Scenario s = LoadScenario(SLUNG_SOURCE_DIR "/examples/scenarios/release-mid-flight.yaml");
+  const FlightResult result = RunScenario(s);
+  ASSERT_EQ(result.cable["releases"].size(), 1u);
+  EXPECT_EQ(result.cable["releases"][0]["time"], s.payload_changes[0].time);
+  EXPECT_EQ(result.cable["releases"][0]["payload_mass"], s.vehicle.payload_mass);
+  const TimeSeries& log = result.log;
+  const int last = log.size() - 1;
+  EXPECT_NEAR(log.value(last, log.ColumnIndex("tension")), s.hook_mass * s.vehicle.gravity,
+              0.05 * s.hook_mass * s.vehicle.gravity);
 }
 
 }  // namespace

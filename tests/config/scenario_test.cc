@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "config/config_reader.h"
 
 namespace slung {
@@ -76,6 +78,42 @@ TEST(ScenarioTest, CableRestitutionIsReadAndRangeChecked) {
     EXPECT_THAT(message, ::testing::HasSubstr("vehicle.cable.restitution"));
     EXPECT_THAT(message, ::testing::HasSubstr("1"));
   }
+}
+
+TEST(ScenarioTest, PayloadOnTheGroundNeedsTheVehicleWithinACableLengthAbove) {
+  const Scenario s = ParseScenario(
+      "payload: {initial: on_ground, ground_height: 0.5}\ninitial_state: {position: [0, 0, 1]}\n",
+      "g.yaml");
+  EXPECT_TRUE(s.payload_on_ground);
+  EXPECT_EQ(s.vehicle.ground_height, 0.5);
+  EXPECT_FALSE(std::isfinite(ParseScenario("name: h\n", "h.yaml").vehicle.ground_height));
+  // Below the ground, on it, or too high for the payload to rest there with the cable slack.
+  for (const char* z : {"0.2", "0.5", "1.5", "2"}) {
+    const std::string message =
+        ErrorOf(std::string("payload: {initial: on_ground, ground_height: 0.5}\n"
+                            "initial_state: {position: [0, 0, ") + z + "]}\n");
+    EXPECT_THAT(message, ::testing::HasSubstr("c.yaml"));
+    EXPECT_THAT(message, ::testing::HasSubstr("initial_state.position"));
+    EXPECT_THAT(message, ::testing::HasSubstr("(0.5, 1.5)"));
+  }
+  EXPECT_THAT(ErrorOf("payload: {initial: lying}\n"), ::testing::HasSubstr("payload.initial"));
+  EXPECT_THAT(ErrorOf("payload: {ground_height: 1}\n"),
+              ::testing::HasSubstr("payload.ground_height"));
+  EXPECT_THAT(ErrorOf("payload: {initial: on_ground}\n"
+                      "initial_state: {position: [0, 0, 0.5], swing: [0.1, 0]}\n"),
+              ::testing::HasSubstr("initial_state.swing"));
+}
+
+TEST(ScenarioTest, ReleaseLeavesTheHookOnTheCable) {
+  const Scenario s = ParseScenario(
+      "payload: {mass: 1, hook_mass: 0.07, changes: [{time: 2, release: true}]}\n", "r.yaml");
+  ASSERT_EQ(s.payload_changes.size(), 1u);
+  EXPECT_TRUE(s.payload_changes[0].release);
+  EXPECT_EQ(s.payload_changes[0].mass, 0.07);
+  EXPECT_EQ(s.final_payload_mass(), 0.07);
+  EXPECT_THAT(ErrorOf("payload: {changes: [{time: 2, release: true, mass: 0.1}]}\n"),
+              ::testing::HasSubstr("mass"));
+  EXPECT_THAT(ErrorOf("payload: {changes: [{time: 2}]}\n"), ::testing::HasSubstr("mass"));
 }
 
 TEST(ScenarioTest, KeyChecksNameTheirKey) {

@@ -51,6 +51,30 @@ TEST(MassEstimatorTest, RateSignClampAndFreeze) {
   EXPECT_NE(est.CheckInvariants(*context), "");
 }
 
+TEST(MassEstimatorTest, HeldWhileTheCableIsSlackWhateverTheFreezeInput) {
+  MassEstimatorOptions o;
+  o.initial_estimate = 0.4;
+  o.freeze_input = true;
+  o.cable_taut_input = true;
+  MassEstimator est(PaperGainSchedule(), o);
+  auto context = est.CreateDefaultContext();
+  est.GetInputPort("u_q").FixValue(context.get(), Eigen::Vector3d(0.0, 0.0, 2.0));
+  Eigen::VectorXd xdot(1);
+  for (double freeze : {0.0, 1.0}) {
+    for (double taut : {0.0, 1.0}) {
+      est.GetInputPort("freeze").FixValue(context.get(), freeze);
+      est.GetInputPort("cable_taut").FixValue(context.get(), taut);
+      est.CalcTimeDerivatives(*context, xdot);
+      // It adapts only while the cable pulls and the rotors are not saturated.
+      if (taut == 1.0 && freeze == 0.0) {
+        EXPECT_GT(xdot(0), 0.0);
+      } else {
+        EXPECT_EQ(xdot(0), 0.0) << "freeze " << freeze << ", taut " << taut;
+      }
+    }
+  }
+}
+
 TEST(MassEstimatorTest, GainComesFromTheScheduleAtTheEstimate) {
   std::vector<GainKnot> knots(2);
   knots[0].mass = 0.0;

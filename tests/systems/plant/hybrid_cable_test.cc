@@ -209,5 +209,160 @@ TEST(HybridCableTest, SnatchRecordsTheImpactEnergyAndTightensTheCable) {
               p.payload_mass * thrust / (p.quadrotor_mass + p.payload_mass), 1e-9);
 }
 
+// A plant with its payload on the ground at height 0, straight below the vehicle at height h,
+// the thrust from `thrust` (a constant or a ramp f0 + k t).
+class RampSource final : public LeafSystem {
+ public:
+  RampSource(double f0, double slope) : LeafSystem("ramp"), f0_(f0), slope_(slope) {
+    DeclareVectorOutputPort("y", 1, &RampSource::Calc, DirectFeedthrough::kNo);
+  }
+
+ private:
+  void Calc(const Context& c, VectorXd* y) const { (*y)[0] = f0_ + slope_ * c.get_time(); }
+  double f0_, slope_;
+};
+
+struct GroundRig {
+  GroundRig(const SlungLoadParameters& p, double h, double f0, double slope,
+            const SimulatorConfig& config) {
+    DiagramBuilder builder;
+    plant = builder.AddSystem<Plant>(
+        p, Plant::MakeGroundState(Vector3d(0.3, -0.2, h), Vector3d::Zero(), p.cable_length, 0.0),
+        "plant", true);
+    auto* ramp = builder.AddSystem<RampSource>(f0, slope);
+    builder.Connect(ramp->GetOutputPort("y"), plant->thrust_input());
+    builder.ExportInput(plant->torque_input(), "torque");
+    builder.ExportInput(plant->force_quadrotor_input(), "force_quadrotor");
+    builder.ExportInput(plant->force_payload_input(), "force_payload");
+    diagram = builder.Build("ground");
+    simulator = std::make_unique<Simulator>(*diagram, nullptr, config);
+    Context& c = simulator->get_mutable_context();
+    for (int i = 0; i < 3; ++i) diagram->get_input_port(i).FixValue(&c, VectorXd::Zero(3));
+  }
+  const Context& context() const {
+    return diagram->GetSubsystemContext(*plant, simulator->get_context());
+  }
+  Context& mutable_context() {
+    return diagram->GetMutableSubsystemContext(*plant, &simulator->get_mutable_context());
+  }
+  Plant* plant = nullptr;
+  std::unique_ptr<Diagram> diagram;
+  std::unique_ptr<Simulator> simulator;
+};
+
+SlungLoadParameters WithGround(SlungLoadParameters p) {
+  p.ground_height = 0.0;
+  return p;
+}
+
+TEST(HybridCableTest, PayloadOnTheGroundStaysWhileTheVehicleFliesFreeThenIsSnatchedOff) {
+  // Constant thrust f > m_q g: the vehicle rises from height h at a = f/m_q − g while the
+  // payload stays put; the cable reaches its length when a t²/2 = L − h, at v = a t. The
+  // inelastic snatch of a vertical cable lifts the payload: momentum m_q v is shared,
+  // v' = m_q v/(m_q + m_p), and ½ μ v² is dissipated.
+  const SlungLoadParameters p = WithGround({});
+  const double mq = p.quadrotor_mass, mp = p.payload_mass, mu = mq * mp / (mq + mp);
+  const double h = 0.4, thrust = 1.3 * mq * p.gravity, a = thrust / mq - p.gravity;
+  GroundRig rig(p, h, thrust, 0.0, Rk4());
+  EXPECT_EQ(rig.plant->mode(rig.context()), Plant::CableMode::kOnGroundSlack);
+  EXPECT_EQ(rig.plant->cable_taut_output().Eval(rig.context())[0], 0.0);
+  const double t_contact = std::sqrt(2.0 * (p.cable_length - h) / a);
+  rig.simulator->AdvanceTo(0.9 * t_contact);
+  {
+    const Context& c = rig.context();
+    const VectorXd payload = rig.plant->payload_output().Eval(c);
+    EXPECT_LT((payload.head<3>() - Vector3d(0.3, -0.2, 0.0)).norm(), 1e-9);
+    EXPECT_LT(payload.tail<3>().norm(), 1e-9);
+    const double t = c.get_time();
+    EXPECT_NEAR(c.get_continuous_state()[2], h + 0.5 * a * t * t, 1e-9);
+    EXPECT_EQ(rig.plant->tension_output().Eval(c)[0], 0.0);
+  }
+  rig.simulator->AdvanceTo(t_contact + 1e-3);
+  const auto& events = rig.simulator->witness_events();
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].description, "plant: cable tightens");
+  EXPECT_NEAR(events[0].time, t_contact, 1e-9);
+  const Context& c = rig.context();
+  EXPECT_EQ(rig.plant->mode(c), Plant::CableMode::kTaut);
+  EXPECT_EQ(rig.plant->cable_taut_output().Eval(c)[0], 1.0);
+  const double v = a * t_contact;
+  EXPECT_NEAR(rig.plant->dissipated_energy(c), 0.5 * mu * v * v, 1e-9);
+  // 1 ms after the snatch both bodies move together at v' plus what the thrust added.
+  const double v_after = mq * v / (mq + mp) + 1e-3 * (thrust / (mq + mp) - p.gravity);
+  EXPECT_NEAR(c.get_continuous_state()[5], v_after, 1e-9);
+  EXPECT_NEAR(rig.plant->payload_output().Eval(c)[5], v_after, 1e-9);
+}
+
+TEST(HybridCableTest, TautOnTheGroundTheTetherHoldsUntilTheNormalForceVanishes) {
+  // Vehicle exactly L above the payload, at rest, taut; thrust f0 + k t. On the tether the
+  // vehicle cannot move (T = f − m_q g balances it), the normal force is
+  // N = m_p g − (f − m_q g) and vanishes at t* = ((m_q + m_p) g − f0)/k; after lift-off the
+  // tension of the free pendulum, m_p f/(m_q + m_p), starts from the same m_p g.
+  const SlungLoadParameters p = WithGround({});
+  const double mq = p.quadrotor_mass, mp = p.payload_mass;
+  const double f0 = 1.1 * mq * p.gravity, k = 2.0;
+  GroundRig rig(p, 0.5, f0, k, Rk4());
+  {
+    Context& c = rig.mutable_context();
+    VectorXd x = c.get_continuous_state();
+    x.segment<3>(SlungLoadState::kCableDirection) = -Vector3d::UnitZ();
+    x[2] = p.cable_length;
+    c.SetContinuousState(x);
+    c.get_mutable_discrete_state()[Plant::kMode] = 0.0;
+  }
+  EXPECT_EQ(rig.plant->mode(rig.context()), Plant::CableMode::kOnGroundTaut);
+  const double t_star = ((mq + mp) * p.gravity - f0) / k;
+  rig.simulator->AdvanceTo(0.5 * t_star);
+  EXPECT_NEAR(rig.plant->tension_output().Eval(rig.context())[0],
+              f0 + k * 0.5 * t_star - mq * p.gravity, 1e-9);
+  EXPECT_LT(rig.context().get_continuous_state().segment<3>(3).norm(), 1e-9);
+  rig.simulator->AdvanceTo(t_star + 1e-3);
+  const auto& events = rig.simulator->witness_events();
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].description, "plant: payload lifts off");
+  EXPECT_NEAR(events[0].time, t_star, 1e-9);
+  EXPECT_EQ(rig.plant->mode(rig.context()), Plant::CableMode::kTaut);
+  EXPECT_NEAR(rig.plant->tension_output().Eval(rig.context())[0],
+              mp * (f0 + k * (t_star + 1e-3)) / (mq + mp), 1e-9);
+  EXPECT_EQ(rig.plant->impacts(rig.context()), 0);
+}
+
+TEST(HybridCableTest, SlackPayloadLandsAndStaysOnTheGround) {
+  // The payload falls freely from 0.3 m beside a hovering vehicle at 0.5 m: it lands at
+  // t = √(0.6/g) at g t, loses ½ m_p (g t)², then rests while the vehicle hovers on.
+  const SlungLoadParameters p = WithGround({});
+  const Vector3d p0(0, 0, 0.5), s0(0.2, 0, -0.2);
+  SlackRig rig(p, MakeSlackState(p, p0, Vector3d::Zero(), s0, Vector3d::Zero()),
+               p.quadrotor_mass * p.gravity, Rk4());
+  const double t_land = std::sqrt(0.6 / p.gravity);
+  rig.simulator->AdvanceTo(t_land + 0.2);
+  const auto& events = rig.simulator->witness_events();
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].description, "plant: payload lands");
+  EXPECT_NEAR(events[0].time, t_land, 1e-9);
+  const Context& c = rig.simulator->get_context();
+  EXPECT_EQ(rig.plant.mode(c), Plant::CableMode::kOnGroundSlack);
+  const double v = p.gravity * t_land;
+  EXPECT_NEAR(rig.plant.dissipated_energy(c), 0.5 * p.payload_mass * v * v, 1e-9);
+  const VectorXd payload = rig.plant.payload_output().Eval(c);
+  EXPECT_LT((payload.head<3>() - Vector3d(0.2, 0, 0)).norm(), 1e-9);
+  EXPECT_LT(payload.tail<3>().norm(), 1e-9);
+  EXPECT_LT((c.get_continuous_state().head<3>() - p0).norm(), 1e-9);
+}
+
+TEST(HybridCableTest, GroundStateAndParametersAreValidated) {
+  SlungLoadParameters p = WithGround({});
+  EXPECT_THROW(Plant::MakeGroundState(Vector3d(0, 0, -0.1), Vector3d::Zero(), 1.0, 0.0),
+               std::invalid_argument);
+  EXPECT_THROW(Plant::MakeGroundState(Vector3d(0, 0, 1.0), Vector3d::Zero(), 1.0, 0.0),
+               std::invalid_argument);
+  const VectorXd x = Plant::MakeGroundState(Vector3d(0, 0, 0.5), Vector3d::Zero(), 1.0, 0.0);
+  EXPECT_THROW(Plant(SlungLoadParameters{}, x, "plant", true), std::invalid_argument);  // no ground
+  p.ground_height = 0.2;  // the payload is not at the ground's height
+  EXPECT_THROW(Plant(p, x, "plant", true), std::invalid_argument);
+  p.ground_height = std::nan("");
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace slung
