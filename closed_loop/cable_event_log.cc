@@ -28,7 +28,9 @@ void CableEventLog::Record(const Context& root) {
 namespace {
 
 // The cable is slack in the air and on the ground alike.
-bool Slack(CableMode mode) { return mode == CableMode::kSlack || mode == CableMode::kOnGroundSlack; }
+bool Slack(CableMode mode) {
+  return mode == CableMode::kSlack || mode == CableMode::kOnGroundSlack;
+}
 
 const char* ModeName(CableMode mode) {
   switch (mode) {

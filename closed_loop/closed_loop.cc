@@ -26,9 +26,8 @@ namespace slung {
 
 Eigen::VectorXd InitialPlantState(const Scenario& s) {
   if (s.payload_on_ground) {
-    return QuadrotorSlungLoadPlant::MakeGroundState(s.initial_position, s.initial_velocity,
-                                                    s.vehicle.cable_length,
-                                                    s.vehicle.ground_height);
+    return QuadrotorSlungLoadPlant::MakeGroundState(
+        s.initial_position, s.initial_velocity, s.vehicle.cable_length, s.vehicle.ground_height);
   }
   SlungLoadDynamics::SwingVector swing;
   swing << s.initial_swing[0], s.initial_swing[1], s.initial_swing_rate[0], s.initial_swing_rate[1];
@@ -81,8 +80,8 @@ struct Wiring {
 };
 
 void AddPlantAndReference(Wiring* w) {
-  w->plant = w->builder.AddSystem<QuadrotorSlungLoadPlant>(
-      w->s.vehicle, InitialPlantState(w->s), "plant", w->s.payload_on_ground);
+  w->plant = w->builder.AddSystem<QuadrotorSlungLoadPlant>(w->s.vehicle, InitialPlantState(w->s),
+                                                           "plant", w->s.payload_on_ground);
   w->trajectory = w->builder.AddSystem(MakeTrajectory(w->s.trajectory));
   w->reference_for_controller = &w->trajectory->get_output_port();
   w->measured_state = &w->plant->state_output();

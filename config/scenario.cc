@@ -63,11 +63,12 @@ Scenario Read(const ConfigReader& root, const std::string& base) {
     const double height = s.initial_position.z() - s.vehicle.ground_height;
     if (!(height > 0.0 && height < s.vehicle.cable_length)) {
       root.Child("initial_state")
-          .Fail("position", "with payload.initial: on_ground, expected the vehicle above the "
-                            "ground by less than the cable's length: z in (" +
-                                StrFormat("%g", s.vehicle.ground_height) + ", " +
-                                StrFormat("%g", s.vehicle.ground_height + s.vehicle.cable_length) +
-                                ") m, got " + StrFormat("%g", s.initial_position.z()));
+          .Fail("position",
+                "with payload.initial: on_ground, expected the vehicle above the "
+                "ground by less than the cable's length: z in (" +
+                    StrFormat("%g", s.vehicle.ground_height) + ", " +
+                    StrFormat("%g", s.vehicle.ground_height + s.vehicle.cable_length) +
+                    ") m, got " + StrFormat("%g", s.initial_position.z()));
     }
     if (s.initial_swing.norm() != 0.0 || s.initial_swing_rate.norm() != 0.0) {
       root.Child("initial_state")

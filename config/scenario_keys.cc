@@ -158,7 +158,8 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
              "`hanging` (from a taut cable, `initial_state.swing`) or `on_ground`: resting on "
              "the ground straight below the vehicle, which must be above the ground by less "
              "than the cable's length; the payload lifts off when the cable's pull exceeds its "
-             "weight ([docs/model.md](model.md) §8). Example: `examples/scenarios/pickup-from-ground.yaml`",
+             "weight ([docs/model.md](model.md) §8). Example: "
+             "`examples/scenarios/pickup-from-ground.yaml`",
              sec::ReadPayloadInitial, sec::WritePayloadInitial),
       Custom("payload.ground_height", "0", "m", "height of the ground (with `initial: on_ground`)"),
       Vector("initial_state.position", 3, "[0, 0, 0]", "m",

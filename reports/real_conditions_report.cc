@@ -51,8 +51,9 @@ std::string Conditions(const Scenario& s) {
   if (!s.payload_changes.empty()) {
     std::string p = "payload " + Format(s.vehicle.payload_mass, 2) + " kg";
     for (const Scenario::PayloadChange& c : s.payload_changes) {
-      p += c.release ? ", released at " + Format(c.time, 0) + " s (hook " + Format(c.mass, 2) + " kg)"
-                     : " → " + Format(c.mass, 2) + " kg at " + Format(c.time, 0) + " s";
+      p += c.release
+               ? ", released at " + Format(c.time, 0) + " s (hook " + Format(c.mass, 2) + " kg)"
+               : " → " + Format(c.mass, 2) + " kg at " + Format(c.time, 0) + " s";
     }
     parts.push_back(p);
   }
@@ -192,10 +193,14 @@ void CableEventsTable(const std::vector<RealConditionsFlight>& flights, std::ost
 }  // namespace
 
 const std::vector<std::string>& RealConditionsExampleNames() {
-  static const std::vector<std::string> names = {
-      "gusty-wind",         "payload-pickup-release", "thrust-limited-heavy-payload",
-      "noisy-sensors",      "fast-descent-slack",     "pickup-from-ground",
-      "release-mid-flight", "gust-slack"};
+  static const std::vector<std::string> names = {"gusty-wind",
+                                                 "payload-pickup-release",
+                                                 "thrust-limited-heavy-payload",
+                                                 "noisy-sensors",
+                                                 "fast-descent-slack",
+                                                 "pickup-from-ground",
+                                                 "release-mid-flight",
+                                                 "gust-slack"};
   return names;
 }
 

@@ -29,8 +29,8 @@ struct MassEstimatorOptions {
 /// The clamp: the derivative is zero at a bound when it would push outward, and the output is
 /// the state clamped to the interval (integration can step marginally across a bound).
 ///
-/// Input "u_q" (3, m/s²), optionally "freeze" (1) and "cable_taut" (1). Output "mass_estimate" (1, kg; no direct
-/// feedthrough). Continuous state: m̂ (1).
+/// Input "u_q" (3, m/s²), optionally "freeze" (1) and "cable_taut" (1). Output "mass_estimate" (1,
+/// kg; no direct feedthrough). Continuous state: m̂ (1).
 class MassEstimator final : public LeafSystem {
  public:
   MassEstimator(const GainSchedule& schedule, const MassEstimatorOptions& options = {},

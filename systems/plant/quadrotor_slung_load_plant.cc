@@ -128,13 +128,13 @@ QuadrotorSlungLoadPlant::QuadrotorSlungLoadPlant(const SlungLoadParameters& para
   DeclareWitnessFunction("payload lands", WitnessDirection::kPositiveThenNonPositive,
                          &QuadrotorSlungLoadPlant::LandingGuard, &QuadrotorSlungLoadPlant::Land);
   DeclareWitnessFunction("payload lifts off", WitnessDirection::kPositiveThenNonPositive,
-                         &QuadrotorSlungLoadPlant::LiftOffGuard,
-                         &QuadrotorSlungLoadPlant::LiftOff);
+                         &QuadrotorSlungLoadPlant::LiftOffGuard, &QuadrotorSlungLoadPlant::LiftOff);
 }
 
 QuadrotorSlungLoadPlant::CableMode QuadrotorSlungLoadPlant::mode(const Context& context) const {
   ValidateContext(context);
-  if (IsGrounded(context)) return IsSlack(context) ? CableMode::kOnGroundSlack : CableMode::kOnGroundTaut;
+  if (IsGrounded(context))
+    return IsSlack(context) ? CableMode::kOnGroundSlack : CableMode::kOnGroundTaut;
   return IsSlack(context) ? CableMode::kSlack : CableMode::kTaut;
 }
 
@@ -332,8 +332,8 @@ VectorXd QuadrotorSlungLoadPlant::MakeGroundState(const Vector3d& position,
         "QuadrotorSlungLoadPlant::MakeGroundState: the vehicle must be above the ground and "
         "closer to it than the cable's length");
   }
-  VectorXd x = SlungLoadDynamics::MakeState(position, velocity,
-                                            SlungLoadDynamics::SwingVector::Zero());
+  VectorXd x =
+      SlungLoadDynamics::MakeState(position, velocity, SlungLoadDynamics::SwingVector::Zero());
   x.segment<3>(SlungLoadState::kCableDirection) = Vector3d(0.0, 0.0, -height / cable_length);
   x.segment<3>(SlungLoadState::kCableRate) = -velocity / cable_length;
   return x;
@@ -375,7 +375,8 @@ std::string QuadrotorSlungLoadPlant::DoCheckInvariants(const Context& context) c
   if (!IsGrounded(context) && std::isfinite(ground) &&
       x[SlungLoadState::kPosition + 2] + length * x[SlungLoadState::kCableDirection + 2] <
           ground - 1e-6 * length) {
-    return "plant '" + name() + "': the payload is below the ground: a missed \"payload lands\" "
+    return "plant '" + name() +
+           "': the payload is below the ground: a missed \"payload lands\" "
            "event";
   }
   if (IsSlack(context)) {

@@ -89,6 +89,28 @@ TEST(PayloadCapacityTest, PayloadAboveTheHoverBoundFails) {
   }
 }
 
+// The snatch-load limit: a flight whose peak tension is above the limit fails at the time of
+// its peak, and the same flight completes with a limit above it.
+TEST(PayloadCapacityTest, PeakTensionLimitFailsAtThePeak) {
+  const Scenario s = ShortScenario();
+  const double mass = 0.5;
+  CapacityCriteria criteria = Fast().criteria;
+  const CapacityFlight free = FlyCapacityFlight(s, ControllerType::kVarParam, mass, criteria);
+  ASSERT_TRUE(free.completes) << free.reason;
+  EXPECT_GT(free.peak_tension, 0.0);
+  criteria.max_peak_tension = 1.01 * free.peak_tension;
+  EXPECT_TRUE(FlyCapacityFlight(s, ControllerType::kVarParam, mass, criteria).completes);
+  criteria.max_peak_tension = 0.5 * free.peak_tension;
+  const CapacityFlight limited = FlyCapacityFlight(s, ControllerType::kVarParam, mass, criteria);
+  EXPECT_FALSE(limited.completes);
+  EXPECT_NE(limited.reason.find("peak tension"), std::string::npos) << limited.reason;
+  EXPECT_GE(limited.failure_time, 0.0);
+  EXPECT_LE(limited.failure_time, s.duration);
+  CapacityOptions bad = Fast();
+  bad.criteria.max_peak_tension = 0.0;
+  EXPECT_NE(Message(s, bad).find("--max-snatch-load"), std::string::npos);
+}
+
 // Raising f_max never lowers the capacity (up to the bisection tolerance).
 TEST(PayloadCapacityTest, MoreThrustDoesNotLowerTheCapacity) {
   const CapacityResult low = FindPayloadCapacity(ShortScenario(6.0), Fast());

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "closed_loop/scenario_runner.h"
@@ -83,24 +84,31 @@ TEST(CableEventLogTest, EstimateIsHeldWhileSlackAndWindsOtherwise) {
 }
 
 TEST(CableEventLogTest, ControllersSeeThePayloadsDirectionWhileSlack) {
-  // While slack the swing angles the controllers read are those of the unit vector from the
-  // vehicle to the payload, n = (p_l − p_q)/|p_l − p_q| = [sβ, −cβ sα, −cβ cα] (eq. 2).
-  Scenario s = LoadScenario(SLUNG_SOURCE_DIR "/examples/scenarios/fast-descent-slack.yaml");
+  // While slack (in the air or on the ground) the swing angles the controllers read are those
+  // of the unit vector from the vehicle to the payload,
+  // n = (p_l − p_q)/|p_l − p_q| = [sβ, −cβ sα, −cβ cα] (eq. 2).
   for (ControllerType controller : {ControllerType::kVarParam, ControllerType::kSmc}) {
-    s.controller = controller;
-    const FlightResult result = RunScenario(s);
-    const TimeSeries& log = result.log;
-    const std::vector<int> slack = RowsInMode(log, 1.0);
-    ASSERT_FALSE(slack.empty());
-    for (int k : slack) {
-      const Eigen::Vector3d r(log.value(k, log.ColumnIndex("xl")) - log.value(k, log.ColumnIndex("x")),
-                              log.value(k, log.ColumnIndex("yl")) - log.value(k, log.ColumnIndex("y")),
-                              log.value(k, log.ColumnIndex("zl")) - log.value(k, log.ColumnIndex("z")));
-      ASSERT_LE(r.norm(), s.vehicle.cable_length * (1 + 1e-6));
-      const Eigen::Vector3d n = r.normalized();
-      EXPECT_NEAR(log.value(k, log.ColumnIndex("beta_seen")), std::asin(n.x()), 1e-9);
-      EXPECT_NEAR(log.value(k, log.ColumnIndex("alpha_seen")), std::atan2(-n.y(), -n.z()), 1e-9);
+    int checked = 0;
+    for (const char* file : {"fast-descent-slack", "pickup-from-ground"}) {
+      Scenario s =
+          LoadScenario(std::string(SLUNG_SOURCE_DIR "/examples/scenarios/") + file + ".yaml");
+      s.controller = controller;
+      const FlightResult result = RunScenario(s);
+      const TimeSeries& log = result.log;
+      std::vector<int> slack = RowsInMode(log, 1.0);
+      const std::vector<int> grounded = RowsInMode(log, 2.0);
+      slack.insert(slack.end(), grounded.begin(), grounded.end());
+      for (int k : slack) {
+        const auto at = [&](const char* c) { return log.value(k, log.ColumnIndex(c)); };
+        const Eigen::Vector3d r(at("xl") - at("x"), at("yl") - at("y"), at("zl") - at("z"));
+        ASSERT_LE(r.norm(), s.vehicle.cable_length * (1 + 1e-6));
+        const Eigen::Vector3d n = r.normalized();
+        EXPECT_NEAR(at("beta_seen"), std::asin(n.x()), 1e-9) << file << " row " << k;
+        EXPECT_NEAR(at("alpha_seen"), std::atan2(-n.y(), -n.z()), 1e-9) << file << " row " << k;
+        ++checked;
+      }
     }
+    EXPECT_GT(checked, 10) << ControllerTypeName(controller);
   }
 }
 

@@ -91,7 +91,8 @@ TEST(ScenarioTest, PayloadOnTheGroundNeedsTheVehicleWithinACableLengthAbove) {
   for (const char* z : {"0.2", "0.5", "1.5", "2"}) {
     const std::string message =
         ErrorOf(std::string("payload: {initial: on_ground, ground_height: 0.5}\n"
-                            "initial_state: {position: [0, 0, ") + z + "]}\n");
+                            "initial_state: {position: [0, 0, ") +
+                z + "]}\n");
     EXPECT_THAT(message, ::testing::HasSubstr("c.yaml"));
     EXPECT_THAT(message, ::testing::HasSubstr("initial_state.position"));
     EXPECT_THAT(message, ::testing::HasSubstr("(0.5, 1.5)"));
