@@ -100,7 +100,7 @@ CommandRunner AddSimulateCommand(CLI::App& app) {
                   summary["iae"]["beta"].get<double>());
       std::printf("  final |e_p| %.2e m, final mass estimate %.4f kg (true %.4f kg)\n",
                   summary["final_position_error"]["norm"].get<double>(),
-                  summary["final_mass_estimate"].get<double>(), scenario.vehicle.payload_mass);
+                  summary["final_mass_estimate"].get<double>(), scenario.final_payload_mass());
       std::printf("  wrote %s and %s\n", csv.c_str(), json.c_str());
       if (!figures.empty()) {
         std::printf("  wrote %zu figures in %s\n", figures.size(),

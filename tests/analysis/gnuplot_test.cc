@@ -86,6 +86,23 @@ TEST_F(GnuplotTest, ScriptQuotesLabelsAndLaysOutPanels) {
   EXPECT_THAT(script, ::testing::HasSubstr("size 1000,680"));
 }
 
+TEST_F(GnuplotTest, ShadedIntervalsAreRectanglesBehindTheirPanelOnly) {
+  Figure shaded = DampedSine("slack", 1.0);
+  shaded.shaded = {{0.5, 1.5}, {2.0, 2.25}};
+  const Figure plain = DampedSine("taut", 1.0);
+  const std::string script = MakeGnuplotScript({shaded, plain}, "d", "o", PngOptions{}, "png");
+  EXPECT_THAT(script, ::testing::HasSubstr("set object 1 rect from first 0.5, graph 0 to first "
+                                           "1.5, graph 1 behind"));
+  EXPECT_THAT(script, ::testing::HasSubstr("set object 2 rect from first 2, graph 0 to first "
+                                           "2.25, graph 1 behind"));
+  // Cleared before the next panel, which has none.
+  const size_t unset = script.find("unset object");
+  ASSERT_NE(unset, std::string::npos);
+  EXPECT_LT(unset, script.find("set title 'taut'"));
+  EXPECT_EQ(MakeGnuplotScript({plain}, "d", "o", PngOptions{}, "png").find("object"),
+            std::string::npos);
+}
+
 TEST_F(GnuplotTest, LegendsStayOutOfTheAxesAndSingleCurvesHaveNone) {
   Figure one{"one curve", "t [s]", "y [m]", {{"only", {0.0, 1.0}, {0.0, 1.0}}}};
   const Figure two = DampedSine("two curves", 1.0);

@@ -23,7 +23,7 @@ std::vector<std::string> ExampleFiles() {
 
 TEST(RealConditionsReportTest, EveryExampleFliesAndHasARow) {
   const std::vector<RealConditionsFlight> flights = RunRealConditions(ExampleFiles(), 2);
-  ASSERT_EQ(flights.size(), 4u);
+  ASSERT_EQ(flights.size(), 8u);
   for (const RealConditionsFlight& f : flights) EXPECT_EQ(f.failure, "") << f.file;
   const ReportSection section = RealConditionsSection(flights, ::testing::TempDir(), false);
   EXPECT_TRUE(section.figures.empty());
@@ -36,6 +36,13 @@ TEST(RealConditionsReportTest, EveryExampleFliesAndHasARow) {
   EXPECT_THAT(section.markdown, HasSubstr("sensors at 200 Hz"));
   // The heavy flight's peak thrust is reported against the rotors' total limit.
   EXPECT_THAT(section.markdown, HasSubstr(" of 24.0 |"));
+  // The flights with a slack cable have a row in the cable-events table, the others none.
+  const std::string events = section.markdown.substr(section.markdown.find("Cable events"));
+  for (const char* name : {"fast-descent-slack", "pickup-from-ground", "gust-slack"}) {
+    EXPECT_THAT(events, HasSubstr(std::string("| `") + name + "` | "));
+  }
+  EXPECT_THAT(events, ::testing::Not(HasSubstr("| `gusty-wind` |")));
+  EXPECT_THAT(section.markdown, HasSubstr("released at 12 s (hook 0.05 kg)"));
 }
 
 TEST(RealConditionsReportTest, SameTextWhateverTheThreadCount) {
