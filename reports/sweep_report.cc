@@ -156,7 +156,11 @@ std::string MetricLabel(const std::string& metric) {
                                                            {"thrust_effort", "N²·s"},
                                                            {"final_mass_estimate", "kg"},
                                                            {"relative_mass_error", "1"},
-                                                           {"solver_steps", "steps"}};
+                                                           {"solver_steps", "steps"},
+                                                           {"peak_tension", "N"},
+                                                           {"slack_time", "s"},
+                                                           {"slack_intervals", "count"},
+                                                           {"impact_energy", "J"}};
   const auto it = units.find(metric);
   return it == units.end() ? metric : metric + " [" + it->second + "]";
 }
