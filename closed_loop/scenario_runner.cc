@@ -46,7 +46,7 @@ FlightResult RunScenario(const Scenario& scenario) {
   simulator.AdvanceTo(scenario.duration);
   FlightResult result = CollectFlightResult(loop, simulator, start);
   result.cable = cable.ToJson(simulator.get_context(), result.simulated_time);
-  if (!releases.empty()) result.cable["releases"] = releases;
+  result.cable["releases"] = releases;
   return result;
 }
 
