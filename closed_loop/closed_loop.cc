@@ -28,6 +28,10 @@
 namespace slung {
 
 Eigen::VectorXd InitialPlantState(const Scenario& s) {
+  if (s.payload_on_ground) {
+    return QuadrotorSlungLoadPlant::MakeGroundState(
+        s.initial_position, s.initial_velocity, s.vehicle.cable_length, s.vehicle.ground_height);
+  }
   SlungLoadDynamics::SwingVector swing;
   swing << s.initial_swing[0], s.initial_swing[1], s.initial_swing_rate[0], s.initial_swing_rate[1];
   return QuadrotorSlungLoadPlant::MakeState(s.initial_position, s.initial_velocity, swing,
@@ -81,8 +85,8 @@ struct Wiring {
 };
 
 void AddPlantAndReference(Wiring* w) {
-  w->plant =
-      w->builder.AddSystem<QuadrotorSlungLoadPlant>(w->s.vehicle, InitialPlantState(w->s), "plant");
+  w->plant = w->builder.AddSystem<QuadrotorSlungLoadPlant>(w->s.vehicle, InitialPlantState(w->s),
+                                                           "plant", w->s.payload_on_ground);
   w->trajectory = w->builder.AddSystem(MakeTrajectory(w->s.trajectory));
   w->reference_for_controller = &w->trajectory->get_output_port();
   w->measured_state = &w->plant->state_output();
@@ -135,11 +139,26 @@ void AddEstimatorAndAttitude(Wiring* w) {
   const bool adaptive = s.controller == ControllerType::kDisturbanceAdaptive;
   if (adaptive) estimator_options.freeze_input = true;
   w->freeze_estimator = estimator_options.freeze_input;
+  estimator_options.cable_taut_input = s.hold_estimate_when_slack;
   w->estimator = w->builder.AddSystem<MassEstimator>(*s.gain_schedule, estimator_options);
   if (adaptive) {
     DisturbanceEstimatorParameters parameters = s.disturbance_estimator;
     parameters.freeze_input = true;
     w->disturbance_estimator = w->builder.AddSystem<DisturbanceEstimator>(parameters);
+  }
+  if (s.hold_estimate_when_slack) {
+    // The load cell's "cable taut" flag: sampled with the sensors in a sampled loop; in the
+    // continuous loop read as it is (it changes only at the plant's events, so unlike the
+    // saturation flag it cannot chatter; docs/real-conditions.md).
+    const OutputPort* taut = &w->plant->cable_taut_output();
+    if (s.measurement.enabled) {
+      auto* check = w->builder.AddSystem<ZeroOrderHold>(
+          s.measurement.sensor.sample_period,
+          Eigen::VectorXd::Constant(1, s.payload_on_ground ? 0.0 : 1.0), "taut_check");
+      w->builder.Connect(*taut, check->GetInputPort("u"));
+      taut = &check->GetOutputPort("y");
+    }
+    w->builder.Connect(*taut, w->estimator->GetInputPort("cable_taut"));
   }
 
   GeometricAttitudeControllerOptions attitude_options;
@@ -266,8 +285,9 @@ void AddActuators(Wiring* w) {
 }
 
 // What holds the estimates: the sampled saturation flag, and for the disturbance-adaptive
-// controller also the cable mode (1 while slack; it changes only at events, so it cannot
-// chatter). Either one above 0.5 holds.
+// controller also the cable mode (non-zero while slack or on the ground; it changes only at
+// events, so it cannot chatter). Either one above 0.5 holds. The mass estimate is also held
+// while slack through its cable_taut input.
 void ConnectEstimatorFreeze(Wiring* w) {
   DiagramBuilder& builder = w->builder;
   const OutputPort* freeze = w->freeze;
