@@ -11,6 +11,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(SLUNG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SLUNG_BUILD_TESTS "Build the tests" ON)
+option(SLUNG_FUZZ "Build the libFuzzer targets (clang, ASan + UBSan; make fuzz)" OFF)
 option(SLUNG_BUILD_BENCHMARKS "Build the benchmarks" ON)
 # Precompiled Eigen, JSON and standard headers: every layer and test parses them, and parsing
 # them once per target instead of once per file cuts the build's CPU time. With ccache, set
@@ -39,6 +40,13 @@ if(SLUNG_SANITIZE)
   target_compile_options(slung_options INTERFACE -fsanitize=address,undefined
                          -fno-sanitize-recover=undefined -fno-omit-frame-pointer
                          -Wno-maybe-uninitialized)
+  target_link_options(slung_options INTERFACE -fsanitize=address,undefined)
+endif()
+if(SLUNG_FUZZ)
+  # Everything instrumented for coverage-guided fuzzing; clang's warnings differ from GCC's, so
+  # they do not stop this build.
+  target_compile_options(slung_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer -Wno-error)
   target_link_options(slung_options INTERFACE -fsanitize=address,undefined)
 endif()
 
@@ -156,6 +164,18 @@ foreach(src ${SLUNG_EXAMPLE_SOURCES})
   add_executable(example_${name} ${src})
   target_link_libraries(example_${name} PRIVATE slung slung_options)
 endforeach()
+
+# libFuzzer targets, one per reader (tests/fuzz/fuzz_targets.h); `make fuzz` runs them.
+if(SLUNG_FUZZ)
+  foreach(target scenario schedule design sweep journal simulate)
+    add_executable(fuzz_${target} tests/fuzz/libfuzzer_main.cc tests/fuzz/fuzz_targets.cc)
+    target_compile_definitions(fuzz_${target} PRIVATE SLUNG_FUZZ_TARGET="${target}"
+                               SLUNG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_include_directories(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(fuzz_${target} PRIVATE slung_campaigns slung_options)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()
 
 if(SLUNG_BUILD_TESTS)
   enable_testing()

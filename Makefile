@@ -10,7 +10,10 @@ CMAKE_FLAGS += -DCMAKE_BUILD_TYPE=Release
 endif
 DEMO_OUT ?= out/demo
 
-.PHONY: all deps configure build test demo bench clean format
+FUZZ_RUNS ?= 100000
+FUZZ_TARGETS ?= scenario schedule design sweep journal simulate
+
+.PHONY: all deps configure build test demo bench clean format fuzz
 
 all: build
 
@@ -34,8 +37,17 @@ demo: build
 bench: build
 	@scripts/bench $(BUILD)
 
+# libFuzzer (clang, ASan + UBSan) on every reader for FUZZ_RUNS executions each (docs/fuzzing.md).
+fuzz: deps
+	@mkdir -p build-fuzz
+	@cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DSLUNG_FUZZ=ON -DSLUNG_BUILD_TESTS=OFF \
+	  -DSLUNG_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo > build-fuzz/configure.log 2>&1 || \
+	  (cat build-fuzz/configure.log; exit 1)
+	cmake --build build-fuzz -j$(JOBS) $(addprefix --target fuzz_,$(FUZZ_TARGETS))
+	@scripts/fuzz build-fuzz $(FUZZ_RUNS) $(FUZZ_TARGETS)
+
 format:
 	clang-format -i $$(git ls-files '*.h' '*.cc')
 
 clean:
-	rm -rf build build-sanitize
+	rm -rf build build-sanitize build-fuzz

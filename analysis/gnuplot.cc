@@ -7,10 +7,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <system_error>
 
 #include "common/atomic_file.h"
+#include "common/temporary_registry.h"
 
 namespace slung {
 namespace {
@@ -47,20 +50,26 @@ int Run(const std::string& command) {
   return WEXITSTATUS(status);
 }
 
-// A private directory removed on destruction.
+// A private directory removed on destruction or on SIGINT/SIGTERM; its name carries the PID,
+// so one left by a killed process is removed by the next process that renders.
 class TemporaryDirectory {
  public:
   TemporaryDirectory() {
-    std::string pattern = (fs::temp_directory_path() / "slung_plot_XXXXXX").string();
+    static std::once_flag stale_swept;
+    std::call_once(stale_swept, [] { RemoveStaleTemporaries(fs::temp_directory_path()); });
+    std::string pattern =
+        (fs::temp_directory_path() / ("slung_plot_" + TemporaryPidTag() + "_XXXXXX")).string();
     if (::mkdtemp(pattern.data()) == nullptr) {
       throw GnuplotError("cannot create a temporary directory for gnuplot in " +
                          fs::temp_directory_path().string());
     }
     path_ = pattern;
+    registration_.emplace(pattern);
   }
   ~TemporaryDirectory() {
     std::error_code ec;
     fs::remove_all(path_, ec);
+    registration_.reset();
   }
   TemporaryDirectory(const TemporaryDirectory&) = delete;
   TemporaryDirectory& operator=(const TemporaryDirectory&) = delete;
@@ -68,6 +77,7 @@ class TemporaryDirectory {
 
  private:
   fs::path path_;
+  std::optional<TemporaryRegistration> registration_;
 };
 
 void AppendNumber(double v, std::string* out) {

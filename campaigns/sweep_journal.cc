@@ -7,8 +7,10 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -64,8 +66,11 @@ std::optional<SweepFlight> SweepFlightFromJsonLine(const std::string& line, size
       j["metrics"].size() != metric_count) {
     return std::nullopt;
   }
+  // An index beyond int would wrap onto another flight's.
+  const std::int64_t index = j["index"].get<std::int64_t>();
+  if (index < 0 || index > std::numeric_limits<int>::max()) return std::nullopt;
   SweepFlight flight;
-  flight.index = j["index"].get<int>();
+  flight.index = static_cast<int>(index);
   flight.seed = j["seed"].get<std::uint64_t>();
   flight.status = j["status"].get<std::string>();
   flight.reason = j["reason"].get<std::string>();

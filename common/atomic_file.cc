@@ -13,6 +13,8 @@
 #include <random>
 #include <sstream>
 
+#include "common/temporary_registry.h"
+
 namespace slung {
 namespace {
 
@@ -55,6 +57,7 @@ void WriteFileAtomically(const std::string& path, const std::string& contents,
   if (fd < 0) {
     throw FileError(path, "cannot create a temporary file beside it: " + ErrnoText(errno));
   }
+  TemporaryRegistration registration(temp);  // removed if a signal ends the process meanwhile
   auto fail = [&](const std::string& what, int err) {
     if (fd >= 0) ::close(fd);
     ::unlink(temp.c_str());

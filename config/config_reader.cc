@@ -1,5 +1,7 @@
 #include "config/config_reader.h"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -158,6 +160,9 @@ ConfigReader ConfigReader::Parse(const std::string& text, const std::string& sou
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(text);
+  } catch (const YAML::DeepRecursion& e) {  // yaml-cpp's own guard, before ours (CheckTree)
+    throw ConfigError(source + ": line " + std::to_string(e.mark.line + 1) +
+                      ": nesting deeper than " + std::to_string(kMaxDepth) + " levels");
   } catch (const YAML::Exception& e) {
     throw ConfigError(source + ": malformed YAML at line " + std::to_string(e.mark.line + 1) +
                       ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "config/config_reader.h"
+#include "config/gain_schedule_yaml.h"
 
 namespace slung {
 namespace {
@@ -76,10 +77,18 @@ void ReadStart(const ConfigReader& root, const std::string& base, DesignConfig* 
     return;
   }
   c->start = "file";
+  if (start.empty()) root.Fail("start", "expected smooth, initial or a schedule file; got ''");
   c->start_file = Resolve(start, base);
-  if (!std::filesystem::exists(c->start_file)) {
-    root.Fail("start",
-              "expected smooth, initial or a schedule file; " + c->start_file + " does not exist");
+  if (!std::filesystem::is_regular_file(c->start_file)) {
+    root.Fail("start", "expected smooth, initial or a schedule file; " + c->start_file +
+                           (std::filesystem::exists(c->start_file) ? " is not a regular file"
+                                                                   : " does not exist"));
+  }
+  // Read now, so that a bad schedule is bad input before the design runs, not after.
+  try {
+    LoadGainSchedule(c->start_file);
+  } catch (const std::exception& e) {  // ConfigError, FileError
+    root.Fail("start", std::string("the start schedule cannot be used: ") + e.what());
   }
 }
 

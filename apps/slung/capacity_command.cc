@@ -12,6 +12,7 @@
 #include "apps/slung/commands.h"
 #include "campaigns/payload_capacity.h"
 #include "common/atomic_file.h"
+#include "common/staged_output.h"
 #include "common/version.h"
 #include "config/scenario.h"
 #include "config/scenario_overlay.h"
@@ -52,20 +53,25 @@ CommandRunner AddCapacityCommand(CLI::App& app) {
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--min", options->min, "Lightest payload mass of the bracket, kg (> 0)")
+      ->check(NotEmpty())
       ->capture_default_str();
   cmd->add_option("--max", options->max,
                   "Heaviest payload mass of the bracket, kg (default: the static hover bound "
-                  "4 f_max/g - m_q)");
+                  "4 f_max/g - m_q)")
+      ->check(NotEmpty());
   cmd->add_option("--tolerance", options->tolerance, "Bisection tolerance, kg")
+      ->check(NotEmpty())
       ->capture_default_str();
   cmd->add_option("--check-points", options->check_points,
                   "Extra flights below the capacity that check monotonicity in mass")
       ->capture_default_str();
   cmd->add_option("--max-error-growth", options->max_error_growth,
                   "A flight fails if max |e_p| exceeds |e_p(0)| + this, m")
+      ->check(NotEmpty())
       ->capture_default_str();
   cmd->add_option("--final-error", options->final_error,
                   "A flight fails if the final |e_p| exceeds this, m")
+      ->check(NotEmpty())
       ->capture_default_str();
   cmd->add_option("--jobs,-j", options->jobs,
                   "Controllers searched in parallel (0: one per core); results do not depend on it")
@@ -103,15 +109,16 @@ CommandRunner AddCapacityCommand(CLI::App& app) {
     } catch (const std::invalid_argument& e) {
       throw BadInput{options->scenario + ": " + e.what()};
     }
-    PrepareOutputDirectory(options->out);
+    StagedOutput output(options->out);  // all-or-nothing (docs/outputs.md)
     const CapacityResult result = FindPayloadCapacity(scenario, capacity);
     nlohmann::json json = CapacityToJson(result);
     json["slung"] = SlungBuildJson();
     if (!options->sets.empty()) json["set"] = options->sets;
-    WriteJson(JoinPath(options->out, "capacity.json"), json);
+    WriteJson(output.Staged("capacity.json"), json);
     WriteFileAtomically(
-        JoinPath(options->out, "capacity.md"),
+        output.Staged("capacity.md"),
         CapacityMarkdown(result, options->scenario) + "\nWritten by " + SlungVersionLine() + ".\n");
+    output.Commit();
     std::printf("%s", CapacityTable(result).c_str());
     if (!options->quiet) {
       std::printf("wrote %s and %s\n", JoinPath(options->out, "capacity.json").c_str(),

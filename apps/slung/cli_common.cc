@@ -35,6 +35,15 @@ void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets) {
       ->type_name("KEY=VALUE");
 }
 
+const CLI::Validator& NotEmpty() {
+  static const CLI::Validator validator(
+      [](const std::string& value) {
+        return value.empty() ? std::string("expected a number, got an empty value") : "";
+      },
+      "", "NotEmpty");
+  return validator;
+}
+
 std::string JoinPath(const std::string& directory, const std::string& file) {
   return (std::filesystem::path(directory) / file).string();
 }

@@ -27,6 +27,9 @@ void PrepareOutputDirectory(const std::string& directory);
 /// Adds `--set KEY=VALUE` (repeatable) to `cmd`: scenario keys set over the scenario file.
 void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets);
 
+/// Refuses an empty value (CLI11 would read `--margin ''` as 0); for numeric options.
+const CLI::Validator& NotEmpty();
+
 /// Joins a directory and a file name.
 std::string JoinPath(const std::string& directory, const std::string& file);
 

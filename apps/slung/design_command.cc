@@ -14,6 +14,7 @@
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
 #include "common/atomic_file.h"
+#include "common/staged_output.h"
 #include "common/string_format.h"
 #include "common/version.h"
 #include "config/design_config.h"
@@ -227,8 +228,9 @@ CommandRunner AddDesignCommand(CLI::App& app) {
                   "Threads per evaluation (0: all cores); the result does not depend on it")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
-  cmd->add_option("--plots", options->plots,
-                  "Directory for gains.png, poles.png, abscissa.png (designed vs Table 2)");
+  CLI::Option* plots_option =
+      cmd->add_option("--plots", options->plots,
+                      "Directory for gains.png, poles.png, abscissa.png (designed vs Table 2)");
   cmd->add_flag("--quiet,-q", options->quiet, "Print only the result line");
   AddSetOption(cmd, &options->sets);
   cmd->footer(
@@ -237,11 +239,24 @@ CommandRunner AddDesignCommand(CLI::App& app) {
       "Example (one to two minutes):\n"
       "  slung design examples/designs/default.yaml --out out/design/designed.yaml --plots "
       "out/design");
-  return [options]() {
+  return [options, plots_option]() {
+    if (plots_option->count() > 0 && options->plots.empty()) {
+      throw BadInput{"--plots: the output path is empty"};
+    }
     const DesignConfig config = WithSets(LoadDesignConfig(options->config), options->sets);
+    // The output paths are checked before the design runs; the schedule, its summaries and
+    // the plots are staged and moved into place together at the end.
     const std::filesystem::path out(options->out);
-    PrepareOutputDirectory(out.has_parent_path() ? out.parent_path().string() : ".");
-    if (!options->plots.empty()) PrepareOutputDirectory(options->plots);
+    if (options->out.empty()) throw BadInput{"--out: the output path is empty"};
+    if (std::filesystem::is_directory(out) || !out.has_filename()) {
+      throw BadInput{"--out '" + options->out +
+                     "' is a directory; expected the schedule file to write, e.g. "
+                     "out/design/designed.yaml"};
+    }
+    StagedOutput output(out.has_parent_path() ? out.parent_path().string() : std::string("."));
+    std::unique_ptr<StagedOutput> plots_output;
+    if (!options->plots.empty()) plots_output = std::make_unique<StagedOutput>(options->plots);
+    const std::string schedule_name = out.filename().string();
     const auto start = std::chrono::steady_clock::now();
     DesignOptions design_options;
     design_options.jobs = options->jobs;
@@ -273,7 +288,7 @@ CommandRunner AddDesignCommand(CLI::App& app) {
                    result.start_evaluation.simulation_failed ? "; a simulation failed" : "");
       return kVerificationFailed;
     }
-    SaveGainSchedule(*result.schedule, options->out);
+    SaveGainSchedule(*result.schedule, output.Staged(schedule_name));
 
     const ScheduleReport designed = Report(*result.schedule, config, options->jobs);
     const ScheduleReport paper = Report(PaperGainSchedule(), config, options->jobs);
@@ -300,14 +315,14 @@ CommandRunner AddDesignCommand(CLI::App& app) {
     if (!designed.cases.empty()) {
       summary["iae_reduction"] = Number(1.0 - designed.total_iae / paper.total_iae);
     }
-    std::string stem = options->out;
-    if (out.extension() == ".yaml" || out.extension() == ".yml") {
-      stem = (out.parent_path() / out.stem()).string();
-    }
-    WriteJson(stem + ".summary.json", summary);
-    WriteFileAtomically(stem + ".summary.md",
+    std::string stem = schedule_name;
+    if (out.extension() == ".yaml" || out.extension() == ".yml") stem = out.stem().string();
+    WriteJson(output.Staged(stem + ".summary.json"), summary);
+    WriteFileAtomically(output.Staged(stem + ".summary.md"),
                         ReportMarkdown(config, result, designed, paper, options->out));
-    if (!options->plots.empty()) WritePlots(options->plots, *result.schedule, config);
+    if (plots_output) WritePlots(plots_output->staging(), *result.schedule, config);
+    output.Commit();
+    if (plots_output) plots_output->Commit();
 
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

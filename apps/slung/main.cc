@@ -9,6 +9,7 @@
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
 #include "common/atomic_file.h"
+#include "common/temporary_registry.h"
 #include "common/version.h"
 #include "config/config_error.h"
 #include "config/config_reader.h"
@@ -45,6 +46,8 @@ int main(int argc, char** argv) {
       "output directory), 3 numerical failure in a simulation, 4 `verify`: some payload mass "
       "is not certified stable, or `design`: no feasible schedule found.",
       "slung"};
+  // Staged outputs and temporaries are removed if SIGINT/SIGTERM/SIGHUP ends the run.
+  slung::InstallTemporaryCleanup();
   app.require_subcommand(1);
   app.set_version_flag("--version", slung::SlungVersionLine(), "Print the version and exit");
   app.footer("Example:\n  slung simulate examples/scenarios/paper-helix-1kg.yaml --out out/helix");

@@ -10,6 +10,7 @@
 
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
+#include "common/staged_output.h"
 #include "common/string_format.h"
 #include "config/config_error.h"
 #include "config/gain_schedule_yaml.h"
@@ -144,7 +145,9 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
     }
     // Read the scenarios before flying anything: a bad file is bad input (exit 2).
     for (const std::string& file : condition_files) LoadScenario(file);
-    PrepareOutputDirectory(options->out);
+    // Everything is written under a staging directory and moved into --out at the end.
+    StagedOutput output(options->out);
+    const std::string dir = output.staging();
     const auto start = std::chrono::steady_clock::now();
     auto progress = [options](const std::string& message) {
       if (options->quiet) return;
@@ -167,8 +170,7 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
       compare.jobs = options->jobs;
       const ScheduleComparison comparison =
           CompareSchedules(cases, designed, schedule_file, compare);
-      report.sections.push_back(
-          ScheduleComparisonSection(comparison, options->out, !options->no_figures));
+      report.sections.push_back(ScheduleComparisonSection(comparison, dir, !options->no_figures));
       if (!options->quiet) {
         const auto verdict = [](const ScheduleStability& st) {
           if (st.failed_masses.empty()) return std::string("certified");
@@ -191,7 +193,7 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
     if (!condition_files.empty()) {
       const std::vector<RealConditionsFlight> flights =
           RunRealConditions(condition_files, options->jobs, progress);
-      report.sections.push_back(RealConditionsSection(flights, options->out, !options->no_figures));
+      report.sections.push_back(RealConditionsSection(flights, dir, !options->no_figures));
     } else if (!options->no_conditions) {
       const std::string why =
           "the example scenarios (examples/scenarios/) were found neither in the working "
@@ -199,7 +201,16 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
       report.sections.push_back(SkippedRealConditionsSection(why));
       if (!options->quiet) std::printf("real-conditions section skipped: %s\n", why.c_str());
     }
-    const ReportFiles files = WriteReproductionReport(cases, options->out, report);
+    const ReportFiles files = WriteReproductionReport(cases, dir, report);
+    // Counted before the commit moves them.
+    size_t section_figures = 0;
+    for (const ReportSection& section : report.sections) {
+      for (const ReportFigure& figure : section.figures) {
+        std::error_code ec;
+        if (std::filesystem::exists(JoinPath(dir, figure.path), ec)) ++section_figures;
+      }
+    }
+    output.Commit();
     if (files.figures_skipped && !options->no_figures) {
       std::fprintf(stderr, "slung: warning: %s\n", files.figures_note.c_str());
     }
@@ -208,22 +219,14 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!options->quiet) {
       std::printf("%d of %d cells of Table 3 on the same side of 1 as the paper (%s)\n",
-                  agreement.same, agreement.total, files.table3.c_str());
-      // Every PNG written: the paper's figures and those of the sections.
-      size_t section_figures = 0;
-      for (const ReportSection& section : report.sections) {
-        for (const ReportFigure& figure : section.figures) {
-          std::error_code ec;
-          if (std::filesystem::exists(JoinPath(options->out, figure.path), ec)) ++section_figures;
-        }
-      }
+                  agreement.same, agreement.total, output.Final(files.table3).c_str());
       std::printf(
           "%zu figures (%zu paper, %zu in the other sections), %zu animations, %zu run logs; "
           "%.1f s wall\n",
           files.figures.size() + section_figures, files.figures.size(), section_figures,
           files.animations.size(), files.runs.size(), wall);
     }
-    std::printf("%s\n", files.html.c_str());
+    std::printf("%s\n", output.Final(files.html).c_str());
     return kOk;
   };
 }

@@ -12,6 +12,7 @@
 #include "closed_loop/flight_warnings.h"
 #include "closed_loop/scenario_runner.h"
 #include "common/atomic_file.h"
+#include "common/staged_output.h"
 #include "common/version.h"
 #include "config/scenario.h"
 #include "config/scenario_overlay.h"
@@ -76,19 +77,21 @@ CommandRunner AddSimulateCommand(CLI::App& app) {
   cmd->footer("Example:\n  slung simulate examples/scenarios/paper-helix-1kg.yaml --out out/helix");
   return [options]() {
     const Scenario scenario = LoadScenarioWithSets(options->scenario, options->sets);
-    PrepareOutputDirectory(options->out);
+    // Nothing reaches --out unless every file was written (docs/outputs.md).
+    StagedOutput output(options->out);
     const FlightResult result = RunScenario(scenario);
     nlohmann::json summary = MakeSummary(scenario, result);
     if (options->no_timing) summary.erase("wall_time");
     summary["slung"] = SlungBuildJson();
     const std::vector<std::string> warnings = FlightWarnings(result.log);
     summary["warnings"] = warnings;
+    WriteCsv(output.Staged("trajectory.csv"), result.log);
+    WriteJson(output.Staged("summary.json"), summary);
+    std::vector<std::string> figures;
+    if (options->plots) figures = WritePlots(scenario, result, output.staging());
+    output.Commit();
     const std::string csv = JoinPath(options->out, "trajectory.csv");
     const std::string json = JoinPath(options->out, "summary.json");
-    WriteCsv(csv, result.log);
-    WriteJson(json, summary);
-    std::vector<std::string> figures;
-    if (options->plots) figures = WritePlots(scenario, result, options->out);
     if (!options->quiet) {
       std::printf("%s: %.1f s simulated in %.3f s wall (%lld steps, %lld RHS evaluations)\n",
                   scenario.name.c_str(), result.simulated_time, result.wall_time,

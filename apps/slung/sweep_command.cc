@@ -23,6 +23,7 @@
 #include "campaigns/sweep_journal.h"
 #include "common/atomic_file.h"
 #include "common/parallel_for.h"
+#include "common/staged_output.h"
 #include "config/config_error.h"
 #include "config/scenario_overlay.h"
 #include "config/sweep_config.h"
@@ -208,6 +209,7 @@ CommandRunner AddSweepCommand(CLI::App& app) {
     std::string out;
     int jobs = 0;
     int limit = 0;
+    int max_flights = 100000;
     bool restart = false;
     bool no_plots = false;
     bool quiet = false;
@@ -234,6 +236,11 @@ CommandRunner AddSweepCommand(CLI::App& app) {
                   "Fly at most N of the unfinished flights (per process), then stop as if "
                   "interrupted; 0: no limit")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--max-flights", options->max_flights,
+                  "Refuse a campaign of more flights than this (each keeps ~1 kB in memory, the "
+                  "journal and flights.csv); raise it explicitly for a bigger campaign")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_flag("--restart", options->restart,
                 "Discard the journal in DIR (e.g. after changing the sweep file) and start over");
   cmd->add_flag("--no-plots", options->no_plots, "Do not render the PNG plots");
@@ -247,12 +254,18 @@ CommandRunner AddSweepCommand(CLI::App& app) {
     // Validate everything before any process writes anything (all ranks read the same files,
     // so they all stop here alike on bad input).
     const SweepCampaign campaign(WithSets(LoadSweepConfig(options->sweep), options->sets));
+    if (campaign.flight_count() > options->max_flights) {
+      throw BadInput{options->sweep + ": " + std::to_string(campaign.flight_count()) +
+                     " flights, more than --max-flights " + std::to_string(options->max_flights) +
+                     "; raise --max-flights to fly it"};
+    }
     World world;
     const bool leader = world.rank() == 0;
     std::string error;
     std::string finished_lines;
     if (leader) {
       try {
+        { const StagedOutput check(options->out); }  // the path is usable (length, type)
         PrepareOutputDirectory(options->out);
         PrepareSweepDirectory(options->out, campaign.config(), options->restart);
         for (const SweepFlight& f : ReadSweepJournal(options->out, campaign.config())) {
@@ -369,12 +382,15 @@ CommandRunner AddSweepCommand(CLI::App& app) {
           all.size(), campaign.flight_count(), SweepJournalDirectory(options->out).c_str());
       return g_interrupted ? kInterrupted : kOk;
     }
+    // The journal stays in DIR; the results are staged and moved in together.
+    StagedOutput output(options->out);
     const SweepOutputFiles files =
-        WriteSweepOutputs(campaign, std::move(all), options->out, !options->no_plots);
+        WriteSweepOutputs(campaign, std::move(all), output.staging(), !options->no_plots);
     if (files.plots_skipped && !options->no_plots) {
       std::fprintf(stderr, "slung: warning: %s\n", files.plots_note.c_str());
     }
     const nlohmann::json summary = nlohmann::json::parse(ReadFile(files.summary_json));
+    output.Commit();
     const nlohmann::json& counts = summary["counts"];
     std::printf("%d ok, %d threshold, %d failed, %d invalid", counts["ok"].get<int>(),
                 counts["threshold"].get<int>(), counts["failed"].get<int>(),
@@ -383,7 +399,10 @@ CommandRunner AddSweepCommand(CLI::App& app) {
       std::printf("; failure rate %.2f %%", 100.0 * summary["failure_rate"].get<double>());
     }
     std::printf("\n");
-    if (!options->quiet) std::printf("%s\n%s\n", files.csv.c_str(), files.summary_md.c_str());
+    if (!options->quiet) {
+      std::printf("%s\n%s\n", output.Final(files.csv).c_str(),
+                  output.Final(files.summary_md).c_str());
+    }
     return kOk;
   };
 }

@@ -2,6 +2,7 @@
 // stability certificate of a gain schedule (stability/stability_certificate.h) over payload mass.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -10,6 +11,7 @@
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
 #include "common/atomic_file.h"
+#include "common/staged_output.h"
 #include "common/version.h"
 #include "config/config_error.h"
 #include "config/gain_schedule_yaml.h"
@@ -22,6 +24,7 @@ CommandRunner AddVerifyCommand(CLI::App& app) {
     std::string schedule;
     std::string masses = "0:1.5:0.05";
     double margin = 0.0;
+    int max_masses = 10000;
     std::string out;
     bool quiet = false;
   };
@@ -43,18 +46,29 @@ CommandRunner AddVerifyCommand(CLI::App& app) {
   cmd->add_option("--margin", options->margin,
                   "Required stability margin sigma >= 0 (1/s): pass needs max Re(lambda) <= "
                   "-sigma")
+      ->check(NotEmpty())
       ->capture_default_str();
-  cmd->add_option("--out,-o", options->out,
-                  "Also write the certificate as JSON to this file (written atomically; "
-                  "nothing is written without --out)");
+  CLI::Option* out_option =
+      cmd->add_option("--out,-o", options->out,
+                      "Also write the certificate as JSON to this file (written atomically; "
+                      "nothing is written without --out)");
+  cmd->add_option("--max-masses", options->max_masses,
+                  "Refuse a --masses grid of more masses than this (each costs ~4 kB of JSON "
+                  "and ~20 kB of memory); raise it explicitly for a finer grid")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   cmd->add_flag("--quiet,-q", options->quiet, "Print nothing but errors and the final verdict");
   cmd->footer(
       "Exit codes: 0 every mass passes; 4 some mass is not certified (the message names the "
       "first); "
       "2 bad input.\n\nExample:\n"
       "  slung verify examples/schedules/designed.yaml --masses 0:1.5:0.05");
-  return [options]() {
+  return [options, out_option]() {
     // Validate every input before computing or writing anything.
+    const bool write = out_option->count() > 0;
+    if (write && options->out.empty()) throw BadInput{"--out: the output path is empty"};
+    std::unique_ptr<StagedOutput> output;
+    std::string out_name;
     if (!std::isfinite(options->margin) || options->margin < 0.0) {
       throw BadInput{"--margin: expected a finite number >= 0 (1/s), got " +
                      std::to_string(options->margin)};
@@ -65,21 +79,40 @@ CommandRunner AddVerifyCommand(CLI::App& app) {
     } catch (const std::invalid_argument& e) {
       throw BadInput{std::string("--masses: ") + e.what()};
     }
+    if (masses.size() > static_cast<size_t>(options->max_masses)) {
+      throw BadInput{"--masses '" + options->masses + "': " + std::to_string(masses.size()) +
+                     " masses, more than --max-masses " + std::to_string(options->max_masses) +
+                     "; use a larger step or raise --max-masses (at most 100000)"};
+    }
     std::unique_ptr<GainSchedule> schedule;
     try {
       schedule = LoadGainSchedule(options->schedule);
     } catch (const ConfigError& e) {
       throw BadInput{e.what()};
     }
+    if (write) {
+      const std::filesystem::path out(options->out);
+      if (std::filesystem::is_directory(out)) {
+        throw BadInput{"--out '" + options->out + "' is a directory; expected a JSON file name"};
+      }
+      out_name = out.filename().string();
+      const std::string parent = out.has_parent_path() ? out.parent_path().string() : ".";
+      if (!std::filesystem::is_directory(parent)) {
+        throw BadInput{"--out '" + options->out + "': the directory '" + parent +
+                       "' does not exist"};
+      }
+      output = std::make_unique<StagedOutput>(parent);
+    }
     CertificateOptions certificate_options;
     certificate_options.margin = options->margin;
     const StabilityCertificate certificate =
         CertifyGainSchedule(*schedule, masses, certificate_options);
-    if (!options->out.empty()) {
+    if (output) {
       nlohmann::json json = CertificateToJson(certificate);
       json["schedule_file"] = options->schedule;
       json["slung"] = SlungBuildJson();
-      WriteJson(options->out, json);
+      WriteJson(output->Staged(out_name), json);
+      output->Commit();
     }
     if (!options->quiet) std::printf("%s", FormatCertificateText(certificate).c_str());
     int failed = 0;

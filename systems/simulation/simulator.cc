@@ -213,6 +213,30 @@ void Simulator::CheckAndMonitor() {
   if (monitor_) monitor_(*context_);
 }
 
+void Simulator::CheckStateAdvanced(double t_before) {
+  const double h = context_->get_time() - t_before;
+  const Eigen::VectorXd& x = context_->get_continuous_state();
+  if (!(h > 0.0) || x.size() == 0 || x.size() != previous_state_.size()) return;
+  if ((x.array() != previous_state_.array()).any()) return;  // the usual case: it moved
+  // Every component is unchanged: rare enough to afford one derivative evaluation.
+  rate_scratch_.resize(x.size());
+  system_.CalcTimeDerivatives(*context_, rate_scratch_);
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const double moved = h * std::abs(rate_scratch_[i]);
+    const double ulp =
+        std::nextafter(std::abs(x[i]), std::numeric_limits<double>::infinity()) - std::abs(x[i]);
+    if (std::isfinite(moved) && moved > 8.0 * ulp) {
+      throw SimulationError(
+          context_->get_time(),
+          StrFormat("the state stopped changing: over a step of %.3g s component %d of the "
+                    "continuous state (%.6g) stayed bit-for-bit the same although its rate "
+                    "%.3g should have moved it by %.3g; the numbers have lost all precision "
+                    "(magnitudes too far apart, e.g. an extreme mass or gain)",
+                    h, static_cast<int>(i), x[i], rate_scratch_[i], moved));
+    }
+  }
+}
+
 void Simulator::AdvanceTo(double t_final) {
   if (!std::isfinite(t_final)) throw std::invalid_argument("AdvanceTo: non-finite time");
   if (!initialized_) {
@@ -230,7 +254,10 @@ void Simulator::AdvanceTo(double t_final) {
     const double t_target = std::min(t_final, t_event);
     const double t_stop = std::min(t_final, t_discrete);
     while (context_->get_time() < t_target) {
+      const double t_before = context_->get_time();
+      previous_state_ = context_->get_continuous_state();  // same size each step: no allocation
       integrator_->Step(t_target, t_stop);
+      CheckStateAdvanced(t_before);
       if (integrator_->stopped_at_crossing()) {
         ApplyWitnessEvents(integrator_->crossed_guards());
         integrator_->Reset();

@@ -79,6 +79,9 @@ class Simulator {
   bool FireEventsDueAt(double t);
   double NextEventTime(bool discrete_only) const;
   void CheckAndMonitor();
+  // Stops the run if a step of positive length left the continuous state bit-for-bit unchanged
+  // although its rate should have moved it by more than rounding: all precision is lost.
+  void CheckStateAdvanced(double t_before);
 
   const System& system_;
   std::unique_ptr<Context> context_;
@@ -91,6 +94,8 @@ class Simulator {
   std::vector<PeriodicEvent> events_;
   std::vector<long> next_k_;  // next firing of event i is at offset + next_k_[i] * period
   std::vector<Eigen::VectorXd> next_discrete_;
+  Eigen::VectorXd previous_state_;  // the continuous state before the last step
+  Eigen::VectorXd rate_scratch_;    // its time derivative, when checked
   bool initialized_ = false;
   int64_t last_change_count_ = -1;  // context's change count when AdvanceTo last returned
 };

@@ -92,6 +92,32 @@ TEST_F(SlungDesignTest, BadConfigExitsTwoNamingFileAndKeyAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// Checked before the design runs (a design takes minutes): the output paths and the start
+// schedule.
+TEST_F(SlungDesignTest, BadOutputOrStartExitsTwoBeforeDesigning) {
+  const std::string config = Config("", 1000);
+  CommandResult r = Slung("design " + config + " --out " + dir_.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("is a directory; expected the schedule file"));
+  r = Slung("design " + config + " --out ''");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--out: the output path is empty"));
+  r = Slung("design " + config + " --out " + (dir_ / "s.yaml").string() + " --plots ''");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("the output path is empty"));
+  std::ofstream(dir_ / "empty.yaml") << "";
+  std::ofstream(dir_ / "bad.yaml") << "type: knots\ntype: paper\n";
+  for (const std::string start : {".", "''", "empty.yaml", "bad.yaml", "missing.yaml"}) {
+    std::string text = Slurp(config);
+    text.replace(text.find("start: initial"), 14, "start: " + start);
+    std::ofstream(dir_ / "design.yaml") << text;
+    r = Slung("design " + config + " --out " + (dir_ / "s.yaml").string());
+    EXPECT_EQ(r.exit_code, 2) << start << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr("key 'start'")) << start;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "s.yaml"));
+}
+
 TEST_F(SlungDesignTest, InfeasibleProblemExitsFourAndWritesNothing) {
   const fs::path out = dir_ / "s.yaml";
   // Below the hover thrust of the lightest case: no schedule can meet it.

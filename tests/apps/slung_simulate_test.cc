@@ -4,10 +4,13 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "tests/common/cli_runner.h"
@@ -19,6 +22,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 using ::slung::test::CommandResult;
+using ::slung::test::Shell;
 using ::slung::test::Slung;
 using ::slung::test::Slurp;
 
@@ -90,7 +94,61 @@ TEST_F(SlungSimulateTest, NumericalFailureExitsWith3AndTheTime) {
       "simulate " + Scenario("simulation: {max_steps: 3, log_period: 5}\n") + " --out " + Out());
   EXPECT_EQ(run.exit_code, 3) << run.output;
   EXPECT_THAT(run.output, HasSubstr("simulation failed at t = "));
-  EXPECT_FALSE(fs::exists(fs::path(Out()) / "trajectory.csv"));
+  EXPECT_FALSE(fs::exists(Out())) << "an exit-3 run leaves no empty --out directory";
+  EXPECT_EQ(Listing(), std::set<std::string>{"scenario.yaml"});
+}
+
+// A write that fails half-way through the set (here the file-size limit, as a full disk would)
+// leaves the previous run's files as they were and no new file beside them.
+TEST_F(SlungSimulateTest, AFailedWriteLeavesThePreviousOutputUntouched) {
+  fs::create_directories(Out());
+  std::ofstream(fs::path(Out()) / "summary.json") << "previous run";
+  // trajectory.csv (~1.6 kB) fits in 4 kB, summary.json (~5 kB) does not.
+  const std::string scenario = Scenario("simulation: {duration: 0.1, log_period: 0.05}\n");
+  const CommandResult run =
+      Shell("trap '' XFSZ; ulimit -f 4; $SLUNG simulate " + scenario + " --out " + Out());
+  EXPECT_NE(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("File too large"));
+  EXPECT_EQ(Slurp(fs::path(Out()) / "summary.json"), "previous run");
+  std::set<std::string> left;
+  for (const auto& e : fs::directory_iterator(Out())) left.insert(e.path().filename().string());
+  EXPECT_EQ(left, std::set<std::string>{"summary.json"});
+}
+
+TEST_F(SlungSimulateTest, OutputPathIsCheckedBeforeFlying) {
+  const std::string scenario = Scenario("simulation: {duration: 3600}\n");  // never flown
+  const CommandResult empty = Slung("simulate " + scenario + " --out ''");
+  EXPECT_EQ(empty.exit_code, 2) << empty.output;
+  EXPECT_THAT(empty.output, HasSubstr("the output path is empty"));
+  const std::string long_out = (dir_ / std::string(4060, 'o').insert(100, "/")).string();
+  const CommandResult too_long = Slung("simulate " + scenario + " --out " + long_out);
+  EXPECT_EQ(too_long.exit_code, 2) << too_long.output;
+  EXPECT_THAT(too_long.output, HasSubstr("characters long"));
+  EXPECT_EQ(Listing(), std::set<std::string>{"scenario.yaml"});
+}
+
+// SIGTERM or SIGINT mid-run removes the staged files; a staging directory left by a killed
+// (SIGKILL) process is removed by the next run.
+TEST_F(SlungSimulateTest, SignalsLeaveNoTemporariesAndStaleOnesAreRemoved) {
+  const std::string scenario = Scenario("simulation: {duration: 3600}\n");
+  for (const char* sig : {"TERM", "INT", "KILL"}) {
+    // Wait for the staging directory (created before the flight), then signal the run.
+    const CommandResult run = Shell("set -m; $SLUNG simulate " + scenario + " --out " + Out() +
+                                    " & pid=$!; until ls -d " + dir_.string() +
+                                    "/.slung-stage-* >/dev/null 2>&1; do sleep 0.02; done; "
+                                    "kill -" +
+                                    sig + " $pid; wait $pid; echo status=$?");
+    EXPECT_THAT(run.output, HasSubstr("status=")) << run.output;
+    EXPECT_FALSE(fs::exists(Out()));
+    if (std::string(sig) != "KILL") {
+      EXPECT_EQ(Listing(), std::set<std::string>{"scenario.yaml"}) << sig;
+    } else {
+      EXPECT_EQ(Listing().size(), 2u) << "SIGKILL cannot be caught: the staging stays";
+    }
+  }
+  const std::string quick = Scenario("simulation: {duration: 0.1, log_period: 0.05}\n");
+  ASSERT_EQ(Slung("simulate " + quick + " --out " + Out() + " -q").exit_code, 0);
+  EXPECT_EQ(Listing(), (std::set<std::string>{"scenario.yaml", "out"}));
 }
 
 TEST_F(SlungSimulateTest, PaperCaseWritesCsvAndSummaryDeterministically) {
@@ -116,6 +174,62 @@ TEST_F(SlungSimulateTest, PaperCaseWritesCsvAndSummaryDeterministically) {
   ASSERT_EQ(Slung("simulate " + scenario + " --no-timing --out " + out2).exit_code, 0);
   EXPECT_EQ(Slurp(fs::path(out2) / "trajectory.csv"), csv);
   EXPECT_EQ(Slurp(fs::path(out2) / "summary.json"), Slurp(fs::path(Out()) / "summary.json"));
+}
+
+// summary.json against metrics recomputed here from trajectory.csv alone: the trapezoidal
+// integral of |error| (the exact integral of the piecewise-linear |e| differs only at sign
+// changes), the last row, the largest swing gamma = acos(cos(alpha) cos(beta)).
+TEST_F(SlungSimulateTest, SummaryAgreesWithMetricsRecomputedFromTheCsv) {
+  const std::string scenario =
+      std::string(SLUNG_SOURCE_DIR) + "/examples/scenarios/paper-helix-0.5kg.yaml";
+  ASSERT_EQ(
+      Slung("simulate " + scenario + " -q --no-timing --set simulation.duration=8 --out " + Out())
+          .exit_code,
+      0);
+  std::istringstream csv(Slurp(fs::path(Out()) / "trajectory.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::map<std::string, size_t> column;
+  {
+    std::istringstream header(line);
+    std::string name;
+    while (std::getline(header, name, ',')) column[name] = column.size();
+  }
+  std::vector<std::vector<double>> rows;
+  while (std::getline(csv, line)) {
+    std::vector<double> row;
+    std::istringstream fields(line);
+    std::string field;
+    while (std::getline(fields, field, ',')) row.push_back(std::stod(field));
+    rows.push_back(row);
+  }
+  ASSERT_GT(rows.size(), 100u);
+  const auto at = [&](size_t k, const std::string& name) { return rows[k][column.at(name)]; };
+  const auto error = [&](size_t k, const std::string& channel) {
+    if (channel == "alpha" || channel == "beta") return at(k, channel);
+    return at(k, channel) - at(k, channel + "_d");
+  };
+  const auto summary = nlohmann::json::parse(Slurp(fs::path(Out()) / "summary.json"));
+  for (const std::string channel : {"x", "y", "z", "alpha", "beta"}) {
+    double iae = 0.0;
+    for (size_t k = 1; k < rows.size(); ++k) {
+      iae += 0.5 * (at(k, "t") - at(k - 1, "t")) *
+             (std::abs(error(k, channel)) + std::abs(error(k - 1, channel)));
+    }
+    EXPECT_NEAR(summary["iae"][channel].get<double>(), iae, 1e-3 * iae + 1e-6) << channel;
+    if (channel.size() == 1) {
+      EXPECT_NEAR(summary["final_position_error"][channel].get<double>(),
+                  error(rows.size() - 1, channel), 1e-6)
+          << channel;
+    }
+  }
+  double peak_swing = 0.0;
+  for (size_t k = 0; k < rows.size(); ++k) {
+    peak_swing =
+        std::max(peak_swing, std::acos(std::cos(at(k, "alpha")) * std::cos(at(k, "beta"))));
+  }
+  EXPECT_NEAR(summary["peak_swing"].get<double>(), peak_swing, 1e-6);
+  EXPECT_NEAR(summary["final_mass_estimate"].get<double>(), at(rows.size() - 1, "m_hat"), 1e-6);
 }
 
 TEST_F(SlungSimulateTest, UnwritableOutputDirectory) {

@@ -166,6 +166,28 @@ TEST_F(SlungVerifyTest, BadMarginExits2) {
   ExpectBadInput(kPaper + " --margin fast");
 }
 
+TEST_F(SlungVerifyTest, EmptyMarginAndOutputAreRefused) {
+  EXPECT_THAT(ExpectBadInput(kPaper + " --margin ''"), HasSubstr("--margin"));
+  const CommandResult run = Slung("verify " + kPaper + " --masses 0.5 --out ''");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("--out: the output path is empty"));
+  const CommandResult dir = Slung("verify " + kPaper + " --masses 0.5 --out " + dir_.string());
+  EXPECT_EQ(dir.exit_code, 2) << dir.output;
+  EXPECT_THAT(dir.output, HasSubstr("is a directory"));
+}
+
+// 0:99999:1 once took 2 GB and wrote 397 MB; above --max-masses it is refused before any work.
+TEST_F(SlungVerifyTest, MassGridBudgetIsEnforcedUnlessRaised) {
+  EXPECT_THAT(ExpectBadInput(kPaper + " --masses 0:99999:1"),
+              HasSubstr("100000 masses, more than --max-masses 10000"));
+  EXPECT_THAT(ExpectBadInput(kPaper + " --masses 0:1.1:0.1 --max-masses 5"),
+              HasSubstr("12 masses, more than --max-masses 5"));
+  const CommandResult raised =
+      Slung("verify " + kPaper + " --masses 0.1:1.1:0.1 --max-masses 11 -q --out " + Json());
+  EXPECT_EQ(raised.exit_code, 0) << raised.output;
+  EXPECT_TRUE(fs::exists(Json()));
+}
+
 TEST_F(SlungVerifyTest, BadScheduleFileExits2) {
   EXPECT_THAT(ExpectBadInput((dir_ / "missing.yaml").string()),
               HasSubstr("missing.yaml: cannot open gain schedule file"));

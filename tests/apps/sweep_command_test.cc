@@ -172,6 +172,29 @@ TEST_F(SweepCommandTest, BadInputExitsWithCode2BeforeWritingAnything) {
   EXPECT_THAT(run.output, HasSubstr("missing.yaml: cannot open"));
   run = Slung("sweep " + SweepPath() + " --out " + Out("o4") + " --jobs -1");
   EXPECT_EQ(run.exit_code, 2);
+  run = Slung("sweep " + SweepPath() + " --out ''");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("the output path is empty"));
+}
+
+// The size budget: above --max-flights a campaign is refused before anything is flown or
+// written; an explicit --max-flights lets it through.
+TEST_F(SweepCommandTest, CampaignSizeBudgetIsEnforcedUnlessRaised) {
+  Sweep(200001);
+  CommandResult run = Slung("sweep " + SweepPath() + " --out " + Out("big"));
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("200001 flights, more than --max-flights 100000"));
+  EXPECT_FALSE(fs::exists(Out("big")));
+  Sweep(3);
+  run = Slung("sweep " + SweepPath() + " --out " + Out("small") + " --max-flights 2");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_FALSE(fs::exists(Out("small")));
+  run = Slung("sweep " + SweepPath() + " --out " + Out("small") + " --max-flights 3 -q --no-plots");
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  for (const char* f : kOutputs) EXPECT_TRUE(fs::exists(fs::path(Out("small")) / f)) << f;
+  for (const auto& e : fs::directory_iterator(Out("small"))) {
+    EXPECT_EQ(e.path().filename().string().rfind(".slung-stage-", 0), std::string::npos);
+  }
 }
 
 }  // namespace

@@ -78,7 +78,7 @@ TEST_F(SweepCampaignTest, KeysMustNameValuesNotSections) {
 }
 
 TEST_F(SweepCampaignTest, FlightScenarioCarriesTheSampledValuesExactlyAndItsSeed) {
-  const SweepCampaign c = Make(R"(
+  const std::string yaml = R"(
 seed: 5
 flights: 20
 overrides: {vehicle.gravity: 9.8, wind.mean: [1, 0, 0]}
@@ -90,7 +90,8 @@ parameters:
   - key: wind.turbulence.sigma
     uniform: {min: 0, max: 2}
     broadcast: 3
-)");
+)";
+  const SweepCampaign c = Make(yaml);
   for (int i = 0; i < 20; ++i) {
     const std::vector<SweepValue> v = c.ParameterValues(i);
     const Scenario s = c.FlightScenario(i);
@@ -104,9 +105,18 @@ parameters:
     ASSERT_TRUE(s.wind.enabled);
     for (int k = 0; k < 3; ++k) EXPECT_EQ(s.wind.dryden.sigma[k], v[2].number);
   }
-  // The same index always gives the same scenario text.
-  EXPECT_EQ(c.ScenarioText(7), c.ScenarioText(7));
+  // The same index gives the same scenario text in another campaign built from the same file
+  // (another process resuming it), after other flights' texts were made, and read back it is
+  // the flight's scenario.
+  const SweepCampaign again = Make(yaml);
+  EXPECT_EQ(again.ScenarioText(3), c.ScenarioText(3));
+  EXPECT_EQ(again.ScenarioText(7), c.ScenarioText(7));
   EXPECT_NE(c.ScenarioText(7), c.ScenarioText(8));
+  nlohmann::json read = ScenarioToJson(ParseScenario(c.ScenarioText(7), "f7", dir_.string()));
+  nlohmann::json flown = ScenarioToJson(c.FlightScenario(7));
+  read.erase("name");  // from the source name
+  flown.erase("name");
+  EXPECT_EQ(read, flown);
 }
 
 TEST_F(SweepCampaignTest, EachFlightGetsAStatus) {

@@ -18,6 +18,21 @@ struct CommandResult {
   std::string output;  // stdout and stderr
 };
 
+/// Runs `script` with bash (stdout and stderr captured); "$SLUNG" in it is build/bin/slung.
+inline CommandResult Shell(const std::string& script) {
+  std::string quoted = "'";
+  for (char c : script) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  quoted += "'";
+  const std::string command =
+      "SLUNG=" + std::string(SLUNG_BINARY_DIR) + "/bin/slung bash -c " + quoted + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buffer;
+  while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
 /// Runs `build/bin/slung ARGS` (with optional leading environment assignments `env`).
 inline CommandResult Slung(const std::string& args, const std::string& env = "") {
   const std::string command = env + (env.empty() ? "" : " ") + std::string(SLUNG_BINARY_DIR) +

@@ -69,6 +69,16 @@ TEST(ConfigReaderTest, RefusesAbsurdNestingAndSize) {
   for (int i = 0; i < 40; ++i) deep << '[';
   for (int i = 0; i < 40; ++i) deep << ']';
   EXPECT_THAT(ErrorOf(deep.str()), HasSubstr("nesting deeper than 32 levels"));
+  // Deep enough for yaml-cpp's own guard (depth 2000), closed or not: the same message, not
+  // "malformed YAML ... bad file".
+  for (const bool closed : {true, false}) {
+    std::ostringstream deeper;
+    deeper << "a: ";
+    for (int i = 0; i < 5000; ++i) deeper << "{b: ";
+    deeper << "1";
+    for (int i = 0; closed && i < 5000; ++i) deeper << '}';
+    EXPECT_THAT(ErrorOf(deeper.str()), HasSubstr("nesting deeper than 32 levels")) << closed;
+  }
   // "Billion laughs": ten levels of aliases, each ten times the one before.
   std::ostringstream laughs;
   laughs << "l0: &l0 [x, x, x, x, x, x, x, x, x, x]\n";

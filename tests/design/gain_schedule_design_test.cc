@@ -174,6 +174,25 @@ TEST(DesignGainScheduleTest, TinyDesignIsFeasibleNoWorseAndThreadCountIndependen
   EXPECT_EQ(r1.evaluations, r2.evaluations);
 }
 
+// A start detuned on purpose (sluggish horizontal position gains) next to a point known to be
+// better (the default gains, evaluated here): the design must strictly improve on its start.
+TEST(DesignGainScheduleTest, DetunedStartIsStrictlyImproved) {
+  const DesignConfig good = TinyConfig(12);
+  DesignConfig detuned = good;
+  detuned.gains[static_cast<int>(KnotGain::kKpqXy)].initial = 0.3;
+  detuned.gains[static_cast<int>(KnotGain::kKdqXy)].initial = 1.0;
+  const ScheduleParametrization pg(good), pd(detuned);
+  const double better = EvaluateSchedule(pg.ToSchedule(pg.Initial()), good, 2).objective;
+  const ScheduleEvaluation start = EvaluateSchedule(pd.ToSchedule(pd.Initial()), detuned, 2);
+  ASSERT_TRUE(start.feasible());
+  ASSERT_LT(better, 0.9 * start.objective) << "the known better point is better";
+  const DesignResult r = DesignGainSchedule(detuned);
+  ASSERT_TRUE(r.feasible);
+  EXPECT_EQ(r.start_evaluation.objective, start.objective);
+  EXPECT_LT(r.evaluation.objective, 0.99 * start.objective)
+      << "start " << start.objective << ", known better " << better;
+}
+
 TEST(DesignGainScheduleTest, SmoothStageStartIsWithinTheMarginAndLowersTheH2Cost) {
   DesignConfig c = TinyConfig(0, "");
   c.start = "smooth";
@@ -182,7 +201,7 @@ TEST(DesignGainScheduleTest, SmoothStageStartIsWithinTheMarginAndLowersTheH2Cost
   c.masses = {0.5};
   const DesignResult r = DesignGainSchedule(c);
   ASSERT_TRUE(std::isfinite(r.smooth_cost_start));
-  EXPECT_LE(r.smooth_cost, r.smooth_cost_start);
+  EXPECT_LT(r.smooth_cost, r.smooth_cost_start);
   EXPECT_TRUE(std::isfinite(r.smooth_cost));
   EXPECT_EQ(r.local_status, "not run");
 }

@@ -320,6 +320,7 @@ TEST(InputShaperTest, FeedthroughOnlyWhenAnImpulseIsYoungerThanOneSample) {
 }
 
 TEST(InputShaperTest, OutputDoesNotAllocate) {
+  if (!test::kAllocationCounting) GTEST_SKIP() << "allocation counting disabled (sanitizer)";
   ShaperRun run = MakeShaperRun({[](double t) { return t; }, [](double t) { return -t; }},
                                 DesignZvdShaper(kOmega, 0.05), 0.01, Eigen::Vector2d(0.0, 0.0));
   // Before the start (pre-history), on a sampling instant and between samples.

@@ -57,11 +57,18 @@ TEST(ContextTest, SetFromCopiesEverything) {
   a->SetTime(3.0);
   a->SetContinuousState(Eigen::Vector2d(-1.0, -2.0));
   a->get_mutable_discrete_state()[0] = 8.0;
+  a->get_mutable_numeric_parameters()[0] = 0.25;  // differs from b's default 10
   sys.get_input_port(0).FixValue(a.get(), 4.0);
+  sys.get_input_port(0).FixValue(b.get(), 100.0);
+  EXPECT_EQ(sys.get_output_port(0).Eval(*b)[0], 1.0 + 2.0 + 5.0 + 10.0 + 100.0);  // cached
   b->SetFrom(*a);
   EXPECT_EQ(b->get_time(), 3.0);
   EXPECT_EQ(b->get_continuous_state(), Eigen::Vector2d(-1.0, -2.0));
-  EXPECT_EQ(sys.get_output_port(0).Eval(*b)[0], sys.get_output_port(0).Eval(*a)[0]);
+  EXPECT_EQ(b->get_discrete_state()[0], 8.0);
+  EXPECT_EQ(b->get_numeric_parameters()[0], 0.25);
+  // Every field, the fixed input included, and no stale cache: -1 - 2 + 8 + 0.25 + 4 + 3.
+  EXPECT_EQ(sys.get_output_port(0).Eval(*b)[0], 12.25);
+  EXPECT_EQ(sys.get_output_port(0).Eval(*a)[0], 12.25);
 }
 
 TEST(ContextTest, WrongSizesAreRejected) {

@@ -1,0 +1,2 @@
+start: smooth
+start: initial

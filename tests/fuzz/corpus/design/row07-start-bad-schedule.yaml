@@ -1,0 +1,1 @@
+start: ../schedules/designed.summary.md

@@ -1,0 +1,3 @@
+payload: {mass: 0.5}
+---
+payload: {mass: 1}

@@ -1,0 +1,2 @@
+type: knots
+knots: [0, 0]

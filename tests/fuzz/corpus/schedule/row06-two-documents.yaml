@@ -1,0 +1,3 @@
+type: paper
+---
+type: knots

@@ -1,0 +1,2 @@
+type: knots
+type: paper

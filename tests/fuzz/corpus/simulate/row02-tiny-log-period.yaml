@@ -1,0 +1,1 @@
+simulation: {log_period: 1e-9}

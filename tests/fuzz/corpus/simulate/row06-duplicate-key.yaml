@@ -1,0 +1,1 @@
+payload: {mass: 0.5, mass: -1}

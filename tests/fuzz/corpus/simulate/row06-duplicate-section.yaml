@@ -1,0 +1,2 @@
+payload: {mass: 0.5}
+payload: {mass: 1}

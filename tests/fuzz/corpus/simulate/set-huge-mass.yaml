@@ -1,0 +1,2 @@
+#set payload.mass=1e40
+simulation: {duration: 1}

@@ -1,0 +1,1 @@
+#set payload=[1,2]
