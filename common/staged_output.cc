@@ -8,8 +8,10 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
 #include <random>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include "common/atomic_file.h"
@@ -68,7 +70,26 @@ void RenameOrThrow(const fs::path& from, const fs::path& to) {
   }
 }
 
+// Staging directory -> target, for WithFinalPaths (kept after destruction: the error that
+// ended a StagedOutput's life is reported after it).
+std::mutex g_names_mutex;
+std::vector<std::pair<std::string, std::string>>& StagingNames() {
+  static std::vector<std::pair<std::string, std::string>> names;
+  return names;
+}
+
 }  // namespace
+
+std::string WithFinalPaths(std::string message) {
+  const std::lock_guard<std::mutex> lock(g_names_mutex);
+  for (const auto& [staging, target] : StagingNames()) {
+    for (size_t at = message.find(staging); at != std::string::npos;
+         at = message.find(staging, at + target.size())) {
+      message.replace(at, staging.size(), target);
+    }
+  }
+  return message;
+}
 
 StagedOutput::StagedOutput(std::string target) : target_(std::move(target)) {
   Validate(target_);
@@ -89,6 +110,8 @@ StagedOutput::StagedOutput(std::string target) : target_(std::move(target)) {
   }
   if (staging_.empty()) throw FileError(target_, "cannot create a staging directory");
   registration_.emplace(staging_);
+  const std::lock_guard<std::mutex> lock(g_names_mutex);
+  StagingNames().emplace_back(staging_, target_);
 }
 
 StagedOutput::~StagedOutput() {

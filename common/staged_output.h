@@ -53,4 +53,8 @@ class StagedOutput {
   std::optional<TemporaryRegistration> registration_;
 };
 
+/// `message` with every staging directory of this process replaced by its target, so that an
+/// error about a staged file names the path the user asked for.
+std::string WithFinalPaths(std::string message);
+
 }  // namespace slung

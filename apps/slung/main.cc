@@ -9,6 +9,7 @@
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
 #include "common/atomic_file.h"
+#include "common/staged_output.h"
 #include "common/temporary_registry.h"
 #include "common/version.h"
 #include "config/config_error.h"
@@ -90,10 +91,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "slung: numerical failure: %s\n", e.what());
     return kNumericalFailure;
   } catch (const slung::FileError& e) {
-    std::fprintf(stderr, "slung: error: %s\n", e.what());
+    std::fprintf(stderr, "slung: error: %s\n", slung::WithFinalPaths(e.what()).c_str());
     return kBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "slung: internal error: %s\n", e.what());
+    std::fprintf(stderr, "slung: internal error: %s\n", slung::WithFinalPaths(e.what()).c_str());
     return kInternalError;
   }
 }

@@ -25,6 +25,7 @@ struct ClosedLoop {
   const QuadrotorSlungLoadPlant* plant = nullptr;
   const MassEstimator* estimator = nullptr;
   const Trajectory* trajectory = nullptr;
+  const DragDisturbance* drag = nullptr;  // null without drag
 };
 
 ClosedLoop Build(double payload_mass, const Eigen::VectorXd& x0,
@@ -56,6 +57,7 @@ ClosedLoop Build(double payload_mass, const Eigen::VectorXd& x0,
     auto* d = b.AddSystem<DragDisturbance>();
     b.Connect(plant->GetOutputPort("state"), d->GetInputPort("state"));
     b.Connect(d->GetOutputPort("force"), plant->GetInputPort("force_quadrotor"));
+    loop.drag = d;
   } else {
     auto* zero = b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(3), "zero_drag");
     b.Connect(zero->get_output_port(), plant->GetInputPort("force_quadrotor"));
@@ -182,20 +184,37 @@ TEST(ClosedLoopTest, PaperTrajectory1SettlesAndEstimatesMass) {
 // in x, y, so drag leaves a small lag; z drag biases m̂ by about F_z/g).
 TEST(ClosedLoopTest, PaperHelixIsTrackedWithDrag) {
   for (double mp : {0.5, 1.0}) {
-    ClosedLoop loop = Build(mp, QuadrotorSlungLoadPlant::MakeState(Eigen::Vector3d(1, 0, 0)),
-                            std::make_unique<HelixTrajectory>(), 0.0, /*drag=*/true);
-    Simulator sim(*loop.diagram, nullptr, TightConfig());
-    double max_late_error = 0.0;
-    sim.set_monitor([&](const Context& root) {
-      if (root.get_time() < 20.0) return;
-      const Eigen::VectorXd x = PlantState(loop, root);
-      const Eigen::Vector3d pd = loop.trajectory->Evaluate(root.get_time()).position;
-      max_late_error = std::max(max_late_error, (x.segment<3>(0) - pd).norm());
-    });
-    sim.Initialize();
-    sim.AdvanceTo(40.0);
-    EXPECT_LT(max_late_error, 0.15) << mp;
-    EXPECT_LT(std::abs(Estimate(loop, sim.get_context()) - mp), 0.05 * mp) << mp;
+    double late_error[2] = {0.0, 0.0};  // without, with drag
+    double estimate[2] = {0.0, 0.0};
+    double drag_z = 0.0;  // F_z on the vehicle at the end, N
+    for (int with_drag = 0; with_drag < 2; ++with_drag) {
+      ClosedLoop loop = Build(mp, QuadrotorSlungLoadPlant::MakeState(Eigen::Vector3d(1, 0, 0)),
+                              std::make_unique<HelixTrajectory>(), 0.0, with_drag == 1);
+      Simulator sim(*loop.diagram, nullptr, TightConfig());
+      sim.set_monitor([&](const Context& root) {
+        if (root.get_time() < 20.0) return;
+        const Eigen::VectorXd x = PlantState(loop, root);
+        const Eigen::Vector3d pd = loop.trajectory->Evaluate(root.get_time()).position;
+        late_error[with_drag] = std::max(late_error[with_drag], (x.segment<3>(0) - pd).norm());
+      });
+      sim.Initialize();
+      sim.AdvanceTo(40.0);
+      estimate[with_drag] = Estimate(loop, sim.get_context());
+      if (loop.drag != nullptr) {
+        drag_z = loop.drag->GetOutputPort("force").Eval(
+            loop.diagram->GetSubsystemContext(*loop.drag, sim.get_context()))[2];
+      }
+    }
+    // Without drag the helix is tracked closely and the mass found; drag adds a lag (no
+    // integral action in x, y) that stays small.
+    EXPECT_LT(late_error[0], 0.5 * late_error[1]) << mp;
+    EXPECT_LT(late_error[1], 0.15) << mp;
+    EXPECT_LT(std::abs(estimate[0] - mp), 0.01 * mp) << mp;
+    // In the steady climb the vertical balance (m_q + m_hat) g = (m_q + m_p) g - F_z puts the
+    // drag into the estimate: m_hat - m_p = -F_z / g, climbing so F_z < 0.
+    const double bias = -drag_z / 9.81;
+    EXPECT_GT(bias, 0.0);
+    EXPECT_NEAR(estimate[1] - mp, bias, 0.25 * bias + 0.01 * std::abs(estimate[0] - mp)) << mp;
   }
 }
 

@@ -136,6 +136,59 @@ TEST(SimulatorTest, MonitorSeesEveryStepAndInvariantViolationStops) {
   EXPECT_EQ(calls, 51);  // t = 0 and the 50 steps up to 0.50; the 51st step fails
 }
 
+// dx/dt = a + b cos(2 pi t / h): over each step of length h it truly moves by a h, but with
+// b = 3a the RK4 stages (a+b, a-b, a-b, a+b) weigh to exactly 0, so RK4 leaves x unchanged:
+// a silent wrong result the simulator must refuse.
+class AliasedRate final : public LeafSystem {
+ public:
+  AliasedRate(double x0, double a, double b, double period)
+      : LeafSystem("aliased"), a_(a), b_(b), period_(period) {
+    DeclareContinuousState(Eigen::VectorXd::Constant(1, x0));
+  }
+
+ private:
+  void DoCalcTimeDerivatives(const Context& c, Eigen::Ref<Eigen::VectorXd> xdot) const override {
+    xdot[0] = a_ + b_ * std::cos(2.0 * M_PI * c.get_time() / period_);
+  }
+  double a_, b_, period_;
+};
+
+TEST(SimulatorTest, StateThatStopsChangingIsANumericalFailure) {
+  SimulatorConfig config;
+  config.integrator = SimulatorConfig::Integrator::kRungeKutta4;
+  config.rk4_step_size = 1.0 / 64;  // t = k h exactly: the cosines are exactly 1 and -1
+  {
+    AliasedRate frozen(1.0, 1.0, 3.0, config.rk4_step_size);
+    Simulator sim(frozen, nullptr, config);
+    try {
+      sim.AdvanceTo(1.0);
+      FAIL() << "x stayed at " << sim.get_context().get_continuous_state()[0];
+    } catch (const SimulationError& e) {
+      EXPECT_EQ(e.time(), config.rk4_step_size);  // the first step
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("the state stopped changing"));
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("component 0"));
+    }
+  }
+  {  // Detuned (b = 2a) the same system moves and is accepted.
+    AliasedRate moving(1.0, 1.0, 2.0, config.rk4_step_size);
+    Simulator sim(moving, nullptr, config);
+    sim.AdvanceTo(1.0);
+    EXPECT_GT(sim.get_context().get_continuous_state()[0], 1.0);
+  }
+  {  // A rate too small to show in x (1e-3 per step on 1e20) is rounding, not a failure.
+    AliasedRate rounding(1e20, 0.064, 0.0, config.rk4_step_size);
+    Simulator sim(rounding, nullptr, config);
+    sim.AdvanceTo(1.0);
+    EXPECT_EQ(sim.get_context().get_continuous_state()[0], 1e20);
+  }
+  {  // At rest nothing moves and nothing should.
+    AliasedRate rest(2.0, 0.0, 0.0, config.rk4_step_size);
+    Simulator sim(rest, nullptr, config);
+    sim.AdvanceTo(1.0);
+    EXPECT_EQ(sim.get_context().get_continuous_state()[0], 2.0);
+  }
+}
+
 TEST(SimulatorTest, RightHandSidePathMakesNoHeapAllocation) {
   if (!test::kAllocationCounting) GTEST_SKIP() << "allocation counting is off under sanitizers";
   {  // The counter sees Eigen's allocations (malloc), not only operator new.
