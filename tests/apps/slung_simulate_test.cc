@@ -120,7 +120,9 @@ TEST_F(SlungSimulateTest, OutputPathIsCheckedBeforeFlying) {
   const CommandResult empty = Slung("simulate " + scenario + " --out ''");
   EXPECT_EQ(empty.exit_code, 2) << empty.output;
   EXPECT_THAT(empty.output, HasSubstr("the output path is empty"));
-  const std::string long_out = (dir_ / std::string(4060, 'o').insert(100, "/")).string();
+  std::string long_name(4060, 'o');
+  long_name[100] = '/';
+  const std::string long_out = (dir_ / long_name).string();
   const CommandResult too_long = Slung("simulate " + scenario + " --out " + long_out);
   EXPECT_EQ(too_long.exit_code, 2) << too_long.output;
   EXPECT_THAT(too_long.output, HasSubstr("characters long"));

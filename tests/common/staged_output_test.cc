@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "common/atomic_file.h"
@@ -98,7 +99,9 @@ TEST_F(StagedOutputTest, WithoutCommitTheTargetIsUntouched) {
 TEST_F(StagedOutputTest, RejectsBadTargetsBeforeAnyWork) {
   EXPECT_THAT([] { StagedOutput out(""); },
               ::testing::ThrowsMessage<FileError>(HasSubstr("the output path is empty")));
-  const std::string long_path = (dir_ / std::string(4060, 'a').insert(200, "/")).string();
+  std::string long_name(4060, 'a');
+  long_name[200] = '/';  // components stay short: the length alone is refused
+  const std::string long_path = (dir_ / long_name).string();
   EXPECT_THAT([&] { StagedOutput out(long_path); },
               ::testing::ThrowsMessage<FileError>(HasSubstr("characters long")));
   EXPECT_THAT([&] { StagedOutput out((dir_ / std::string(300, 'n')).string()); },
@@ -132,7 +135,10 @@ TEST_F(StagedOutputTest, StaleTemporariesOfDeadProcessesAreRemoved) {
 TEST_F(StagedOutputTest, SignalSafeRemovalTakesAWholeTree) {
   fs::create_directories(dir_ / "t" / "a" / "b" / "c");
   for (int i = 0; i < 300; ++i) {  // more entries than one getdents64 buffer holds
-    WriteFileAtomically((dir_ / "t" / "a" / ("f" + std::to_string(i))).string(), "x");
+    // A stream: GCC 12 at -O3 misreports string concatenation in loops (-Wstringop-overflow).
+    std::ostringstream name;
+    name << "f" << i;
+    WriteFileAtomically((dir_ / "t" / "a" / name.str()).string(), "x");
   }
   WriteFileAtomically((dir_ / "t" / "a" / "b" / "c" / "deep").string(), "x");
   fs::create_symlink(dir_, dir_ / "t" / "link");  // removed as a link, not followed
