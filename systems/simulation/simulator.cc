@@ -215,7 +215,7 @@ void Simulator::CheckAndMonitor() {
 
 void Simulator::CheckStateAdvanced(double t_before) {
   const double h = context_->get_time() - t_before;
-  const Eigen::VectorXd& x = context_->get_continuous_state();
+  const Eigen::Map<const Eigen::VectorXd> x = context_->get_continuous_state();  // no copy
   if (!(h > 0.0) || x.size() == 0 || x.size() != previous_state_.size()) return;
   if ((x.array() != previous_state_.array()).any()) return;  // the usual case: it moved
   // Every component is unchanged: rare enough to afford one derivative evaluation.
