@@ -107,8 +107,9 @@ TEST_F(SlungDesignTest, BadOutputOrStartExitsTwoBeforeDesigning) {
   EXPECT_THAT(r.output, HasSubstr("the output path is empty"));
   std::ofstream(dir_ / "empty.yaml") << "";
   std::ofstream(dir_ / "bad.yaml") << "type: knots\ntype: paper\n";
+  const std::string original = Slurp(config);
   for (const std::string start : {".", "''", "empty.yaml", "bad.yaml", "missing.yaml"}) {
-    std::string text = Slurp(config);
+    std::string text = original;
     text.replace(text.find("start: initial"), 14, "start: " + start);
     std::ofstream(dir_ / "design.yaml") << text;
     r = Slung("design " + config + " --out " + (dir_ / "s.yaml").string());

@@ -108,6 +108,7 @@ TEST_P(RotorMixerTest, MinimumThrustIsAFloorPerRotor) {
   RotorConfiguration config;
   config.frame = GetParam();
   config.min_thrust = 1.0;
+  config.initial_thrust = 1.0;  // must lie within the limits
   RotorMixer mixer(config);
   auto context = mixer.CreateDefaultContext();
   mixer.get_input_port(0).FixValue(context.get(), 2.0);  // below 4 x 1 N
