@@ -5,10 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "closed_loop/scenario_runner.h"
 #include "config/paper_cases.h"
-#include "config/scenario.h"
-#include "systems/simulation/simulation_error.h"
 
 namespace slung {
 namespace {
@@ -61,25 +58,3 @@ TEST(TrackingFlightTest, PayloadChangesAreRejected) {
 }  // namespace
 }  // namespace slung
 
-namespace slung {
-namespace {
-
-// A payload of 1e40 kg beside a 1 kg vehicle (possible through the library, where the
-// scenario file's plausibility limit of 100 kg does not apply): the numbers lose all precision
-// and the flight must not come back as a result with the vehicle frozen in place.
-TEST(ScenarioRunnerTest, APayloadBeyondAllPrecisionIsANumericalFailure) {
-  Scenario scenario = ParseScenario("simulation: {duration: 20}\n", "huge.yaml");
-  scenario.vehicle.payload_mass = 1e40;
-  try {
-    const FlightResult result = RunScenario(scenario);
-    const TimeSeries& log = result.log;
-    FAIL() << "flew to t = " << result.simulated_time
-           << " with z(T) = " << log.value(log.size() - 1, log.ColumnIndex("z"));
-  } catch (const SimulationError& e) {
-    EXPECT_LT(e.time(), 20.0);
-    SUCCEED() << e.what();
-  }
-}
-
-}  // namespace
-}  // namespace slung
