@@ -57,4 +57,3 @@ TEST(TrackingFlightTest, PayloadChangesAreRejected) {
 
 }  // namespace
 }  // namespace slung
-
