@@ -3,6 +3,7 @@
 // crash the fuzzer once found stays fixed. Under SANITIZE=1 the same inputs run instrumented.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -18,9 +19,9 @@ namespace fs = std::filesystem;
 std::vector<fs::path> Inputs(const slung::fuzz::FuzzTarget& target) {
   std::vector<fs::path> files;
   const fs::path root(SLUNG_SOURCE_DIR);
-  for (const fs::path dir :
-       {root / "tests/fuzz/corpus" / target.name,
-        target.seeds.empty() ? fs::path() : root / "examples" / target.seeds}) {
+  std::vector<fs::path> dirs = {root / "tests/fuzz/corpus" / target.name};
+  if (!target.seeds.empty()) dirs.push_back(root / "examples" / target.seeds);
+  for (const fs::path& dir : dirs) {
     if (dir.empty() || !fs::is_directory(dir)) continue;
     for (const auto& e : fs::directory_iterator(dir)) {
       if (e.is_regular_file()) files.push_back(e.path());
