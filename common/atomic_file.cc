@@ -13,6 +13,8 @@
 #include <random>
 #include <sstream>
 
+#include "common/temporary_registry.h"
+
 namespace slung {
 namespace {
 
@@ -53,6 +55,7 @@ AtomicFileWriter::AtomicFileWriter(std::string path, AtomicWriteOptions options)
   if (fd_ < 0) {
     throw FileError(path_, "cannot create a temporary file beside it: " + ErrnoText(errno));
   }
+  registration_.emplace(temp_);  // removed if a signal ends the process meanwhile
 }
 
 AtomicFileWriter::~AtomicFileWriter() {
@@ -66,6 +69,7 @@ void AtomicFileWriter::Fail(const std::string& what, int err) {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   ::unlink(temp_.c_str());
+  registration_.reset();
   throw FileError(path_, what + ": " + ErrnoText(err));
 }
 
@@ -91,8 +95,10 @@ void AtomicFileWriter::Commit() {
   if (::rename(temp_.c_str(), path_.c_str()) != 0) {
     const int err = errno;
     ::unlink(temp_.c_str());
+    registration_.reset();
     throw FileError(path_, "cannot rename the temporary file: " + ErrnoText(err));
   }
+  registration_.reset();
   if (options_.fsync) FsyncDirectory(path_);
 }
 

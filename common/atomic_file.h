@@ -2,7 +2,10 @@
 
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <optional>
 #include <string>
+
+#include "common/temporary_registry.h"
 
 namespace slung {
 
@@ -45,6 +48,7 @@ class AtomicFileWriter {
   std::string path_;
   AtomicWriteOptions options_;
   std::string temp_;
+  std::optional<TemporaryRegistration> registration_;
   int fd_ = -1;
 };
 

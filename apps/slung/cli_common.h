@@ -30,6 +30,9 @@ void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets);
 /// True when an MPI launcher (mpirun, mpiexec; PMI or PMIx) started this process.
 bool LaunchedByMpiLauncher();
 
+/// Refuses an empty value (CLI11 would read `--margin ''` as 0); for numeric options.
+const CLI::Validator& NotEmpty();
+
 /// Joins a directory and a file name.
 std::string JoinPath(const std::string& directory, const std::string& file);
 

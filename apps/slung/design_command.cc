@@ -26,8 +26,9 @@ CommandRunner AddDesignCommand(CLI::App& app) {
                   "Threads per evaluation (0: all cores); the result does not depend on it")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
-  cmd->add_option("--plots", options->plots,
-                  "Directory for gains.png, poles.png, abscissa.png (designed vs Table 2)");
+  CLI::Option* plots_option =
+      cmd->add_option("--plots", options->plots,
+                      "Directory for gains.png, poles.png, abscissa.png (designed vs Table 2)");
   cmd->add_flag("--quiet,-q", options->quiet, "Print only the result line");
   AddSetOption(cmd, &options->sets);
   cmd->footer(
@@ -36,7 +37,12 @@ CommandRunner AddDesignCommand(CLI::App& app) {
       "Example (one to two minutes):\n"
       "  slung design examples/designs/default.yaml --out out/design/designed.yaml --plots "
       "out/design");
-  return [options]() { return RunDesignCommand(*options); };
+  return [options, plots_option]() {
+    if (plots_option->count() > 0 && options->plots.empty()) {
+      throw BadInput{"--plots: the output path is empty"};
+    }
+    return RunDesignCommand(*options);
+  };
 }
 
 }  // namespace slung::cli

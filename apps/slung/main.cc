@@ -10,6 +10,8 @@
 #include "apps/slung/commands.h"
 #include "apps/slung/full_process.h"
 #include "common/atomic_file.h"
+#include "common/staged_output.h"
+#include "common/temporary_registry.h"
 #include "common/version.h"
 #include "config/config_error.h"
 #include "config/config_reader.h"
@@ -47,6 +49,8 @@ int main(int argc, char** argv) {
       "output directory), 3 numerical failure in a simulation, 4 `verify`: some payload mass "
       "is not certified stable, or `design`: no feasible schedule found.",
       "slung"};
+  // Staged outputs and temporaries are removed if SIGINT/SIGTERM/SIGHUP ends the run.
+  slung::InstallTemporaryCleanup();
   app.require_subcommand(1);
   app.set_version_flag("--version", slung::SlungVersionLine(), "Print the version and exit");
   app.footer("Example:\n  slung simulate examples/scenarios/paper-helix-1kg.yaml --out out/helix");
@@ -89,10 +93,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "slung: numerical failure: %s\n", e.what());
     return kNumericalFailure;
   } catch (const slung::FileError& e) {
-    std::fprintf(stderr, "slung: error: %s\n", e.what());
+    std::fprintf(stderr, "slung: error: %s\n", slung::WithFinalPaths(e.what()).c_str());
     return kBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "slung: internal error: %s\n", e.what());
+    std::fprintf(stderr, "slung: internal error: %s\n", slung::WithFinalPaths(e.what()).c_str());
     return kInternalError;
   }
 }
