@@ -41,6 +41,9 @@ class KnotGainSchedule final : public GainSchedule {
 
   const std::vector<GainKnot>& knots() const { return knots_; }
   Interpolation interpolation() const { return interpolation_; }
+  /// dK/dm at each knot (ToVector order, 1/kg per gain unit) used by the monotone cubic
+  /// Hermite pieces; zero for kPiecewiseLinear. Lets an analysis rebuild each piece exactly.
+  const std::vector<PositionGainVector>& slopes() const { return slopes_; }
 
  private:
   std::vector<GainKnot> knots_;
