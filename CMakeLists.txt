@@ -29,6 +29,9 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(Threads REQUIRED)
+# CSDP (libsdp-dev) solves the Lyapunov LMIs of stability/; it ships no CMake or pkg-config file.
+find_library(CSDP_LIBRARY NAMES sdp REQUIRED)
+find_path(CSDP_INCLUDE_DIR csdp/declarations.h REQUIRED)
 
 # Warnings and sanitizers apply to project code only.
 add_library(slung_options INTERFACE)
@@ -105,7 +108,7 @@ slung_add_layer(systems LAYERS common
 slung_add_layer(analysis LAYERS systems common)
 slung_add_layer(config LAYERS systems common PRIVATE yaml-cpp HEADERS yaml-cpp)
 slung_add_layer(closed_loop LAYERS config analysis systems common)
-slung_add_layer(stability LAYERS systems common)
+slung_add_layer(stability LAYERS systems common PRIVATE ${CSDP_LIBRARY} HEADERS csdp)
 slung_add_layer(design LAYERS stability closed_loop config analysis systems common
   PRIVATE NLopt::nlopt PkgConfig::IPOPT HEADERS nlopt ipopt)
 slung_add_layer(campaigns LAYERS closed_loop config analysis systems common

@@ -61,6 +61,7 @@ std::string HeaderFamily(const std::string& header) {
       {std::regex("^(coin/|Ip[A-Z])"), "ipopt"},
       {std::regex("^CLI/"), "cli11"},
       {std::regex("^mpi"), "mpi"},
+      {std::regex("^csdp/"), "csdp"},
   };
   for (const auto& [pattern, family] : families) {
     if (std::regex_search(header, pattern)) return family;
