@@ -15,6 +15,7 @@
 #include "config/scenario.h"
 #include "stability/augmented_closed_loop.h"
 #include "stability/closed_loop_matrix.h"
+#include "stability/full_loop_matrix.h"
 #include "stability/linearization.h"
 #include "systems/controllers/geometric_attitude_controller.h"
 #include "systems/controllers/paper_gain_schedule.h"
@@ -150,7 +151,8 @@ Eigen::VectorXcd A2Eigenvalues(double payload_mass, const Scenario& s) {
 }
 
 // The hover closed loop with the attitude loop kept, derived by hand in the local coordinates
-// z = (q2, δθ, Ω), as a second formulation of what LinearizeHover computes numerically.
+// z = (q2, δθ, Ω) (FullHoverLoopMatrix, stability/full_loop_matrix.h, here without model
+// mismatch), as a second formulation of what LinearizeHover computes numerically.
 // Perfect attitude gives A2; the finite-bandwidth attitude loop enters through the tilt:
 //   * the controller's desired force F_d = (m_q I + m_p n nᵀ)(g e3 + u_q + L E u_L) (eq. 50–51
 //     at hover, m̂ = m_p) has the horizontal part F_dh = m_q a_h − m_p g n_h, with a = u_q +
@@ -162,43 +164,15 @@ Eigen::VectorXcd A2Eigenvalues(double payload_mass, const Scenario& s) {
 //   * J δθ̈ = K_R (δθ_d − δθ) − K_Ω δθ̇ (eq. 24 with Ω_d = 0, e_R ≈ δθ_d − δθ).
 // The vertical channel is A2's: tilt enters ë_z only at second order.
 Eigen::MatrixXd HandDerivedHoverMatrix(const Scenario& s) {
-  using Q = ClosedLoopState;
-  const double mq = s.vehicle.quadrotor_mass, mp = s.vehicle.payload_mass;
-  const double l = s.vehicle.cable_length, g = s.vehicle.gravity;
-  const double f = (mq + mp) * g;
-  const PositionGains k = s.gain_schedule->Evaluate(mp);
-  const Matrix10d a2 = ClosedLoopMatrix(k, l, g);
-  const AttitudeGains att = AttitudeGains::FromBandwidth(
-      s.vehicle.inertia_diagonal, s.attitude_natural_frequency, s.attitude_damping_ratio);
-
-  // Horizontal desired force as a row map on z (2×16).
-  Eigen::MatrixXd fdh = Eigen::MatrixXd::Zero(2, kNumLocal);
-  fdh.leftCols(kNumSlow) = mq * a2.block(Q::kVelocityError, 0, 2, kNumSlow);
-  fdh(0, Q::kSwingAngle + 1) -= mp * g;  // −m_p g n_x, n_x = β
-  fdh(1, Q::kSwingAngle + 0) += mp * g;  // −m_p g n_y, n_y = −α
-  // Horizontal quadrotor acceleration error (F_h − F_dh)/m_q.
-  Eigen::MatrixXd dacc = -fdh / mq;
-  dacc(0, kAttitude + 1) += f / mq;
-  dacc(1, kAttitude + 0) -= f / mq;
-
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(kNumLocal, kNumLocal);
-  a.topLeftCorner(kNumSlow, kNumSlow) = a2;
-  a.middleRows(Q::kVelocityError, 2) += dacc;
-  // (1/L) Eᵀ Δp̈ with E = [e2 e3], e2 = e_y, e3 = −e_x: α̈ += Δp̈_y / L, β̈ −= Δp̈_x / L.
-  a.row(Q::kSwingRate + 0) += dacc.row(1) / l;
-  a.row(Q::kSwingRate + 1) -= dacc.row(0) / l;
-  // Attitude.
-  Eigen::MatrixXd theta_d = Eigen::MatrixXd::Zero(3, kNumLocal);
-  theta_d.row(0) = -fdh.row(1) / f;
-  theta_d.row(1) = fdh.row(0) / f;
-  const Eigen::Vector3d& j = s.vehicle.inertia_diagonal;
-  for (int i = 0; i < 3; ++i) {
-    a(kAttitude + i, kRates + i) = 1.0;
-    a.row(kRates + i) += att.kr(i) / j(i) * theta_d.row(i);
-    a(kRates + i, kAttitude + i) -= att.kr(i) / j(i);
-    a(kRates + i, kRates + i) -= att.komega(i) / j(i);
-  }
-  return a;
+  FullLoopParameters p;
+  p.quadrotor_mass = p.assumed_quadrotor_mass = s.vehicle.quadrotor_mass;
+  p.payload_mass = s.vehicle.payload_mass;
+  p.cable_length = p.assumed_cable_length = s.vehicle.cable_length;
+  p.gravity = s.vehicle.gravity;
+  p.inertia_diagonal = s.vehicle.inertia_diagonal;
+  p.attitude_frequency = s.attitude_natural_frequency;
+  p.attitude_damping = s.attitude_damping_ratio;
+  return FullHoverLoopMatrix(s.gain_schedule->Evaluate(p.payload_mass), p);
 }
 
 TEST(ClosedLoopLinearizationTest, HoverIsAnExactEquilibriumAndTheChartIsInvariant) {

@@ -31,6 +31,9 @@ struct ReferenceClosedLoop {
   double gravity = 9.81;
   std::function<PositionGains(double)> gains;
   double estimator_sign = 1.0;
+  // The controller's model when it differs from the plant (0: the true value).
+  double assumed_cable_length = 0.0;
+  double assumed_quadrotor_mass = 0.0;
   bool estimate_is_state = true;  // false: m̂ is frozen (ṁ̂ = 0)
 
   Vector11d Derivative(const Vector11d& x) const {
@@ -51,13 +54,15 @@ struct ReferenceClosedLoop {
     const Eigen::Vector2d ul = -k.kpl.cwiseProduct(gamma) - k.kdl.cwiseProduct(gamma_dot);
     const Eigen::Vector3d G(0.0, 0.0, gravity);
     const double l = cable_length, mq = quadrotor_mass, mp = payload_mass;
-    const Eigen::Vector3d omega_q = m_hat * l * n_dot.squaredNorm() / (mq + m_hat) * p1 - G;
+    const double lc = assumed_cable_length > 0.0 ? assumed_cable_length : l;
+    const double mqc = assumed_quadrotor_mass > 0.0 ? assumed_quadrotor_mass : mq;
+    const Eigen::Vector3d omega_q = m_hat * lc * n_dot.squaredNorm() / (mqc + m_hat) * p1 - G;
     Eigen::Matrix<double, 3, 2> b;
     b.col(0) = cb * p2;
     b.col(1) = p3;
     const Eigen::Matrix3d g_q_inverse =
-        mq * Eigen::Matrix3d::Identity() + m_hat * p1 * p1.transpose();
-    const Eigen::Vector3d force = g_q_inverse * (-omega_q + uq + l * b * ul);
+        mqc * Eigen::Matrix3d::Identity() + m_hat * p1 * p1.transpose();
+    const Eigen::Vector3d force = g_q_inverse * (-omega_q + uq + lc * b * ul);
 
     // Unknowns (p̈_q, n̈, T).
     Eigen::Matrix<double, 7, 7> m = Eigen::Matrix<double, 7, 7>::Zero();
