@@ -91,8 +91,12 @@ Eigen::MatrixXd FullHoverLoopMatrix(const PositionGains& k, const FullLoopParame
       AttitudeGains::FromBandwidth(p.inertia_diagonal, p.attitude_frequency, p.attitude_damping);
   Eigen::MatrixXd fdh = Eigen::MatrixXd::Zero(2, kFullLoopSize);
   fdh.leftCols(Q::kSize) = mqh * a2_hat.block(Q::kVelocityError, 0, 2, Q::kSize);
-  fdh(0, Q::kSwingAngle + 1) -= mp * g;  // −m_p g n_x, n_x = β
-  fdh(1, Q::kSwingAngle + 0) += mp * g;  // −m_p g n_y, n_y = −α
+  // The controller's n nᵀ(g e_3 + a) term: at the offset hover a_z = u_z* with
+  // g + u_z* = g (m_q + m_p)/(m̂_q + m_p), which cancels the true cable pull m_p g n_h only
+  // when m̂_q = m_q.
+  const double g_hover = g * (mq + mp) / (mqh + mp);
+  fdh(0, Q::kSwingAngle + 1) -= mp * g_hover;  // −m_p (g + u_z*) n_x, n_x = β
+  fdh(1, Q::kSwingAngle + 0) += mp * g_hover;  // n_y = −α
   // p̈_h = (F_h + m_p g n_h)/m_q.
   Eigen::MatrixXd acc = Eigen::MatrixXd::Zero(2, kFullLoopSize);
   acc(0, Q::kSwingAngle + 1) += mp * g / mq;
@@ -141,11 +145,16 @@ Eigen::MatrixXd MismatchedClosedLoopMatrix(const PositionGains& k, const FullLoo
   const Eigen::MatrixXd acc = (p.assumed_quadrotor_mass / p.quadrotor_mass) *
                               a2_hat.block(Q::kVelocityError, 0, 2, Q::kSize);
   a.middleRows(Q::kVelocityError, 2) = acc;
+  // Residual cable pull (m_p/m_q)(g − (g + u_z*)) n_h, n_h = (β, −α) (see FullHoverLoopMatrix).
+  const double residual = mp / p.quadrotor_mass *
+                          (g - g * (p.quadrotor_mass + mp) / (p.assumed_quadrotor_mass + mp));
+  a(Q::kVelocityError + 0, Q::kSwingAngle + 1) += residual;
+  a(Q::kVelocityError + 1, Q::kSwingAngle + 0) -= residual;
   const double vertical_scale = (p.assumed_quadrotor_mass + mp) / (p.quadrotor_mass + mp);
   a(Q::kVelocityError + 2, Q::kPositionError + 2) = -vertical_scale * k.kpq(2);
   a(Q::kVelocityError + 2, Q::kVelocityError + 2) = -vertical_scale * k.kdq(2);
-  a.row(Q::kSwingRate + 0) = acc.row(1) / l;
-  a.row(Q::kSwingRate + 1) = -acc.row(0) / l;
+  a.row(Q::kSwingRate + 0) = a.row(Q::kVelocityError + 1) / l;
+  a.row(Q::kSwingRate + 1) = -a.row(Q::kVelocityError + 0) / l;
   a(Q::kSwingRate + 0, Q::kSwingAngle + 0) -= g / l;
   a(Q::kSwingRate + 1, Q::kSwingAngle + 1) -= g / l;
   return a;

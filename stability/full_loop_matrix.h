@@ -37,7 +37,9 @@ inline constexpr int kFullLoopSize = 16;
 Eigen::MatrixXd FullHoverLoopMatrix(const PositionGains& gains, const FullLoopParameters& p);
 
 /// The same loop with a perfect attitude loop (R = R_d), on A2's state (e_p, ė_p, γ, γ̇):
-/// p̈_h = (m̂_q/m_q)(u_q + L̂ E u_L)_h, γ̈ = (1/L) Eᵀ p̈_q − (g/L) γ, ë_z scaled as above.
+/// p̈_h = (m̂_q/m_q)(u_q + L̂ E u_L)_h + (m_p/m_q)(g − g_h) n_h, g_h = g (m_q + m_p)/(m̂_q + m_p)
+/// (the controller cancels the cable pull with the thrust of its offset hover),
+/// γ̈ = (1/L) Eᵀ p̈_q − (g/L) γ, ë_z scaled as above.
 /// With L̂ = L, m̂_q = m_q it is A2 (ClosedLoopMatrix).
 Eigen::MatrixXd MismatchedClosedLoopMatrix(const PositionGains& gains, const FullLoopParameters& p);
 

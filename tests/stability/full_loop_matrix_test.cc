@@ -65,10 +65,10 @@ TEST(FullLoopMatrixTest, PerfectAttitudeAndNoMismatchIsA2) {
   FullLoopParameters p;
   p.payload_mass = 0.7;
   const PositionGains k = paper.Evaluate(0.7);
-  EXPECT_EQ((MismatchedClosedLoopMatrix(k, p) - Eigen::MatrixXd(ClosedLoopMatrix(k, 1.0, 9.81)))
+  EXPECT_LT((MismatchedClosedLoopMatrix(k, p) - Eigen::MatrixXd(ClosedLoopMatrix(k, 1.0, 9.81)))
                 .cwiseAbs()
                 .maxCoeff(),
-            0.0);
+            1e-14);
   // A fast attitude loop approaches A2's spectral abscissa (first order in 1/ω).
   p.attitude_frequency = 3000.0;
   EXPECT_NEAR(Abscissa(k, p), SpectralAbscissa(ClosedLoopMatrix(k, 1.0, 9.81)), 0.01);
@@ -83,22 +83,26 @@ TEST(FullLoopMatrixTest, ToleratedRangesAndBandwidthAreEdges) {
     FullLoopParameters p;
     p.payload_mass = mp;
     const PositionGains k = designed->Evaluate(mp);
+    // An edge inside the scan: passes 0.2 % inside, fails 0.2 % outside; an open edge: the
+    // scan's end passes.
+    auto check_edge = [&](double FullLoopParameters::*field, double edge, bool open,
+                          double outward) {
+      FullLoopParameters q = p;
+      q.*field = open ? edge : edge / std::pow(1.002, outward);
+      EXPECT_LE(Abscissa(k, q), -sigma) << mp << " " << edge;
+      if (open) return;
+      q.*field = edge * std::pow(1.002, outward);
+      EXPECT_GT(Abscissa(k, q), -sigma) << mp << " " << edge;
+    };
     const ToleratedRange l = CableLengthRange(k, p, sigma);
-    ASSERT_FALSE(l.hi_open);
-    FullLoopParameters q = p;
-    q.cable_length = l.hi * 0.998;
-    EXPECT_LE(Abscissa(k, q), -sigma);
-    q.cable_length = l.hi * 1.002;
-    EXPECT_GT(Abscissa(k, q), -sigma);
+    check_edge(&FullLoopParameters::cable_length, l.lo, l.lo_open, -1.0);
+    check_edge(&FullLoopParameters::cable_length, l.hi, l.hi_open, 1.0);
+    EXPECT_FALSE(l.hi_open);
     const ToleratedRange m = QuadrotorMassRange(k, p, sigma);
-    ASSERT_FALSE(m.lo_open);
-    q = p;
-    q.quadrotor_mass = m.lo * 1.002;
-    EXPECT_LE(Abscissa(k, q), -sigma);
-    q.quadrotor_mass = m.lo * 0.998;
-    EXPECT_GT(Abscissa(k, q), -sigma);
+    check_edge(&FullLoopParameters::quadrotor_mass, m.lo, m.lo_open, -1.0);
+    check_edge(&FullLoopParameters::quadrotor_mass, m.hi, m.hi_open, 1.0);
+    FullLoopParameters q = p;
     const double w = MinimumAttitudeBandwidth(k, p, sigma);
-    q = p;
     q.attitude_frequency = w * 1.002;
     EXPECT_LE(Abscissa(k, q), -sigma);
     q.attitude_frequency = w * 0.998;
