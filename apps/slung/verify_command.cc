@@ -3,29 +3,136 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
 #include "common/atomic_file.h"
+#include "common/string_format.h"
 #include "common/version.h"
 #include "config/config_error.h"
 #include "config/gain_schedule_yaml.h"
+#include "config/scenario.h"
+#include "stability/continuum_certificate.h"
+#include "stability/disk_margin.h"
+#include "stability/full_loop_matrix.h"
+#include "stability/parameter_lyapunov.h"
 #include "stability/stability_certificate.h"
 
 namespace slung::cli {
+namespace {
+
+// Prints the first failing condition of a continuum certificate to stderr; returns how many fail.
+int ReportContinuumFailure(const std::optional<ContinuumCertificate>& continuum) {
+  if (!continuum || continuum->pass) return 0;
+  int failed = 0;
+  for (const ContinuumCondition& c : continuum->conditions) {
+    if (c.pass) continue;
+    if (failed++ > 0) continue;
+    std::string where;
+    if (!c.failing_bands.empty()) {
+      where = " in m_p in [" + StrFormat("%.9g", c.failing_bands.front().lo) + ", " +
+              StrFormat("%.9g", c.failing_bands.front().hi) + "] kg";
+    }
+    std::fprintf(stderr, "slung: continuum certificate failed: %s is not > 0%s\n", c.name.c_str(),
+                 where.c_str());
+  }
+  return failed;
+}
+
+struct VerifyOptions {
+  std::string schedule;
+  std::string masses = "0:1.5:0.05";
+  double margin = 0.0;
+  std::string out;
+  bool quiet = false;
+  std::string continuum;
+  std::string moving_estimate;
+  bool model_uncertainty = false;
+  bool disk_margins = false;
+};
+
+// The analyses beyond the grid certificate, each computed only when its option is given.
+struct Extras {
+  std::optional<ContinuumCertificate> continuum;
+  std::optional<MovingEstimateCertificate> moving;
+  std::optional<std::vector<DiskMarginRow>> disk_margins;
+  std::optional<std::vector<UncertaintyRow>> uncertainty;
+  FullLoopParameters nominal;
+};
+
+// The nominal model of the default scenario (vehicle, attitude loop).
+FullLoopParameters DefaultFullLoop() {
+  const Scenario defaults;
+  FullLoopParameters p;
+  p.quadrotor_mass = p.assumed_quadrotor_mass = defaults.vehicle.quadrotor_mass;
+  p.cable_length = p.assumed_cable_length = defaults.vehicle.cable_length;
+  p.gravity = defaults.vehicle.gravity;
+  p.inertia_diagonal = defaults.vehicle.inertia_diagonal;
+  p.attitude_frequency = defaults.attitude_natural_frequency;
+  p.attitude_damping = defaults.attitude_damping_ratio;
+  return p;
+}
+
+Extras ComputeExtras(const VerifyOptions& o, const GainSchedule& schedule,
+                     const std::vector<double>& masses) {
+  Extras e;
+  e.nominal = DefaultFullLoop();
+  if (!o.continuum.empty()) {
+    try {
+      ContinuumOptions c;
+      std::tie(c.mass_min, c.mass_max) = ParseMassInterval(o.continuum);
+      c.cable_length = e.nominal.cable_length;
+      c.gravity = e.nominal.gravity;
+      c.margin = o.margin;
+      e.continuum = CertifyContinuum(schedule, c);
+    } catch (const std::invalid_argument& error) {
+      throw BadInput{std::string("--continuum: ") + error.what()};
+    }
+  }
+  if (!o.moving_estimate.empty()) {
+    try {
+      const auto [lo, hi] = ParseMassInterval(o.moving_estimate);
+      e.moving = CertifyMovingEstimate(schedule, lo, hi, o.margin, e.nominal.cable_length,
+                                       e.nominal.gravity);
+    } catch (const std::invalid_argument& error) {
+      throw BadInput{std::string("--moving-estimate: ") + error.what()};
+    }
+  }
+  if (o.disk_margins) {
+    e.disk_margins = DiskMargins(schedule, masses, e.nominal.cable_length, e.nominal.gravity);
+  }
+  if (o.model_uncertainty) e.uncertainty = ModelUncertainty(schedule, masses, e.nominal, o.margin);
+  return e;
+}
+
+void AddExtras(const Extras& e, double margin, nlohmann::json* json) {
+  if (e.continuum) (*json)["continuum"] = ContinuumToJson(*e.continuum);
+  if (e.moving) (*json)["moving_estimate"] = MovingEstimateToJson(*e.moving);
+  if (e.disk_margins) (*json)["disk_margins"] = DiskMarginsToJson(*e.disk_margins);
+  if (e.uncertainty) {
+    (*json)["model_uncertainty"] = UncertaintyToJson(*e.uncertainty, e.nominal, margin);
+  }
+}
+
+void PrintExtras(const Extras& e, double margin) {
+  if (e.continuum) std::printf("%s", FormatContinuumText(*e.continuum).c_str());
+  if (e.moving) std::printf("%s", FormatMovingEstimateText(*e.moving).c_str());
+  if (e.disk_margins) std::printf("%s", FormatDiskMarginText(*e.disk_margins).c_str());
+  if (e.uncertainty) {
+    std::printf("%s", FormatUncertaintyText(*e.uncertainty, e.nominal, margin).c_str());
+  }
+}
+
+}  // namespace
 
 CommandRunner AddVerifyCommand(CLI::App& app) {
-  struct Options {
-    std::string schedule;
-    std::string masses = "0:1.5:0.05";
-    double margin = 0.0;
-    std::string out;
-    bool quiet = false;
-  };
-  auto options = std::make_shared<Options>();
+  auto options = std::make_shared<VerifyOptions>();
   CLI::App* cmd = app.add_subcommand(
       "verify",
       "Certify a gain schedule: at every payload mass of the range, evaluate the schedule, build "
@@ -47,10 +154,31 @@ CommandRunner AddVerifyCommand(CLI::App& app) {
   cmd->add_option("--out,-o", options->out,
                   "Also write the certificate as JSON to this file (written atomically; "
                   "nothing is written without --out)");
+  cmd->add_option("--continuum", options->continuum,
+                  "Also prove the Routh-Hurwitz conditions (with the margin) positive at every "
+                  "mass of the interval \"a:b\" kg, not only on the grid: each is a polynomial "
+                  "in m on each piece of the schedule, bounded with Bernstein coefficients in "
+                  "outward-rounded arithmetic; prints each condition's minimum and where, or the "
+                  "bands where it fails");
+  cmd->add_option("--moving-estimate", options->moving_estimate,
+                  "Also search a Lyapunov function that holds while the mass estimate moves over "
+                  "the interval \"a:b\" kg: a common P for A2 at every mass (any rate of "
+                  "change), or else P(m) affine in m with the largest certified |dm_hat/dt| "
+                  "(semidefinite programs solved with CSDP, checked in interval arithmetic)");
+  cmd->add_flag("--model-uncertainty", options->model_uncertainty,
+                "Also, at every mass of the grid, for the hover loop with the attitude dynamics "
+                "of the default scenario (omega_att = 30 rad/s, zeta = 0.9): the smallest attitude "
+                "bandwidth that keeps max Re(lambda) <= -margin, and the ranges of true cable "
+                "length and quadrotor mass it tolerates while the controller assumes the nominal "
+                "values");
+  cmd->add_flag("--disk-margins", options->disk_margins,
+                "Also, at every mass of the grid, the disk margins of the loop broken at the "
+                "collective thrust and at the horizontal acceleration command: the gain range "
+                "and phase each tolerates together");
   cmd->add_flag("--quiet,-q", options->quiet, "Print nothing but errors and the final verdict");
   cmd->footer(
       "Exit codes: 0 every mass passes; 4 some mass is not certified (the message names the "
-      "first); "
+      "first), a --continuum condition fails, or --moving-estimate finds no Lyapunov function; "
       "2 bad input.\n\nExample:\n"
       "  slung verify examples/schedules/designed.yaml --masses 0:1.5:0.05");
   return [options]() {
@@ -71,17 +199,23 @@ CommandRunner AddVerifyCommand(CLI::App& app) {
     } catch (const ConfigError& e) {
       throw BadInput{e.what()};
     }
+    const Extras extras = ComputeExtras(*options, *schedule, masses);
     CertificateOptions certificate_options;
     certificate_options.margin = options->margin;
     const StabilityCertificate certificate =
         CertifyGainSchedule(*schedule, masses, certificate_options);
     if (!options->out.empty()) {
       nlohmann::json json = CertificateToJson(certificate);
+      AddExtras(extras, options->margin, &json);
       json["schedule_file"] = options->schedule;
       json["slung"] = SlungBuildJson();
       WriteJson(options->out, json);
     }
-    if (!options->quiet) std::printf("%s", FormatCertificateText(certificate).c_str());
+    if (!options->quiet) {
+      std::printf("%s", FormatCertificateText(certificate).c_str());
+      PrintExtras(extras, options->margin);
+    }
+    const int continuum_failures = ReportContinuumFailure(extras.continuum);
     int failed = 0;
     double first_failure = 0.0;
     for (const MassCertificate& m : certificate.masses) {
@@ -94,6 +228,12 @@ CommandRunner AddVerifyCommand(CLI::App& app) {
                    "slung: verification failed: %d of %zu masses not certified (first at m_p = "
                    "%g kg)\n",
                    failed, certificate.masses.size(), first_failure);
+      return static_cast<int>(kVerificationFailed);
+    }
+    if (continuum_failures > 0) return static_cast<int>(kVerificationFailed);
+    if (extras.moving && !extras.moving->common_pass && !(extras.moving->certified_rate > 0.0)) {
+      std::fprintf(stderr,
+                   "slung: moving-estimate certificate failed: no Lyapunov function found\n");
       return static_cast<int>(kVerificationFailed);
     }
     if (options->quiet) {

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "config/gain_schedule_yaml.h"
 #include "stability/closed_loop_matrix.h"
@@ -31,6 +33,9 @@ nlohmann::json ReadJson(const fs::path& path) {
 }
 
 const std::string kPaper = std::string(SLUNG_SOURCE_DIR) + "/examples/schedules/paper-table2.yaml";
+const std::string kNarrowBand =
+    std::string(SLUNG_SOURCE_DIR) + "/examples/schedules/narrow-band-example.yaml";
+const std::string kDesigned = std::string(SLUNG_SOURCE_DIR) + "/examples/schedules/designed.yaml";
 const std::string kUnstable =
     std::string(SLUNG_SOURCE_DIR) + "/examples/schedules/unstable-example.yaml";
 
@@ -180,6 +185,122 @@ TEST_F(SlungVerifyTest, UnwritableOutputExits2) {
       Slung("verify " + kPaper + " --masses 0.5 --out " + (dir_ / "no/such/dir/c.json").string());
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_THAT(run.output, HasSubstr("no/such/dir/c.json"));
+}
+
+// The narrow-band example passes every mass of the default grid and fails the continuum
+// certificate, which names a band between the grid points 0.70 and 0.75 kg where A2 (computed
+// here) is unstable.
+TEST_F(SlungVerifyTest, ContinuumFindsTheBandBetweenGridPoints) {
+  const CommandResult grid = Slung("verify " + kNarrowBand);
+  EXPECT_EQ(grid.exit_code, 0) << grid.output;
+  const CommandResult run = Slung("verify " + kNarrowBand + " --continuum 0:1.5 --out " + Json());
+  EXPECT_EQ(run.exit_code, 4) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("Overall: PASS"));  // the grid part
+  EXPECT_THAT(run.output, HasSubstr("Continuum: FAIL"));
+  EXPECT_THAT(run.output, HasSubstr("continuum certificate failed: x-beta: a3*a2*a1"));
+  const nlohmann::json cert = ReadJson(Json());
+  EXPECT_TRUE(cert["pass"].get<bool>());
+  ASSERT_TRUE(cert.contains("continuum"));
+  EXPECT_FALSE(cert["continuum"]["pass"].get<bool>());
+  const auto schedule = LoadGainSchedule(kNarrowBand);
+  int bands = 0;
+  for (const auto& c : cert["continuum"]["conditions"]) {
+    for (const auto& b : c["failing_bands"]) {
+      ++bands;
+      const double lo = b["lo"].get<double>(), hi = b["hi"].get<double>();
+      EXPECT_GT(lo, 0.70);
+      EXPECT_LT(hi, 0.75);
+      EXPECT_GT(Abscissa(*schedule, 0.5 * (lo + hi)), 0.0);
+    }
+  }
+  EXPECT_EQ(bands, 2);  // x-beta and y-alpha
+}
+
+TEST_F(SlungVerifyTest, ContinuumPassesTable2AwayFromZero) {
+  const CommandResult run =
+      Slung("verify " + kPaper + " --masses 0.05:1.5:0.05 --continuum 0.05:1.5 --out " + Json());
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("Continuum: PASS"));
+  const nlohmann::json cert = ReadJson(Json());
+  EXPECT_TRUE(cert["continuum"]["pass"].get<bool>());
+  EXPECT_EQ(cert["continuum"]["conditions"].size(), 14u);
+  EXPECT_EQ(cert["continuum"]["schedule_type"], "paper");
+}
+
+// Without the new options the certificate has exactly the keys it always had.
+TEST_F(SlungVerifyTest, NoNewKeysWithoutTheOptions) {
+  ASSERT_EQ(Slung("verify " + kPaper + " --out " + Json()).exit_code, 4);
+  const nlohmann::json cert = ReadJson(Json());
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : cert.items()) keys.push_back(key);
+  EXPECT_EQ(keys, (std::vector<std::string>{"masses", "options", "pass", "schedule",
+                                            "schedule_file", "slung"}));
+}
+
+TEST_F(SlungVerifyTest, BadContinuumOptionsExit2) {
+  EXPECT_THAT(ExpectBadInput(kPaper + " --continuum 1.5:0"), HasSubstr("--continuum"));
+  EXPECT_THAT(ExpectBadInput(kPaper + " --continuum 1.5:0"), HasSubstr("end must be >= start"));
+  EXPECT_THAT(ExpectBadInput(kPaper + " --continuum abc"), HasSubstr("--continuum"));
+  EXPECT_THAT(ExpectBadInput(kPaper + " --continuum -1:1"), HasSubstr("--continuum"));
+  EXPECT_THAT(ExpectBadInput(kPaper + " --continuum 0:1 --margin -0.5"), HasSubstr("--margin"));
+}
+
+TEST_F(SlungVerifyTest, MovingEstimateCommonPForDesignedRateBoundForTable2) {
+  const CommandResult designed =
+      Slung("verify " + kDesigned + " --moving-estimate 0:1.5 --out " + Json());
+  EXPECT_EQ(designed.exit_code, 0) << designed.output;
+  EXPECT_THAT(designed.output, HasSubstr("Moving estimate: PASS (any rate)"));
+  nlohmann::json cert = ReadJson(Json());
+  EXPECT_TRUE(cert["moving_estimate"]["common_pass"].get<bool>());
+  EXPECT_TRUE(cert["moving_estimate"]["rate_unbounded"].get<bool>());
+  EXPECT_EQ(cert["moving_estimate"]["p"].size(), 10u);
+
+  const CommandResult paper = Slung(
+      "verify " + kPaper + " --masses 0.05:1.5:0.05 --moving-estimate 0.05:1.5 --out " + Json());
+  EXPECT_EQ(paper.exit_code, 0) << paper.output;
+  EXPECT_THAT(paper.output, HasSubstr("Moving estimate: rate-limited"));
+  cert = ReadJson(Json());
+  EXPECT_FALSE(cert["moving_estimate"]["common_pass"].get<bool>());
+  EXPECT_GT(cert["moving_estimate"]["certified_rate"].get<double>(), 0.0);
+}
+
+TEST_F(SlungVerifyTest, BadMovingEstimateOptionsExit2) {
+  EXPECT_THAT(ExpectBadInput(kPaper + " --moving-estimate 1:0"), HasSubstr("--moving-estimate"));
+  EXPECT_THAT(ExpectBadInput(kPaper + " --moving-estimate 0:x"), HasSubstr("--moving-estimate"));
+}
+
+TEST_F(SlungVerifyTest, ModelUncertaintyPerMass) {
+  const CommandResult run =
+      Slung("verify " + kDesigned + " --masses 0.5:1:0.5 --margin 0.3 --model-uncertainty --out " +
+            Json());
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("min omega_att"));
+  const nlohmann::json cert = ReadJson(Json());
+  ASSERT_EQ(cert["model_uncertainty"]["masses"].size(), 2u);
+  for (const auto& m : cert["model_uncertainty"]["masses"]) {
+    const double w = m["min_attitude_frequency"].get<double>();
+    EXPECT_GT(w, 1.0);
+    EXPECT_LT(w, 30.0);  // the scenarios' bandwidth is enough
+    EXPECT_LT(m["spectral_abscissa"].get<double>(), -0.3);
+    EXPECT_GT(m["cable_length"]["hi"].get<double>(), 1.0);
+    EXPECT_LT(m["quadrotor_mass"]["lo"].get<double>(), 1.008);
+  }
+}
+
+TEST_F(SlungVerifyTest, DiskMarginsPerMass) {
+  const CommandResult run =
+      Slung("verify " + kPaper + " --masses 0.5:1:0.5 --disk-margins --out " + Json());
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("Disk margins"));
+  const nlohmann::json cert = ReadJson(Json());
+  ASSERT_EQ(cert["disk_margins"].size(), 2u);
+  for (const auto& m : cert["disk_margins"]) {
+    for (const char* loop : {"thrust", "x_acceleration", "y_acceleration"}) {
+      EXPECT_GT(m[loop]["alpha"].get<double>(), 0.0) << loop;
+      EXPECT_LT(m[loop]["gain_lower"].get<double>(), 1.0) << loop;
+      EXPECT_GT(m[loop]["gain_upper"].get<double>(), 1.0) << loop;
+    }
+  }
 }
 
 }  // namespace
