@@ -24,6 +24,9 @@ pybind11_add_module(slung_python MODULE NO_EXTRAS
   src/module.cc src/flights.cc src/framework.cc src/blocks.cc src/analysis.cc)
 target_link_libraries(slung_python PRIVATE slung slung_options)
 target_include_directories(slung_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# The bindings are glue around the compiled library: -O1 cuts their compile time, while the
+# flights themselves run in the -O3 library.
+target_compile_options(slung_python PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
 set_target_properties(slung_python PROPERTIES OUTPUT_NAME _slung
   LIBRARY_OUTPUT_DIRECTORY ${SLUNG_PYTHON_DIR}/slung CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
