@@ -1,4 +1,4 @@
-# `mpirun -n 2 slung sweep` gives the same files as one process, and resumes (issue 6). Only
+# `mpirun -n 2 slung sweep` gives the same files as one process, and resumes. Only
 # when the CLI was built with MPI (top-level CMakeLists.txt: SLUNG_WITH_MPI and MPI found).
 if(TARGET slung_cli AND MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   add_test(NAME apps_sweep_mpi_test

@@ -4,7 +4,7 @@
 // global operator new and malloc/calloc/realloc are interposed (Eigen allocates with malloc),
 // forwarding to glibc. Sanitizer builds intercept these functions themselves, so there the
 // counter is disabled and kAllocationCounting is false (tests should GTEST_SKIP).
-// Include in exactly one translation unit of a test executable.
+// The interposers are in allocation_counter.cc, linked into every test executable.
 
 #include <atomic>
 #include <cstddef>
@@ -22,7 +22,7 @@
 #endif
 
 namespace slung::test {
-inline std::atomic<long> g_allocation_count{0};
+extern std::atomic<long> g_allocation_count;
 inline constexpr bool kAllocationCounting = SLUNG_COUNT_ALLOCATIONS != 0;
 /// Number of heap allocations so far in this process.
 inline long AllocationCount() { return g_allocation_count.load(std::memory_order_relaxed); }
@@ -45,38 +45,3 @@ long CountAllocations(F&& body) {
   return scope.count();
 }
 }  // namespace slung::test
-
-#if SLUNG_COUNT_ALLOCATIONS
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void __libc_free(void* pointer);
-
-void* malloc(std::size_t size) noexcept {
-  slung::test::g_allocation_count.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  slung::test::g_allocation_count.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  slung::test::g_allocation_count.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(pointer, size);
-}
-void free(void* pointer) noexcept { __libc_free(pointer); }
-}  // extern "C"
-
-void* operator new(std::size_t size) {
-  slung::test::g_allocation_count.fetch_add(1, std::memory_order_relaxed);
-  void* p = __libc_malloc(size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
-#endif

@@ -1,2 +1,2 @@
 # The fuzz targets' code joins the corpus replay test (built with the normal compiler).
-target_sources(fuzz_fuzz_corpus_test PRIVATE ${CMAKE_CURRENT_LIST_DIR}/fuzz_targets.cc)
+target_sources(fuzz_test PRIVATE ${CMAKE_CURRENT_LIST_DIR}/fuzz_targets.cc)

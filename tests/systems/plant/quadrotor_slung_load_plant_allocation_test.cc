@@ -37,7 +37,11 @@ TEST(QuadrotorSlungLoadPlantAllocationTest, CounterSeesAllocations) {
     EXPECT_EQ(v.sum(), 0.0);
   });
   EXPECT_GE(eigen, 1);
-  const long plain = CountAllocations([] { auto p = std::make_unique<double>(1.0); });
+  // The pointer escapes, so the compiler may not elide the new/delete pair.
+  const long plain = CountAllocations([] {
+    auto p = std::make_unique<double>(1.0);
+    asm volatile("" : : "g"(p.get()) : "memory");
+  });
   EXPECT_GE(plain, 1);
 }
 
