@@ -1,13 +1,7 @@
 #include "common/version.h"
 
-// Both are set by the top-level CMakeLists.txt on this file alone, so a new commit recompiles
-// nothing else.
-#ifndef SLUNG_VERSION
-#define SLUNG_VERSION "unknown"
-#endif
-#ifndef SLUNG_SOURCE_COMMIT
-#define SLUNG_SOURCE_COMMIT "unknown"
-#endif
+// SLUNG_VERSION and SLUNG_SOURCE_COMMIT, written by the top-level CMakeLists.txt.
+#include "slung_version_info.h"
 
 namespace slung {
 
