@@ -74,12 +74,19 @@ function(slung_add_layer name)
   target_compile_features(slung_${name} PUBLIC cxx_std_20)
   set_target_properties(slung_${name} PROPERTIES EXPORT_NAME ${name}
                         POSITION_INDEPENDENT_CODE ON)
+  # One precompiled header, built by systems/, serves every layer compiled with the same
+  # flags: each costs ~10 CPU-s and 160 MB. common/ sits below Eigen; design/'s optimiser
+  # headers add compile definitions, which a reused header must not differ in.
   if(SLUNG_PRECOMPILE_HEADERS)
-    set(pch ${SLUNG_PCH_HEADERS})
     if(name STREQUAL "common")
-      list(REMOVE_ITEM pch <Eigen/Dense>)  # common/ sits below Eigen
+      set(pch ${SLUNG_PCH_HEADERS})
+      list(REMOVE_ITEM pch <Eigen/Dense>)
+      target_precompile_headers(slung_${name} PRIVATE ${pch})
+    elseif(name STREQUAL "systems" OR name STREQUAL "design")
+      target_precompile_headers(slung_${name} PRIVATE ${SLUNG_PCH_HEADERS})
+    else()
+      target_precompile_headers(slung_${name} REUSE_FROM slung_systems)
     endif()
-    target_precompile_headers(slung_${name} PRIVATE ${pch})
   endif()
   string(REPLACE ";" "," layers "${L_LAYERS}")
   string(REPLACE ";" "," headers "${L_HEADERS}")

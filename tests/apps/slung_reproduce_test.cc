@@ -2,11 +2,7 @@
 // and the SMC scenario keys through `slung simulate`.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -22,6 +18,7 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 
 using ::slung::test::CommandResult;
+using ::slung::test::RunCommand;
 using ::slung::test::Slung;
 using ::slung::test::Slurp;
 
@@ -185,14 +182,10 @@ TEST_F(SlungReproduceTest, DesignSectionSkippedWithoutASchedule) {
   const fs::path bin = dir_ / "tree" / "build" / "bin";
   fs::create_directories(bin);
   fs::copy_file(fs::path(SLUNG_BINARY_DIR) / "bin" / "slung", bin / "slung");
-  const std::string command = "cd " + dir_.string() + " && " + (bin / "slung").string() +
-                              " reproduce --cases p2p-1 --no-figures --out " + Out() + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << output;
+  const CommandResult run = RunCommand("cd " + dir_.string() + " && " + (bin / "slung").string() +
+                                       " reproduce --cases p2p-1 --no-figures --out " + Out());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string& output = run.output;
   EXPECT_THAT(output, HasSubstr("design section skipped"));
   const std::string md = Slurp(fs::path(Out()) / "report.md");
   EXPECT_THAT(md, HasSubstr("## Designed gain schedule against Table 2\n\n**Skipped:** no "

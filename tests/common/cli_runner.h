@@ -18,14 +18,9 @@ struct CommandResult {
   std::string output;  // stdout and stderr
 };
 
-/// Runs `script` with bash (stdout and stderr captured); "$SLUNG" in it is build/bin/slung.
-inline CommandResult Shell(const std::string& script) {
-  std::string quoted = "'";
-  for (char c : script) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  quoted += "'";
-  const std::string command =
-      "SLUNG=" + std::string(SLUNG_BINARY_DIR) + "/bin/slung bash -c " + quoted + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
+/// Runs the shell command line `command` (stdout and stderr captured).
+inline CommandResult RunCommand(const std::string& command) {
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
   std::string output;
   std::array<char, 4096> buffer;
   while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
@@ -33,16 +28,18 @@ inline CommandResult Shell(const std::string& script) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
 }
 
+/// Runs `script` with bash (stdout and stderr captured); "$SLUNG" in it is build/bin/slung.
+inline CommandResult Shell(const std::string& script) {
+  std::string quoted = "'";
+  for (char c : script) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  quoted += "'";
+  return RunCommand("SLUNG=" + std::string(SLUNG_BINARY_DIR) + "/bin/slung bash -c " + quoted);
+}
+
 /// Runs `build/bin/slung ARGS` (with optional leading environment assignments `env`).
 inline CommandResult Slung(const std::string& args, const std::string& env = "") {
-  const std::string command = env + (env.empty() ? "" : " ") + std::string(SLUNG_BINARY_DIR) +
-                              "/bin/slung " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+  return RunCommand(env + (env.empty() ? "" : " ") + std::string(SLUNG_BINARY_DIR) + "/bin/slung " +
+                    args);
 }
 
 /// The whole contents of the file at `path` ("" if it cannot be read).
