@@ -21,7 +21,8 @@ message(STATUS "Python module slung: ${Python3_EXECUTABLE} (${Python3_VERSION}),
 set(SLUNG_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
 # A few translation units: pybind11 headers are heavy, so the bindings are grouped by theme.
 pybind11_add_module(slung_python MODULE NO_EXTRAS
-  src/module.cc src/flights.cc src/framework.cc src/blocks.cc src/analysis.cc)
+  src/module.cc src/flights.cc src/framework.cc src/blocks.cc src/analysis.cc
+  src/campaigns.cc)
 target_link_libraries(slung_python PRIVATE slung slung_options)
 target_include_directories(slung_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # The bindings are glue around the compiled library: -O1 cuts their compile time, while the

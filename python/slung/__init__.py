@@ -17,10 +17,11 @@ import os
 
 from . import _slung
 from ._slung import *  # noqa: F401,F403  (the C++ classes and functions)
-from ._slung import ConfigError, SimulationError
+from ._slung import BuilderError, ConfigError, SimulationError
 
 __all__ = [name for name in dir(_slung) if not name.startswith("_")] + [
-    "Scenario", "SimulationResult", "load_scenario", "simulate", "certify"]
+    "Scenario", "SimulationResult", "load_scenario", "simulate", "certify", "design",
+    "reproduce", "capacity"]
 
 
 def _keyword_init(cls):
@@ -43,7 +44,8 @@ for _name in ("SlungLoadParameters", "ControllerModel", "PositionGains", "Attitu
               "GeometricAttitudeControllerOptions", "MassEstimatorOptions", "DragParameters",
               "HelixParameters", "Waypoint", "DrydenParameters", "Gust", "StateSensorParameters",
               "SwingKalmanFilterParameters", "RotorConfiguration", "SimulatorConfig",
-              "CertificateOptions", "LinearizationOptions"):
+              "CertificateOptions", "LinearizationOptions", "SlidingModeGains",
+              "SlidingModeDesign", "ShaperImpulses"):
     _keyword_init(getattr(_slung, _name))
 
 
@@ -173,3 +175,51 @@ def certify(schedule, masses, **options):
     if isinstance(masses, str):
         masses = _slung.ParseMassRange(masses)
     return _slung._certify(schedule, list(masses), _slung.CertificateOptions(**options))
+
+
+def design(config, jobs=0):
+    """The gain-schedule design of `slung design CONFIG` (docs/design.md), as a dict:
+    "feasible", "evaluations", "start" and "designed" ({objective, max_abscissa, max_thrust,
+    feasible}), the stages' statuses, "x"/"x_names" (the decision vector), "schedule" (a
+    KnotGainSchedule) and "schedule_yaml", the bytes `slung design --out` writes (None when no
+    feasible schedule was found: the CLI then writes nothing and exits 3). Deterministic
+    whatever `jobs` (threads per evaluation, 0: one per core). Raises ConfigError for a bad
+    file."""
+    return _slung._design(os.fspath(config), jobs)
+
+
+def reproduce(cases=(), jobs=0, out=None, figures=False):
+    """The paper's comparison of `slung reproduce` (docs/report.md): both controllers on the
+    Table 3 cases named in `cases` (as --cases; empty: all four). Returns "cases" (per case
+    eta, paper_eta, same_side_as_paper and each controller's IAE), "table3_csv" (the text of
+    table3.csv) and "agreement" (cells on the same side of 1 as the paper, cells). With `out`
+    (a directory), also writes report.md, report.html, table3.csv and runs/ there (figures/
+    too if `figures`), as `slung reproduce --no-design --no-conditions` does."""
+    return _slung._reproduce(list(cases), jobs, os.fspath(out) if out else "", figures)
+
+
+def capacity(scenario, controllers=("var_param", "smc"), mass_min=0.05, mass_max=None,
+             tolerance=0.01, check_points=3, max_error_growth=1.0, final_error=0.1,
+             max_snatch_load=float("inf"), jobs=0, **overrides):
+    """The payload capacity of `slung capacity SCENARIO` (docs/capacity.md): the largest
+    payload mass each controller still carries through the scenario, by bisection. The
+    keywords are the CLI's options (mass_min is --min, mass_max --max: None for the static
+    hover bound); dotted overrides as in simulate(). Returns capacity.json's object (without
+    its "slung" build stamp) plus "markdown" (capacity.md without its last line) and "table"
+    (what the CLI prints). Raises ConfigError with the CLI's message for bad input."""
+    scenario = load_scenario(scenario)
+    if overrides:
+        scenario = scenario.with_overrides(**overrides)
+    options = _slung.CapacityOptions()
+    options.controllers = list(controllers)
+    options.mass_min = mass_min
+    options.mass_max = float("nan") if mass_max is None else mass_max
+    options.tolerance = tolerance
+    options.check_points = check_points
+    criteria = _slung.CapacityCriteria()
+    criteria.max_error_growth = max_error_growth
+    criteria.max_final_error = final_error
+    criteria.max_peak_tension = max_snatch_load
+    options.criteria = criteria
+    options.jobs = jobs
+    return _slung._capacity(scenario._handle, options)

@@ -19,8 +19,8 @@ namespace {
 // statuses, reasons and text values as lists.
 py::dict Sweep(const std::string& path, int jobs, int max_flights) {
   const SweepCampaign campaign(LoadSweepConfig(path));
-  const int n = max_flights > 0 ? std::min(max_flights, campaign.flight_count())
-                                : campaign.flight_count();
+  const int n =
+      max_flights > 0 ? std::min(max_flights, campaign.flight_count()) : campaign.flight_count();
   std::vector<int> indices(n);
   for (int i = 0; i < n; ++i) indices[i] = i;
   std::vector<SweepFlight> flights;

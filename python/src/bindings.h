@@ -19,6 +19,7 @@ void BindFlights(py::module_& m);
 void BindFramework(py::module_& m);
 void BindBlocks(py::module_& m);
 void BindAnalysis(py::module_& m);
+void BindCampaigns(py::module_& m);
 
 /// A JSON value as Python objects (dict, list, float, int, bool, str, None); doubles keep
 /// every bit and non-finite ones become None (JSON's null), so a summary equals the parsed

@@ -8,6 +8,10 @@
 #include "bindings.h"
 #include "config/gain_schedule_yaml.h"
 #include "systems/actuators/rotor_mixer.h"
+#include "systems/baseline/input_shaper.h"
+#include "systems/baseline/sliding_mode_control_law.h"
+#include "systems/baseline/sliding_mode_controller.h"
+#include "systems/baseline/sliding_mode_design.h"
 #include "systems/controllers/geometric_attitude_controller.h"
 #include "systems/controllers/knot_gain_schedule.h"
 #include "systems/controllers/paper_gain_schedule.h"
@@ -210,6 +214,87 @@ void BindTrajectoriesAndPrimitives(py::module_& m) {
           py::arg("root_context"));
 }
 
+// The paper's baseline: the sliding-mode law, its block and its pole-placement design, and
+// the input shaper that shapes its reference (docs/baseline.md).
+void BindBaseline(py::module_& m) {
+  py::class_<SlidingModeGains>(m, "SlidingModeGains")
+      .def(py::init<>()) SLUNG_FIELD(SlidingModeGains, lambda_horizontal)
+          SLUNG_FIELD(SlidingModeGains, swing_rate) SLUNG_FIELD(SlidingModeGains, swing_angle)
+              SLUNG_FIELD(SlidingModeGains, lambda_vertical)
+                  SLUNG_FIELD(SlidingModeGains, switching_gain)
+                      SLUNG_FIELD(SlidingModeGains, boundary_layer);
+  py::class_<SlidingModeDesign>(m, "SlidingModeDesign")
+      .def(py::init<>()) SLUNG_FIELD(SlidingModeDesign, position_bandwidth)
+          SLUNG_FIELD(SlidingModeDesign, swing_frequency)
+              SLUNG_FIELD(SlidingModeDesign, swing_damping)
+                  SLUNG_FIELD(SlidingModeDesign, horizontal_reaching_rate)
+                      SLUNG_FIELD(SlidingModeDesign, vertical_bandwidth)
+                          SLUNG_FIELD(SlidingModeDesign, vertical_reaching_rate)
+                              SLUNG_FIELD(SlidingModeDesign, switching_gain);
+  m.def("DesignSlidingModeGains", &DesignSlidingModeGains, py::arg("design"),
+        py::arg("cable_length") = 1.0, py::arg("gravity") = 9.81);
+  m.def("MatchVarParamAtHover", &MatchVarParamAtHover, py::arg("gains"),
+        py::arg("cable_length") = 1.0, py::arg("gravity") = 9.81,
+        py::arg("switching_gain") = Eigen::Vector3d(1.0, 1.0, 5.0));
+  m.def("VarParamHorizontalPolynomial", &VarParamHorizontalPolynomial, py::arg("gains"),
+        py::arg("cable_length") = 1.0, py::arg("gravity") = 9.81);
+  m.def("SmcHorizontalPolynomial", &SmcHorizontalPolynomial, py::arg("design"));
+
+  py::class_<PositionControlOutput>(m, "PositionControlOutput")
+      .def_readonly("thrust", &PositionControlOutput::thrust)
+      .def_readonly("desired_attitude", &PositionControlOutput::desired_attitude)
+      .def_readonly("force", &PositionControlOutput::force)
+      .def_readonly("u_q", &PositionControlOutput::u_q)
+      .def_readonly("swing", &PositionControlOutput::swing)
+      .def_readonly("surface", &PositionControlOutput::surface);
+  py::class_<SlidingModeControlLaw>(m, "SlidingModeControlLaw")
+      .def(py::init<const ControllerModel&, const SlidingModeGains&>(), py::arg("model"),
+           py::arg("gains"))
+      .def(
+          "Compute",
+          [](const SlidingModeControlLaw& law, const PositionControlLaw::StateVector& state,
+             const Eigen::Matrix<double, 9, 1>& reference, double mass_estimate) {
+            const ReferenceSample r{reference.head<3>(), reference.segment<3>(3),
+                                    reference.tail<3>()};
+            PositionControlOutput out;
+            law.Compute(state, r, mass_estimate, &out);
+            return out;
+          },
+          py::arg("state"), py::arg("reference"), py::arg("mass_estimate"),
+          "The law at a plant state (19) and reference (9: p_d, v_d, a_d, as a Trajectory's "
+          "output) with the mass estimate m_hat (kg).")
+      .def("gains", &SlidingModeControlLaw::gains);
+  py::class_<SlidingModeController, LeafSystem>(m, "SlidingModeController")
+      .def(py::init<const ControllerModel&, const SlidingModeGains&, std::string>(),
+           py::arg("model"), py::arg("gains"), py::arg("name") = "position_controller")
+      .def("gains", &SlidingModeController::gains);
+
+  py::class_<ShaperImpulses>(m, "ShaperImpulses")
+      .def(py::init<>()) SLUNG_FIELD(ShaperImpulses, amplitudes) SLUNG_FIELD(ShaperImpulses, times);
+  m.def("DesignZvShaper", &DesignZvShaper, py::arg("omega"), py::arg("zeta"));
+  m.def("DesignZvdShaper", &DesignZvdShaper, py::arg("omega"), py::arg("zeta"));
+  m.def("DesignZvddShaper", &DesignZvddShaper, py::arg("omega"), py::arg("zeta"));
+  m.def("ResidualVibration", &ResidualVibration, py::arg("impulses"), py::arg("omega"),
+        py::arg("zeta"));
+  m.def("SuggestShaperSamplePeriod", &SuggestShaperSamplePeriod, py::arg("impulses"),
+        py::arg("max_period"));
+  py::class_<InputShaper, LeafSystem>(m, "InputShaper")
+      .def(py::init([](int size, const ShaperImpulses& impulses, double sample_period,
+                       const std::optional<Eigen::VectorXd>& initial_input, double start_time,
+                       std::string name) {
+             return std::make_unique<InputShaper>(size, impulses, sample_period,
+                                                  initial_input.value_or(Eigen::VectorXd()),
+                                                  start_time, std::move(name));
+           }),
+           py::arg("size"), py::arg("impulses"), py::arg("sample_period"),
+           py::arg("initial_input") = py::none(), py::arg("start_time") = 0.0,
+           py::arg("name") = "input_shaper")
+      .def("impulses", &InputShaper::impulses)
+      .def("sample_period", &InputShaper::sample_period)
+      .def("history_length", &InputShaper::history_length)
+      .def("SetInitialInput", &InputShaper::SetInitialInput, py::arg("context"), py::arg("value"));
+}
+
 }  // namespace
 
 void BindBlocks(py::module_& m) {
@@ -217,6 +302,7 @@ void BindBlocks(py::module_& m) {
   BindSchedules(m);
   BindPlantAndControllers(m);
   BindTrajectoriesAndPrimitives(m);
+  BindBaseline(m);
 }
 
 }  // namespace slung::python

@@ -11,12 +11,14 @@
 #include <vector>
 
 #include "bindings.h"
+#include "campaigns/payload_capacity.h"
 #include "closed_loop/flight_warnings.h"
 #include "closed_loop/scenario_runner.h"
 #include "common/version.h"
 #include "config/config_error.h"
 #include "config/scenario.h"
 #include "config/scenario_overlay.h"
+#include "reports/capacity_report.h"
 
 namespace slung::python {
 namespace {
@@ -130,9 +132,48 @@ py::dict LogArrays(py::object self) {
   return out;
 }
 
+// `slung capacity SCENARIO`: capacity.json's object, with capacity.md's text and the printed
+// table; bad options are ConfigErrors with the CLI's text.
+py::dict Capacity(const ScenarioHandle& h, CapacityOptions options) {
+  if (!h.scenario.rotors.enabled) {
+    throw ConfigError(h.source +
+                      ": capacity needs rotors.max_thrust (a thrust limit per rotor, N): add a "
+                      "rotors: section, e.g. rotors: {max_thrust: 6}");
+  }
+  try {
+    ResolveCapacityOptions(h.scenario, options);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(h.source + ": " + e.what());
+  }
+  CapacityResult result;
+  {
+    py::gil_scoped_release release;
+    result = FindPayloadCapacity(h.scenario, options);
+  }
+  py::dict out = JsonToPython(CapacityToJson(result));
+  out["markdown"] = CapacityMarkdown(result, h.source);
+  out["table"] = CapacityTable(result);
+  return out;
+}
+
 }  // namespace
 
 void BindFlights(py::module_& m) {
+  py::class_<CapacityCriteria>(m, "CapacityCriteria")
+      .def(py::init<>())
+      .def_readwrite("max_error_growth", &CapacityCriteria::max_error_growth)
+      .def_readwrite("max_final_error", &CapacityCriteria::max_final_error)
+      .def_readwrite("max_peak_tension", &CapacityCriteria::max_peak_tension);
+  py::class_<CapacityOptions>(m, "CapacityOptions")
+      .def(py::init<>())
+      .def_readwrite("controllers", &CapacityOptions::controllers)
+      .def_readwrite("mass_min", &CapacityOptions::mass_min)
+      .def_readwrite("mass_max", &CapacityOptions::mass_max)
+      .def_readwrite("tolerance", &CapacityOptions::tolerance)
+      .def_readwrite("check_points", &CapacityOptions::check_points)
+      .def_readwrite("criteria", &CapacityOptions::criteria)
+      .def_readwrite("jobs", &CapacityOptions::jobs);
+  m.def("_capacity", &Capacity, py::arg("scenario"), py::arg("options"));
   py::class_<ScenarioHandle>(m, "_ScenarioHandle")
       .def_readonly("text", &ScenarioHandle::text)
       .def_readonly("path", &ScenarioHandle::path)

@@ -1,6 +1,10 @@
 // The framework from Python: System, Context, ports, DiagramBuilder, Diagram, Simulator, and
 // LeafSystem subclasses written in Python (PyLeafSystem, as pydrake's).
+#include <array>
 #include <memory>
+#include <mutex>
+#include <set>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,16 +19,30 @@
 namespace slung::python {
 namespace {
 
-// A LeafSystem whose ports, state and callbacks are declared from Python. Callbacks take the
-// GIL (the simulator releases it) and receive the output or derivative vector as a writeable
-// numpy view: no copy on the way back.
+// A LeafSystem whose ports, state, events and callbacks are declared from Python. The
+// callables live in the Python object's __dict__ ("_slung_callbacks"), where the garbage
+// collector sees them (a bound method refers back to its object), and the C++ half keeps
+// only a borrowed pointer to that object: the objects that own the C++ half (the Python
+// object itself, or a builder or diagram that refers to it, see AddSystem) keep it alive.
+// Callbacks take the GIL (the simulator releases it) and receive the output, derivative or
+// next-state vector as a writeable numpy view: no copy on the way back.
 class PyLeafSystem : public LeafSystem {
  public:
-  explicit PyLeafSystem(std::string name) : LeafSystem(std::move(name)) {}
+  /// Periodic discrete updates and witness functions a Python leaf may declare (each).
+  static constexpr int kMaxEvents = 8;
+
+  explicit PyLeafSystem(std::string name) : LeafSystem(std::move(name)) {
+    std::lock_guard<std::mutex> lock(live_mutex());
+    live().insert(this->name());
+  }
   ~PyLeafSystem() override {
-    py::gil_scoped_acquire gil;
-    calls_.clear();
-    self_ = py::object();
+    std::lock_guard<std::mutex> lock(live_mutex());
+    live().erase(live().find(name()));
+  }
+  /// Names of the C++ halves of Python leaves alive: lets a test check that a diagram was freed.
+  static std::vector<std::string> LiveNames() {
+    std::lock_guard<std::mutex> lock(live_mutex());
+    return {live().begin(), live().end()};
   }
 
   void DeclareState(const Eigen::VectorXd& x0) { DeclareContinuousState(x0); }
@@ -33,36 +51,125 @@ class PyLeafSystem : public LeafSystem {
   const InputPort& DeclareInput(std::string name, int size) {
     return DeclareVectorInputPort(std::move(name), size);
   }
-  const OutputPort& DeclareOutput(std::string name, int size, py::function calc,
+  const OutputPort& DeclareOutput(py::handle self, std::string name, int size, py::function calc,
                                   DirectFeedthrough feedthrough) {
-    const size_t i = AddCall(std::move(calc));
+    const int i = AddCallback(self, std::move(calc));
     return DeclareVectorOutputPort(
         std::move(name), size,
-        [this, i](const Context& c, Eigen::VectorXd* y) { Call(i, c, y->data(), y->size()); },
+        [this, i](const Context& c, Eigen::VectorXd* y) { CallVector(i, c, y->data(), y->size()); },
         feedthrough);
   }
-  // The Python half lives as long as the C++ half once a builder owns it.
-  void set_self(py::object self) { self_ = std::move(self); }
+  void DeclareUpdate(py::handle self, double period, double offset, py::function update) {
+    if (num_updates_ == kMaxEvents) throw std::length_error(TooMany("periodic discrete updates"));
+    if (num_discrete_states() == 0) {
+      throw std::logic_error(name() + ": DeclareDiscreteState before a discrete update");
+    }
+    updates_[num_updates_] = AddCallback(self, std::move(update));
+    DeclarePeriodicDiscreteUpdateEvent(period, offset, UpdateSlot(num_updates_));
+    ++num_updates_;
+  }
+  void DeclareWitness(py::handle self, std::string description, WitnessDirection direction,
+                      py::function guard, py::function handler) {
+    if (num_witnesses_ == kMaxEvents) throw std::length_error(TooMany("witness functions"));
+    guards_[num_witnesses_] = AddCallback(self, std::move(guard));
+    handlers_[num_witnesses_] = AddCallback(self, std::move(handler));
+    DeclareWitnessFunction(std::move(description), direction, GuardSlot(num_witnesses_),
+                           HandlerSlot(num_witnesses_));
+    ++num_witnesses_;
+  }
 
  private:
-  size_t AddCall(py::function f) {
-    calls_.push_back(std::move(f));
-    return calls_.size() - 1;
+  using UpdateFn = void (PyLeafSystem::*)(const Context&, Eigen::VectorXd*) const;
+  using GuardFn = double (PyLeafSystem::*)(const Context&) const;
+  using HandlerFn = void (PyLeafSystem::*)(Context*) const;
+  // LeafSystem takes member functions for events; one instantiation per event slot.
+  template <int N>
+  void Update(const Context& c, Eigen::VectorXd* next) const {
+    CallVector(updates_[N], c, next->data(), next->size());
+  }
+  template <int N>
+  double Guard(const Context& c) const {
+    return CallGuard(guards_[N], c);
+  }
+  template <int N>
+  void Handle(Context* c) const {
+    CallHandler(handlers_[N], c);
+  }
+  template <size_t... N>
+  static constexpr std::array<UpdateFn, sizeof...(N)> Updates(std::index_sequence<N...>) {
+    return {&PyLeafSystem::Update<N>...};
+  }
+  template <size_t... N>
+  static constexpr std::array<GuardFn, sizeof...(N)> Guards(std::index_sequence<N...>) {
+    return {&PyLeafSystem::Guard<N>...};
+  }
+  template <size_t... N>
+  static constexpr std::array<HandlerFn, sizeof...(N)> Handlers(std::index_sequence<N...>) {
+    return {&PyLeafSystem::Handle<N>...};
+  }
+  static UpdateFn UpdateSlot(int n) {
+    static constexpr auto table = Updates(std::make_index_sequence<kMaxEvents>());
+    return table[n];
+  }
+  static GuardFn GuardSlot(int n) {
+    static constexpr auto table = Guards(std::make_index_sequence<kMaxEvents>());
+    return table[n];
+  }
+  static HandlerFn HandlerSlot(int n) {
+    static constexpr auto table = Handlers(std::make_index_sequence<kMaxEvents>());
+    return table[n];
+  }
+
+  std::string TooMany(const char* what) const {
+    return name() + ": a Python LeafSystem declares at most " + std::to_string(kMaxEvents) + " " +
+           what;
+  }
+  int AddCallback(py::handle self, py::function f) {
+    if (self_ != nullptr && self_ != self.ptr()) {
+      throw std::logic_error(name() + ": declarations must be made on the system itself");
+    }
+    self_ = self.ptr();
+    if (!py::hasattr(self, "_slung_callbacks")) self.attr("_slung_callbacks") = py::list();
+    py::list callbacks = self.attr("_slung_callbacks");
+    callbacks.append(std::move(f));
+    return static_cast<int>(callbacks.size()) - 1;
+  }
+  py::object Callback(int i) const {
+    return py::handle(self_).attr("_slung_callbacks")[py::int_(i)];
   }
   // Python exceptions become C++ ones carrying their text (the simulator adds the time).
-  void Invoke(const py::object& f, const Context& c, double* out, Eigen::Index n) const {
+  [[noreturn]] static void Rethrow(py::error_already_set& e) {
+    // "ZeroDivisionError: ..." without the traceback, which names only this module's frames.
+    throw std::runtime_error(py::str(e.type().attr("__name__")).cast<std::string>() + ": " +
+                             py::str(e.value()).cast<std::string>());
+  }
+  static py::object ContextRef(const Context& c) {
+    return py::cast(&c, py::return_value_policy::reference);
+  }
+  void CallVector(int i, const Context& c, double* out, Eigen::Index n) const {
+    py::gil_scoped_acquire gil;
     try {
-      f(py::cast(&c, py::return_value_policy::reference),
-        DoubleView(out, n, 1, py::none(), /*writeable=*/true));
+      Callback(i)(ContextRef(c), DoubleView(out, n, 1, py::none(), /*writeable=*/true));
     } catch (py::error_already_set& e) {
-      // "ZeroDivisionError: ..." without the traceback, which names only this module's frames.
-      throw std::runtime_error(py::str(e.type().attr("__name__")).cast<std::string>() + ": " +
-                               py::str(e.value()).cast<std::string>());
+      Rethrow(e);
     }
   }
-  void Call(size_t i, const Context& c, double* out, Eigen::Index n) const {
+  // On CVODE's root-function path: the GIL and a Python call, as every Python callback.
+  double CallGuard(int i, const Context& c) const {
     py::gil_scoped_acquire gil;
-    Invoke(calls_[i], c, out, n);
+    try {
+      return Callback(i)(ContextRef(c)).cast<double>();
+    } catch (py::error_already_set& e) {
+      Rethrow(e);
+    }
+  }
+  void CallHandler(int i, Context* c) const {
+    py::gil_scoped_acquire gil;
+    try {
+      Callback(i)(py::cast(c, py::return_value_policy::reference));
+    } catch (py::error_already_set& e) {
+      Rethrow(e);
+    }
   }
   void DoCalcTimeDerivatives(const Context& c,
                              Eigen::Ref<Eigen::VectorXd> derivatives) const override {
@@ -70,11 +177,26 @@ class PyLeafSystem : public LeafSystem {
     py::function f =
         py::get_override(static_cast<const PyLeafSystem*>(this), "DoCalcTimeDerivatives");
     if (!f) throw std::logic_error(name() + ": has continuous state but no DoCalcTimeDerivatives");
-    Invoke(f, c, derivatives.data(), derivatives.size());
+    try {
+      f(ContextRef(c), DoubleView(derivatives.data(), derivatives.size(), 1, py::none(), true));
+    } catch (py::error_already_set& e) {
+      Rethrow(e);
+    }
   }
 
-  std::vector<py::object> calls_;
-  py::object self_;
+  static std::multiset<std::string>& live() {
+    static std::multiset<std::string> names;
+    return names;
+  }
+  static std::mutex& live_mutex() {
+    static std::mutex mutex;
+    return mutex;
+  }
+
+  PyObject* self_ = nullptr;  // borrowed: see the class comment
+  std::array<int, kMaxEvents> updates_{}, guards_{}, handlers_{};
+  int num_updates_ = 0;
+  int num_witnesses_ = 0;
 };
 
 // The Python-declared system behind `s`; C++ blocks declare everything in their constructors.
@@ -93,21 +215,62 @@ struct Builder {
   bool built = false;
 };
 
-// Moves the C++ system out of its Python object (which stays a non-owning handle and keeps
-// the builder, hence the diagram, alive).
+/// A wiring mistake found by the builder (slung.BuilderError, a RuntimeError), with the
+/// builder's text naming the systems and ports.
+class BuilderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Runs a builder call, its errors as BuilderError with the same text.
+template <class F>
+auto AsBuilderError(F&& f) {
+  try {
+    return f();
+  } catch (const std::logic_error& e) {
+    throw BuilderError(e.what());
+  }
+}
+
+// `owner` (a builder) keeps `child` (a system it now owns) alive and the other way round, as
+// attributes the garbage collector sees: a Python leaf or a diagram refers back to its builder
+// while the C++ owner refers to it, a cycle that pybind11's keep_alive (invisible to the
+// collector) would free only at exit. C++ blocks have no __dict__ and nothing of theirs
+// refers back, so for them keep_alive is enough.
+void Link(py::handle owner, py::handle child) {
+  if (!py::hasattr(child, "__dict__")) {
+    py::detail::keep_alive_impl(child, owner);
+    return;
+  }
+  if (!py::hasattr(owner, "_slung_children")) owner.attr("_slung_children") = py::list();
+  py::list(owner.attr("_slung_children")).append(child);
+  child.attr("_slung_owner") = owner;
+}
+
+// A port of `system` as a handle that keeps the system alive through an attribute the garbage
+// collector sees (reference_internal's keep_alive would hide the edge, so that a Python leaf
+// storing its own ports, as `self.u = self.DeclareVectorInputPort(...)`, were never freed).
+template <class Port>
+py::object PortOf(const Port& port, py::handle system) {
+  py::object handle = py::cast(&port, py::return_value_policy::reference);
+  handle.attr("_slung_system") = system;
+  return handle;
+}
+
+// Moves the C++ system out of its Python object, which stays a non-owning handle that keeps
+// the builder, hence the diagram, alive (Link).
 System* TakeOwnership(py::object system, py::object builder) {
   System* raw = system.cast<System*>();
   auto* inst = reinterpret_cast<py::detail::instance*>(system.ptr());
   py::detail::value_and_holder v_h = inst->get_value_and_holder();
   if (!v_h.holder_constructed()) {
-    throw std::invalid_argument("AddSystem: system '" + raw->name() +
-                                "' already belongs to a builder or diagram");
+    throw BuilderError("AddSystem: system '" + raw->name() +
+                       "' already belongs to a builder or diagram");
   }
   v_h.holder<std::unique_ptr<System>>().release();
   v_h.set_holder_constructed(false);
   inst->owned = false;
-  py::detail::keep_alive_impl(system, builder);
-  if (auto* leaf = dynamic_cast<PyLeafSystem*>(raw)) leaf->set_self(system);
+  Link(builder, system);
   return raw;
 }
 
@@ -117,7 +280,11 @@ void BindContextAndPorts(py::module_& m) {
   py::enum_<DirectFeedthrough>(m, "DirectFeedthrough")
       .value("kYes", DirectFeedthrough::kYes)
       .value("kNo", DirectFeedthrough::kNo);
-  py::class_<Context>(m, "Context")
+  py::enum_<WitnessDirection>(m, "WitnessDirection")
+      .value("kPositiveThenNonPositive", WitnessDirection::kPositiveThenNonPositive)
+      .value("kNegativeThenNonNegative", WitnessDirection::kNegativeThenNonNegative)
+      .value("kCrossesZero", WitnessDirection::kCrossesZero);
+  py::class_<Context>(m, "Context", py::dynamic_attr())
       .def("get_time", &Context::get_time)
       .def("SetTime", &Context::SetTime, py::arg("t"))
       .def("num_continuous_states", &Context::num_continuous_states)
@@ -143,7 +310,7 @@ void BindContextAndPorts(py::module_& m) {
              c.get_mutable_numeric_parameters() = p;
            })
       .def("system", &Context::system, py::return_value_policy::reference);
-  py::class_<InputPort>(m, "InputPort")
+  py::class_<InputPort>(m, "InputPort", py::dynamic_attr())
       .def("name", &InputPort::name)
       .def("size", &InputPort::size)
       .def("get_index", &InputPort::index)
@@ -153,7 +320,7 @@ void BindContextAndPorts(py::module_& m) {
       .def("__repr__", [](const InputPort& p) {
         return "<InputPort '" + p.name() + "' of '" + p.system().name() + "'>";
       });
-  py::class_<OutputPort>(m, "OutputPort")
+  py::class_<OutputPort>(m, "OutputPort", py::dynamic_attr())
       .def("name", &OutputPort::name)
       .def("size", &OutputPort::size)
       .def("get_index", &OutputPort::index)
@@ -165,18 +332,37 @@ void BindContextAndPorts(py::module_& m) {
 }
 
 void BindSystems(py::module_& m) {
-  const auto internal = py::return_value_policy::reference_internal;
   py::class_<System>(m, "System")
       .def("get_name", &System::name)
       .def("num_input_ports", &System::num_input_ports)
       .def("num_output_ports", &System::num_output_ports)
       .def("num_continuous_states", &System::num_continuous_states)
-      .def("get_input_port", py::overload_cast<int>(&System::get_input_port, py::const_), internal)
-      .def("get_output_port", py::overload_cast<int>(&System::get_output_port, py::const_),
-           internal)
-      .def("GetInputPort", &System::GetInputPort, internal, py::arg("name"))
-      .def("GetOutputPort", &System::GetOutputPort, internal, py::arg("name"))
-      .def("CreateDefaultContext", &System::CreateDefaultContext, py::keep_alive<0, 1>())
+      .def("get_input_port",
+           [](py::object self, int i) {
+             return PortOf(self.cast<const System&>().get_input_port(i), self);
+           })
+      .def("get_output_port",
+           [](py::object self, int i) {
+             return PortOf(self.cast<const System&>().get_output_port(i), self);
+           })
+      .def(
+          "GetInputPort",
+          [](py::object self, const std::string& name) {
+            return PortOf(self.cast<const System&>().GetInputPort(name), self);
+          },
+          py::arg("name"))
+      .def(
+          "GetOutputPort",
+          [](py::object self, const std::string& name) {
+            return PortOf(self.cast<const System&>().GetOutputPort(name), self);
+          },
+          py::arg("name"))
+      .def("CreateDefaultContext",
+           [](py::object self) {
+             py::object context = py::cast(self.cast<const System&>().CreateDefaultContext());
+             context.attr("_slung_system") = self;  // seen by the collector, unlike keep_alive
+             return context;
+           })
       .def("CalcTimeDerivatives",
            [](const System& s, const Context& c) {
              Eigen::VectorXd d(s.num_continuous_states());
@@ -201,33 +387,77 @@ void BindSystems(py::module_& m) {
           py::arg("default_value"))
       .def(
           "DeclareVectorInputPort",
-          [](LeafSystem& s, std::string name, int size) -> const InputPort& {
-            return AsPy(s).DeclareInput(std::move(name), size);
+          [](py::object self, std::string name, int size) {
+            return PortOf(AsPy(self.cast<LeafSystem&>()).DeclareInput(std::move(name), size), self);
           },
-          internal, py::arg("name"), py::arg("size"))
+          py::arg("name"), py::arg("size"))
       .def(
           "DeclareVectorOutputPort",
-          [](LeafSystem& s, std::string name, int size, py::function calc,
-             DirectFeedthrough feedthrough) -> const OutputPort& {
-            return AsPy(s).DeclareOutput(std::move(name), size, std::move(calc), feedthrough);
+          [](py::object self, std::string name, int size, py::function calc,
+             DirectFeedthrough feedthrough) {
+            return PortOf(
+                AsPy(self.cast<LeafSystem&>())
+                    .DeclareOutput(self, std::move(name), size, std::move(calc), feedthrough),
+                self);
           },
-          internal, py::arg("name"), py::arg("size"), py::arg("calc"),
-          py::arg("direct_feedthrough") = DirectFeedthrough::kYes);
-  py::class_<Diagram, System>(m, "Diagram")
+          py::arg("name"), py::arg("size"), py::arg("calc"),
+          py::arg("direct_feedthrough") = DirectFeedthrough::kYes)
+      .def(
+          "DeclarePeriodicDiscreteUpdateEvent",
+          [](py::object self, double period, double offset, py::function update) {
+            AsPy(self.cast<LeafSystem&>()).DeclareUpdate(self, period, offset, std::move(update));
+          },
+          py::arg("period_sec"), py::arg("offset_sec"), py::arg("update"),
+          "update(context, next): `next` (writeable) arrives holding the current discrete state; "
+          "at t = offset + k period.")
+      .def(
+          "DeclareWitnessFunction",
+          [](py::object self, std::string description, WitnessDirection direction,
+             py::function guard, py::function handler) {
+            AsPy(self.cast<LeafSystem&>())
+                .DeclareWitness(self, std::move(description), direction, std::move(guard),
+                                std::move(handler));
+          },
+          py::arg("description"), py::arg("direction"), py::arg("guard"), py::arg("handler"),
+          "An event when guard(context) crosses zero in `direction`; the simulator localises it "
+          "and calls handler(context), which may change the state (Drake's unrestricted "
+          "update).")
+      .def("num_discrete_states", &LeafSystem::num_discrete_states)
+      .def("num_witness_functions", &LeafSystem::num_witness_functions)
+      .def("CalcWitnessValue", &LeafSystem::CalcWitnessValue, py::arg("context"), py::arg("index"))
+      .def(
+          "CalcDiscreteUpdate",
+          [](const LeafSystem& s, const Context& c, int index) {
+            Eigen::VectorXd next;
+            s.CalcDiscreteUpdate(c, index, &next);
+            return next;
+          },
+          py::arg("context"), py::arg("index"));
+  py::class_<Diagram, System>(m, "Diagram", py::dynamic_attr())
       .def("num_subsystems", &Diagram::num_subsystems)
-      .def("GetSubsystemByName", &Diagram::GetSubsystemByName, internal, py::arg("name"))
+      .def(
+          "GetSubsystemByName",
+          [](py::object self, const std::string& name) {
+            py::object system = py::cast(&self.cast<const Diagram&>().GetSubsystemByName(name),
+                                         py::return_value_policy::reference);
+            // A Python leaf or a diagram is linked to its builder already (Link); a C++ block's
+            // handle keeps the diagram alive as reference_internal would.
+            if (!py::hasattr(system, "__dict__")) py::detail::keep_alive_impl(system, self);
+            return system;
+          },
+          py::arg("name"))
       .def("GetSubsystemContext", &Diagram::GetSubsystemContext, py::return_value_policy::reference,
            py::keep_alive<0, 3>(), py::arg("system"), py::arg("context"))
       .def("GetMutableSubsystemContext", &Diagram::GetMutableSubsystemContext,
            py::return_value_policy::reference, py::keep_alive<0, 3>(), py::arg("system"),
            py::arg("context"));
-  py::class_<Builder>(m, "DiagramBuilder")
+  py::class_<Builder>(m, "DiagramBuilder", py::dynamic_attr())
       .def(py::init<>())
       .def(
           "AddSystem",
           [](py::object self, py::object system) {
             Builder& b = self.cast<Builder&>();
-            if (b.built) throw std::logic_error("AddSystem: the builder was already built");
+            if (b.built) throw BuilderError("AddSystem: the DiagramBuilder was already built");
             b.builder.AddSystem(std::unique_ptr<System>(TakeOwnership(system, self)));
             return system;
           },
@@ -235,28 +465,37 @@ void BindSystems(py::module_& m) {
       .def(
           "Connect",
           [](Builder& b, const OutputPort& out, const InputPort& in) {
-            b.builder.Connect(out, in);
+            AsBuilderError([&] { b.builder.Connect(out, in); });
           },
           py::arg("source"), py::arg("destination"))
       .def(
           "ExportInput",
           [](Builder& b, const InputPort& in, std::string name) {
-            return b.builder.ExportInput(in, std::move(name));
+            return AsBuilderError([&] { return b.builder.ExportInput(in, std::move(name)); });
           },
           py::arg("input"), py::arg("name") = "")
       .def(
           "ExportOutput",
           [](Builder& b, const OutputPort& out, std::string name) {
-            return b.builder.ExportOutput(out, std::move(name));
+            return AsBuilderError([&] { return b.builder.ExportOutput(out, std::move(name)); });
           },
           py::arg("output"), py::arg("name") = "")
       .def(
           "Build",
-          [](Builder& b, std::string name) {
+          [](py::object self, std::string name) {
+            Builder& b = self.cast<Builder&>();
+            if (b.built) throw BuilderError("Build: the DiagramBuilder was already built");
             b.built = true;  // single use, even when Build() throws
-            return b.builder.Build(std::move(name));
+            py::object diagram =
+                py::cast(AsBuilderError([&] { return b.builder.Build(std::move(name)); }));
+            // The diagram owns the builder's systems; the builder keeps their Python halves.
+            self.attr("_slung_diagram") = diagram;
+            diagram.attr("_slung_builder") = self;
+            return diagram;
           },
-          py::keep_alive<1, 0>(), py::arg("name") = "diagram");
+          py::arg("name") = "diagram",
+          "The diagram; raises BuilderError listing every wiring mistake (systems and ports by "
+          "name).");
 }
 
 void BindSimulator(py::module_& m) {
@@ -305,6 +544,11 @@ void BindSimulator(py::module_& m) {
 }  // namespace
 
 void BindFramework(py::module_& m) {
+  py::register_exception<BuilderError>(m, "BuilderError", PyExc_RuntimeError).doc() =
+      "A wiring mistake (a size mismatch, an unconnected input, an algebraic loop, a system "
+      "added twice); the message names the systems and ports.";
+  m.def("_live_python_leaves", &PyLeafSystem::LiveNames,
+        "C++ halves of Python LeafSystems alive (for tests of the ownership)");
   BindContextAndPorts(m);
   BindSystems(m);
   BindSimulator(m);

@@ -83,4 +83,5 @@ PYBIND11_MODULE(_slung, m) {
   slung::python::BindBlocks(m);
   slung::python::BindFlights(m);
   slung::python::BindAnalysis(m);
+  slung::python::BindCampaigns(m);
 }

@@ -1,5 +1,7 @@
 """Diagrams from Python: the closed loop by hand, builder errors, LeafSystem subclasses."""
+import gc
 import math
+import weakref
 
 import numpy as np
 import pytest
@@ -24,8 +26,8 @@ class PyDrag(slung.LeafSystem):
 class Integrator(slung.LeafSystem):
     """dx/dt = u with continuous state: checks state, derivatives and outputs."""
 
-    def __init__(self, x0):
-        super().__init__("integrator")
+    def __init__(self, x0, name="integrator"):
+        super().__init__(name)
         self.u = self.DeclareVectorInputPort("u", len(x0))
         self.DeclareContinuousState(np.asarray(x0, float))
         self.DeclareVectorOutputPort("y", len(x0), self.calc_y, slung.DirectFeedthrough.kNo)
@@ -115,13 +117,17 @@ def test_builder_errors_are_python_exceptions_with_the_builders_text():
     plant = b.AddSystem(slung.QuadrotorSlungLoadPlant())
     gain = b.AddSystem(slung.Gain(2.0, 4, "g"))
     b.Connect(plant.GetOutputPort("state"), gain.get_input_port(0))  # 19 -> 4
-    with pytest.raises(RuntimeError) as error:
+    with pytest.raises(slung.BuilderError) as error:
         b.Build()
+    assert isinstance(error.value, RuntimeError)
     text = str(error.value)
     assert "Connect: size mismatch: output 'state' of 'plant' (19) -> input 'u' of 'g' (4)" in text
     assert "not connected" in text or "neither connected nor exported" in text
-    with pytest.raises(Exception, match="already"):
-        b.AddSystem(slung.Gain(1.0, 1))
+    for late in (lambda: b.AddSystem(slung.Gain(1.0, 1)),
+                 lambda: b.Connect(plant.GetOutputPort("state"), gain.get_input_port(0)),
+                 lambda: b.ExportOutput(gain.get_output_port(0), "y"), b.Build):
+        with pytest.raises(slung.BuilderError, match="already built"):
+            late()
 
 
 def test_ports_by_name_and_a_system_added_twice():
@@ -130,7 +136,7 @@ def test_ports_by_name_and_a_system_added_twice():
         g.GetInputPort("nope")
     b = slung.DiagramBuilder()
     b.AddSystem(g)
-    with pytest.raises(ValueError, match="already belongs"):
+    with pytest.raises(slung.BuilderError, match="system 'g' already belongs"):
         slung.DiagramBuilder().AddSystem(g)
 
 
@@ -152,3 +158,131 @@ def test_python_exception_in_a_callback_becomes_a_simulation_error():
     # The time the integration had reached: the step that tried t > 0.5 started before it.
     assert 0.0 < error.value.time < 1.0
     assert f"t = {error.value.time:g} s" in str(error.value)
+
+
+class Falling(slung.LeafSystem):
+    """x' = -1 from x = 1; a witness at x = 0 puts it back at 1 and counts the bounces."""
+
+    def __init__(self):
+        super().__init__("falling")
+        self.DeclareContinuousState(np.array([1.0]))
+        self.DeclareDiscreteState(np.array([0.0]))
+        self.DeclareWitnessFunction("reached the ground",
+                                    slung.WitnessDirection.kPositiveThenNonPositive,
+                                    self.height, self.reset)
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        derivatives[0] = -1.0
+
+    def height(self, context):
+        return context.get_continuous_state()[0]
+
+    def reset(self, context):
+        context.SetContinuousState(np.array([1.0]))
+        context.SetDiscreteState(context.get_discrete_state() + 1.0)
+
+
+def test_python_witness_function_fires_at_the_crossings():
+    diagram_builder = slung.DiagramBuilder()
+    diagram_builder.AddSystem(Falling())
+    sim = slung.Simulator(diagram_builder.Build())
+    sim.AdvanceTo(3.5)
+    events = sim.witness_events()
+    # Crossings at t = 1, 2, 3 (closed form); localised to the event tolerance.
+    assert [d for _, d in events] == ["falling: reached the ground"] * 3
+    np.testing.assert_allclose([t for t, _ in events], [1.0, 2.0, 3.0], atol=1e-6)
+    context = sim.get_context()
+    leaf = context.system().GetSubsystemByName("falling")
+    sub = context.system().GetSubsystemContext(leaf, context)
+    assert sub.get_discrete_state()[0] == 3.0
+    assert sub.get_continuous_state()[0] == pytest.approx(0.5, abs=1e-6)
+    assert leaf.num_witness_functions() == 1
+    assert leaf.CalcWitnessValue(sub, 0) == sub.get_continuous_state()[0]
+
+
+class PyZeroOrderHold(slung.LeafSystem):
+    """ZeroOrderHold's law in Python: a periodic discrete update samples the input."""
+
+    def __init__(self, period, size):
+        super().__init__("py_zoh")
+        self.u = self.DeclareVectorInputPort("u", size)
+        self.DeclareDiscreteState(np.zeros(size))
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self.sample)
+        self.DeclareVectorOutputPort("y", size, self.output, slung.DirectFeedthrough.kNo)
+
+    def sample(self, context, next_state):
+        next_state[:] = self.u.Eval(context)
+
+    def output(self, context, y):
+        y[:] = context.get_discrete_state()
+
+
+def test_python_discrete_update_samples_as_the_cpp_zero_order_hold():
+    b = slung.DiagramBuilder()
+    helix = b.AddSystem(slung.HelixTrajectory())
+    cpp = b.AddSystem(slung.ZeroOrderHold(0.1, 9, "zoh"))
+    py = b.AddSystem(PyZeroOrderHold(0.1, 9))
+    b.Connect(helix.get_output_port(0), cpp.get_input_port(0))
+    b.Connect(helix.get_output_port(0), py.GetInputPort("u"))
+    b.ExportOutput(cpp.get_output_port(0), "cpp")
+    b.ExportOutput(py.GetOutputPort("y"), "py")
+    diagram = b.Build()
+    sim = slung.Simulator(diagram)
+    for t in (0.05, 0.1, 0.37, 1.0, 2.45):
+        sim.AdvanceTo(t)
+        c = sim.get_context()
+        np.testing.assert_array_equal(diagram.GetOutputPort("py").Eval(c),
+                                      diagram.GetOutputPort("cpp").Eval(c))
+    assert np.any(diagram.GetOutputPort("py").Eval(sim.get_context()) != 0.0)
+    # Called directly, the update is the sampled input.
+    context = py.CreateDefaultContext()
+    py.GetInputPort("u").FixValue(context, np.arange(9.0))
+    np.testing.assert_array_equal(py.CalcDiscreteUpdate(context, 0), np.arange(9.0))
+
+
+def test_discrete_update_needs_discrete_state():
+    class NoState(slung.LeafSystem):
+        def __init__(self):
+            super().__init__("no_state")
+            self.DeclarePeriodicDiscreteUpdateEvent(0.1, 0.0, lambda c, x: None)
+
+    with pytest.raises(Exception, match="DeclareDiscreteState"):
+        NoState()
+
+
+def _integrator_diagram(name="integrator"):
+    b = slung.DiagramBuilder()
+    src = b.AddSystem(slung.ConstantVectorSource(np.array([2.0]), "rate"))
+    leaf = b.AddSystem(Integrator([1.0], name))
+    b.Connect(src.get_output_port(0), leaf.GetInputPort("u"))
+    b.ExportOutput(leaf.GetOutputPort("y"), "y")
+    return b, leaf, b.Build()
+
+
+def test_a_diagram_holding_a_python_leaf_is_freed_when_dropped():
+    b, leaf, diagram = _integrator_diagram("to_be_freed")
+    sim = slung.Simulator(diagram)
+    sim.AdvanceTo(0.5)
+    assert "to_be_freed" in slung._slung._live_python_leaves()
+    refs = [weakref.ref(o) for o in (b, leaf, diagram, sim)]
+    del b, leaf, diagram, sim
+    gc.collect()
+    assert [r() for r in refs] == [None] * 4
+    # The C++ half went with the diagram.
+    assert "to_be_freed" not in slung._slung._live_python_leaves()
+
+
+def test_a_python_leaf_lives_as_long_as_its_diagram_and_the_other_way_round():
+    b, leaf, diagram = _integrator_diagram()
+    leaf_ref, diagram_ref = weakref.ref(leaf), weakref.ref(diagram)
+    del b, leaf
+    gc.collect()
+    assert leaf_ref() is not None  # the diagram still calls it
+    sim = slung.Simulator(diagram)
+    sim.AdvanceTo(1.0)
+    assert diagram.GetOutputPort("y").Eval(sim.get_context())[0] == pytest.approx(3.0, rel=1e-9)
+    leaf = leaf_ref()
+    del diagram, sim
+    gc.collect()
+    assert diagram_ref() is not None  # the leaf's handle keeps its diagram
+    assert leaf.get_name() == "integrator"
