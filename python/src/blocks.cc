@@ -117,7 +117,7 @@ void BindSchedules(py::module_& m) {
 
 void BindPlantAndControllers(py::module_& m) {
   using Plant = QuadrotorSlungLoadPlant;
-  py::class_<Plant, LeafSystem>(m, "QuadrotorSlungLoadPlant")
+  py::class_<Plant, LeafSystem>(m, "QuadrotorSlungLoadPlant", py::dynamic_attr())
       .def(py::init<const SlungLoadParameters&, const std::optional<Eigen::VectorXd>&,
                     std::string>(),
            py::arg("parameters") = SlungLoadParameters{}, py::arg("initial_state") = py::none(),
@@ -131,35 +131,36 @@ void BindPlantAndControllers(py::module_& m) {
           py::arg("position"), py::arg("alpha") = 0.0, py::arg("beta") = 0.0,
           py::arg("alpha_dot") = 0.0, py::arg("beta_dot") = 0.0)
       .def("SetPayloadMass", &Plant::SetPayloadMass, py::arg("context"), py::arg("mass"));
-  py::class_<ParameterAdaptivePositionController, LeafSystem>(m,
-                                                              "ParameterAdaptivePositionController")
+  py::class_<ParameterAdaptivePositionController, LeafSystem>(
+      m, "ParameterAdaptivePositionController", py::dynamic_attr())
       .def(py::init<const ControllerModel&, const GainSchedule&, std::string>(), py::arg("model"),
            py::arg("schedule"), py::arg("name") = "position_controller");
-  py::class_<GeometricAttitudeController, LeafSystem>(m, "GeometricAttitudeController")
+  py::class_<GeometricAttitudeController, LeafSystem>(m, "GeometricAttitudeController",
+                                                      py::dynamic_attr())
       .def(py::init<const GeometricAttitudeControllerOptions&, std::string>(),
            py::arg("options") = GeometricAttitudeControllerOptions{},
            py::arg("name") = "attitude_controller");
-  py::class_<MassEstimator, LeafSystem>(m, "MassEstimator")
+  py::class_<MassEstimator, LeafSystem>(m, "MassEstimator", py::dynamic_attr())
       .def(py::init<const GainSchedule&, const MassEstimatorOptions&, std::string>(),
            py::arg("schedule"), py::arg("options") = MassEstimatorOptions{},
            py::arg("name") = "mass_estimator");
-  py::class_<SwingKalmanFilter, LeafSystem>(m, "SwingKalmanFilter")
+  py::class_<SwingKalmanFilter, LeafSystem>(m, "SwingKalmanFilter", py::dynamic_attr())
       .def(py::init<const SwingKalmanFilterParameters&, const std::optional<Eigen::VectorXd>&,
                     std::string>(),
            py::arg("parameters"), py::arg("initial_state") = py::none(),
            py::arg("name") = "swing_filter");
-  py::class_<StateSensor, LeafSystem>(m, "StateSensor")
+  py::class_<StateSensor, LeafSystem>(m, "StateSensor", py::dynamic_attr())
       .def(py::init<const StateSensorParameters&, const std::optional<Eigen::VectorXd>&,
                     std::string>(),
            py::arg("parameters"), py::arg("initial_value") = py::none(),
            py::arg("name") = "state_sensor");
-  py::class_<RotorMixer, LeafSystem>(m, "RotorMixer")
+  py::class_<RotorMixer, LeafSystem>(m, "RotorMixer", py::dynamic_attr())
       .def(py::init<const RotorConfiguration&, std::string>(), py::arg("configuration"),
            py::arg("name") = "rotors");
-  py::class_<DragDisturbance, LeafSystem>(m, "DragDisturbance")
+  py::class_<DragDisturbance, LeafSystem>(m, "DragDisturbance", py::dynamic_attr())
       .def(py::init<const DragParameters&, std::string>(), py::arg("parameters") = DragParameters{},
            py::arg("name") = "drag");
-  py::class_<WindModel, LeafSystem>(m, "WindModel")
+  py::class_<WindModel, LeafSystem>(m, "WindModel", py::dynamic_attr())
       .def(py::init<const Eigen::Vector3d&, const DrydenParameters&, std::vector<Gust>,
                     std::string>(),
            py::arg("mean_wind"), py::arg("dryden") = DrydenParameters{},
@@ -167,7 +168,7 @@ void BindPlantAndControllers(py::module_& m) {
 }
 
 void BindTrajectoriesAndPrimitives(py::module_& m) {
-  py::class_<Trajectory, LeafSystem>(m, "Trajectory");
+  py::class_<Trajectory, LeafSystem>(m, "Trajectory", py::dynamic_attr());
   py::class_<SetPointTrajectory, Trajectory>(m, "SetPointTrajectory")
       .def(py::init<const Eigen::Vector3d&, std::string>(), py::arg("position"),
            py::arg("name") = "trajectory");
@@ -177,22 +178,22 @@ void BindTrajectoriesAndPrimitives(py::module_& m) {
   py::class_<MinimumJerkTrajectory, Trajectory>(m, "MinimumJerkTrajectory")
       .def(py::init<std::vector<Waypoint>, std::string>(), py::arg("waypoints"),
            py::arg("name") = "trajectory");
-  py::class_<ConstantVectorSource, LeafSystem>(m, "ConstantVectorSource")
+  py::class_<ConstantVectorSource, LeafSystem>(m, "ConstantVectorSource", py::dynamic_attr())
       .def(py::init<const Eigen::VectorXd&, std::string>(), py::arg("value"),
            py::arg("name") = "constant");
-  py::class_<Gain, LeafSystem>(m, "Gain")
+  py::class_<Gain, LeafSystem>(m, "Gain", py::dynamic_attr())
       .def(py::init<const Eigen::MatrixXd&, std::string>(), py::arg("k"), py::arg("name") = "gain")
       .def(py::init<double, int, std::string>(), py::arg("k"), py::arg("size"),
            py::arg("name") = "gain");
-  py::class_<Adder, LeafSystem>(m, "Adder")
+  py::class_<Adder, LeafSystem>(m, "Adder", py::dynamic_attr())
       .def(py::init<int, int, std::string>(), py::arg("num_inputs"), py::arg("size"),
            py::arg("name") = "adder");
-  py::class_<ZeroOrderHold, LeafSystem>(m, "ZeroOrderHold")
+  py::class_<ZeroOrderHold, LeafSystem>(m, "ZeroOrderHold", py::dynamic_attr())
       .def(py::init<double, int, std::string>(), py::arg("period"), py::arg("size"),
            py::arg("name") = "zoh")
       .def(py::init<double, const Eigen::VectorXd&, std::string>(), py::arg("period"),
            py::arg("initial_value"), py::arg("name") = "zoh");
-  py::class_<VectorLogSink, LeafSystem>(m, "VectorLogSink")
+  py::class_<VectorLogSink, LeafSystem>(m, "VectorLogSink", py::dynamic_attr())
       .def(py::init<int, double, std::vector<std::string>, std::string>(), py::arg("size"),
            py::arg("period"), py::arg("labels") = std::vector<std::string>{},
            py::arg("name") = "logger")
@@ -264,7 +265,7 @@ void BindBaseline(py::module_& m) {
           "The law at a plant state (19) and reference (9: p_d, v_d, a_d, as a Trajectory's "
           "output) with the mass estimate m_hat (kg).")
       .def("gains", &SlidingModeControlLaw::gains);
-  py::class_<SlidingModeController, LeafSystem>(m, "SlidingModeController")
+  py::class_<SlidingModeController, LeafSystem>(m, "SlidingModeController", py::dynamic_attr())
       .def(py::init<const ControllerModel&, const SlidingModeGains&, std::string>(),
            py::arg("model"), py::arg("gains"), py::arg("name") = "position_controller")
       .def("gains", &SlidingModeController::gains);
@@ -278,7 +279,7 @@ void BindBaseline(py::module_& m) {
         py::arg("zeta"));
   m.def("SuggestShaperSamplePeriod", &SuggestShaperSamplePeriod, py::arg("impulses"),
         py::arg("max_period"));
-  py::class_<InputShaper, LeafSystem>(m, "InputShaper")
+  py::class_<InputShaper, LeafSystem>(m, "InputShaper", py::dynamic_attr())
       .def(py::init([](int size, const ShaperImpulses& impulses, double sample_period,
                        const std::optional<Eigen::VectorXd>& initial_input, double start_time,
                        std::string name) {

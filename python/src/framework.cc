@@ -233,10 +233,12 @@ auto AsBuilderError(F&& f) {
 }
 
 // `owner` (a builder) keeps `child` (a system it now owns) alive and the other way round, as
-// attributes the garbage collector sees: a Python leaf or a diagram refers back to its builder
-// while the C++ owner refers to it, a cycle that pybind11's keep_alive (invisible to the
-// collector) would free only at exit. C++ blocks have no __dict__ and nothing of theirs
-// refers back, so for them keep_alive is enough.
+// attributes the garbage collector sees: a system's handle refers to its builder while the
+// builder (through the Python leaves it owns) refers back, a cycle that pybind11's keep_alive
+// (invisible to the collector) would free only at exit. Python leaves have a __dict__, and
+// so do the C++ blocks (py::dynamic_attr, given to each concrete class: on Python 3.11 a
+// Python subclass of a pybind11 class with a managed __dict__ hides its attributes from the
+// collector, so LeafSystem itself has none); keep_alive is the fallback for a class without.
 void Link(py::handle owner, py::handle child) {
   if (!py::hasattr(child, "__dict__")) {
     py::detail::keep_alive_impl(child, owner);
@@ -440,9 +442,13 @@ void BindSystems(py::module_& m) {
           [](py::object self, const std::string& name) {
             py::object system = py::cast(&self.cast<const Diagram&>().GetSubsystemByName(name),
                                          py::return_value_policy::reference);
-            // A Python leaf or a diagram is linked to its builder already (Link); a C++ block's
-            // handle keeps the diagram alive as reference_internal would.
-            if (!py::hasattr(system, "__dict__")) py::detail::keep_alive_impl(system, self);
+            // A handle made by AddSystem is linked to its builder already (Link); a new one
+            // keeps the diagram alive, as reference_internal would but seen by the collector.
+            if (!py::hasattr(system, "__dict__")) {
+              py::detail::keep_alive_impl(system, self);
+            } else if (!py::hasattr(system, "_slung_owner")) {
+              system.attr("_slung_owner") = self;
+            }
             return system;
           },
           py::arg("name"))

@@ -263,6 +263,9 @@ def test_a_diagram_holding_a_python_leaf_is_freed_when_dropped():
     b, leaf, diagram = _integrator_diagram("to_be_freed")
     sim = slung.Simulator(diagram)
     sim.AdvanceTo(0.5)
+    # References back from the leaf, as a prototype keeps them: a C++ block, a context.
+    leaf.source = diagram.GetSubsystemByName("rate")
+    leaf.scratch = leaf.CreateDefaultContext()
     assert "to_be_freed" in slung._slung._live_python_leaves()
     refs = [weakref.ref(o) for o in (b, leaf, diagram, sim)]
     del b, leaf, diagram, sim
@@ -286,3 +289,14 @@ def test_a_python_leaf_lives_as_long_as_its_diagram_and_the_other_way_round():
     gc.collect()
     assert diagram_ref() is not None  # the leaf's handle keeps its diagram
     assert leaf.get_name() == "integrator"
+
+
+def test_a_python_leaf_alone_is_freed_with_its_ports_and_callbacks():
+    leaf = Integrator([1.0], "alone")
+    context = leaf.CreateDefaultContext()
+    leaf.GetInputPort("u").FixValue(context, [1.0])
+    ref = weakref.ref(leaf)
+    del leaf, context
+    gc.collect()
+    assert ref() is None
+    assert "alone" not in slung._slung._live_python_leaves()
