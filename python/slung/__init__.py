@@ -45,7 +45,8 @@ for _name in ("SlungLoadParameters", "ControllerModel", "PositionGains", "Attitu
               "HelixParameters", "Waypoint", "DrydenParameters", "Gust", "StateSensorParameters",
               "SwingKalmanFilterParameters", "RotorConfiguration", "SimulatorConfig",
               "CertificateOptions", "LinearizationOptions", "SlidingModeGains",
-              "SlidingModeDesign", "ShaperImpulses"):
+              "SlidingModeDesign", "ShaperImpulses", "DisturbanceCompensation",
+              "DisturbanceEstimatorParameters"):
     _keyword_init(getattr(_slung, _name))
 
 

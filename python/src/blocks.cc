@@ -12,12 +12,14 @@
 #include "systems/baseline/sliding_mode_control_law.h"
 #include "systems/baseline/sliding_mode_controller.h"
 #include "systems/baseline/sliding_mode_design.h"
+#include "systems/controllers/disturbance_adaptive_position_controller.h"
 #include "systems/controllers/geometric_attitude_controller.h"
 #include "systems/controllers/knot_gain_schedule.h"
 #include "systems/controllers/paper_gain_schedule.h"
 #include "systems/controllers/parameter_adaptive_position_controller.h"
 #include "systems/disturbances/drag_disturbance.h"
 #include "systems/disturbances/wind_model.h"
+#include "systems/estimators/disturbance_estimator.h"
 #include "systems/estimators/mass_estimator.h"
 #include "systems/estimators/swing_kalman_filter.h"
 #include "systems/plant/quadrotor_slung_load_plant.h"
@@ -167,6 +169,27 @@ void BindPlantAndControllers(py::module_& m) {
            py::arg("gusts") = std::vector<Gust>{}, py::arg("name") = "wind");
 }
 
+// The disturbance-adaptive controller and its estimator (docs/disturbance.md).
+void BindDisturbanceAdaptive(py::module_& m) {
+  py::class_<DisturbanceCompensation>(m, "DisturbanceCompensation")
+      .def(py::init<>()) SLUNG_FIELD(DisturbanceCompensation, drag_compensation)
+          SLUNG_FIELD(DisturbanceCompensation, drag);
+  using Estimator = DisturbanceEstimatorParameters;
+  py::class_<Estimator>(m, "DisturbanceEstimatorParameters")
+      .def(py::init<>()) SLUNG_FIELD(Estimator, rate) SLUNG_FIELD(Estimator, leakage)
+          SLUNG_FIELD(Estimator, max_acceleration) SLUNG_FIELD(Estimator, freeze_input);
+  py::class_<DisturbanceEstimator, LeafSystem>(m, "DisturbanceEstimator", py::dynamic_attr())
+      .def(py::init<const Estimator&, std::string>(), py::arg("parameters") = Estimator{},
+           py::arg("name") = "disturbance_estimator");
+  py::class_<DisturbanceAdaptivePositionController, LeafSystem>(
+      m, "DisturbanceAdaptivePositionController", py::dynamic_attr())
+      .def(py::init<const ControllerModel&, const GainSchedule&, const DisturbanceCompensation&,
+                    std::string>(),
+           py::arg("model"), py::arg("schedule"),
+           py::arg("compensation") = DisturbanceCompensation{},
+           py::arg("name") = "position_controller");
+}
+
 void BindTrajectoriesAndPrimitives(py::module_& m) {
   py::class_<Trajectory, LeafSystem>(m, "Trajectory", py::dynamic_attr());
   py::class_<SetPointTrajectory, Trajectory>(m, "SetPointTrajectory")
@@ -304,6 +327,7 @@ void BindBlocks(py::module_& m) {
   BindPlantAndControllers(m);
   BindTrajectoriesAndPrimitives(m);
   BindBaseline(m);
+  BindDisturbanceAdaptive(m);
 }
 
 }  // namespace slung::python

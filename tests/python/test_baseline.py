@@ -115,3 +115,54 @@ def test_input_shaper_block_turns_a_step_into_the_impulse_staircase():
         sim.AdvanceTo(t)
         y = diagram.GetOutputPort("y").Eval(sim.get_context())[0]
         assert y == pytest.approx(2.0 * sum(imp.amplitudes[:k + 1]), abs=1e-12)
+
+
+def _controller_context(block, state, reference, mass):
+    context = block.CreateDefaultContext()
+    block.GetInputPort("state").FixValue(context, state)
+    block.GetInputPort("reference").FixValue(context, reference)
+    block.GetInputPort("mass_estimate").FixValue(context, [mass])
+    return context
+
+
+def test_disturbance_adaptive_controller_adds_the_drag_feed_forward():
+    table2, model = slung.PaperGainSchedule(), slung.ControllerModel()
+    drag = slung.DragParameters(linear=0.172, quadratic=0.0025)
+    plain = slung.ParameterAdaptivePositionController(model, table2)
+    adaptive = slung.DisturbanceAdaptivePositionController(model, table2)
+    compensated = slung.DisturbanceAdaptivePositionController(
+        model, table2, slung.DisturbanceCompensation(drag_compensation=True, drag=drag))
+    rng = np.random.default_rng(5)
+    for _ in range(10):
+        state = slung.QuadrotorSlungLoadPlant.MakeState(rng.normal(size=3), *rng.normal(
+            scale=0.2, size=4))
+        v = rng.normal(size=3)
+        state[3:6] = v
+        reference = rng.normal(size=9)
+        f = {}
+        for name, block in (("plain", plain), ("adaptive", adaptive), ("comp", compensated)):
+            context = _controller_context(block, state, reference, 0.6)
+            if name != "plain":
+                block.GetInputPort("disturbance_estimate").FixValue(context, np.zeros(3))
+            f[name] = block.GetOutputPort("force").Eval(context)
+        # With no estimate and no compensation it is the paper's law (docs/disturbance.md);
+        # compensation subtracts the modelled drag force -(mu1 + mu2 |v|) v.
+        np.testing.assert_allclose(f["adaptive"], f["plain"], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(f["comp"] - f["plain"],
+                                   (drag.linear + drag.quadratic * np.linalg.norm(v)) * v,
+                                   rtol=0, atol=1e-12)
+
+
+def test_disturbance_estimator_rate_law():
+    params = slung.DisturbanceEstimatorParameters(rate=[1.0, 2.0, 0.5], leakage=[0.1, 0.0, 1.0])
+    estimator = slung.DisturbanceEstimator(params)
+    context = estimator.CreateDefaultContext()
+    delta, u_q = np.array([0.3, -0.2, 0.1]), np.array([0.5, 1.0, -2.0])
+    context.SetContinuousState(delta)
+    estimator.GetInputPort("u_q").FixValue(context, u_q)
+    # Inside the bound: d(delta)/dt = -c u_q - sigma delta, per axis.
+    np.testing.assert_allclose(estimator.CalcTimeDerivatives(context),
+                               -np.array(params.rate) * u_q - np.array(params.leakage) * delta,
+                               rtol=1e-14)
+    np.testing.assert_array_equal(estimator.GetOutputPort("disturbance_estimate").Eval(context),
+                                  delta)
