@@ -300,3 +300,23 @@ def test_a_python_leaf_alone_is_freed_with_its_ports_and_callbacks():
     gc.collect()
     assert ref() is None
     assert "alone" not in slung._slung._live_python_leaves()
+
+
+def test_a_nested_diagram_keeps_its_python_leaf_and_is_freed_with_its_parent():
+    inner_builder, leaf, inner = _integrator_diagram("nested_leaf")
+    outer_builder = slung.DiagramBuilder()
+    outer_builder.AddSystem(inner)
+    outer = outer_builder.Build("outer")
+    refs = [weakref.ref(o) for o in (inner_builder, leaf, inner, outer_builder, outer)]
+    del inner_builder, leaf, inner, outer_builder
+    gc.collect()
+    assert all(r() is not None for r in refs)  # the parent still calls the leaf
+    sim = slung.Simulator(outer)
+    sim.AdvanceTo(1.0)
+    child = outer.GetSubsystemByName("diagram")
+    y = child.GetOutputPort("y").Eval(outer.GetSubsystemContext(child, sim.get_context()))
+    assert y[0] == pytest.approx(1.0 + 2.0 * 1.0, rel=1e-9)  # x' = 2 from x = 1
+    del outer, sim, child
+    gc.collect()
+    assert [r() for r in refs] == [None] * 5
+    assert "nested_leaf" not in slung._slung._live_python_leaves()
