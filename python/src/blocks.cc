@@ -8,12 +8,18 @@
 #include "bindings.h"
 #include "config/gain_schedule_yaml.h"
 #include "systems/actuators/rotor_mixer.h"
+#include "systems/baseline/input_shaper.h"
+#include "systems/baseline/sliding_mode_control_law.h"
+#include "systems/baseline/sliding_mode_controller.h"
+#include "systems/baseline/sliding_mode_design.h"
+#include "systems/controllers/disturbance_adaptive_position_controller.h"
 #include "systems/controllers/geometric_attitude_controller.h"
 #include "systems/controllers/knot_gain_schedule.h"
 #include "systems/controllers/paper_gain_schedule.h"
 #include "systems/controllers/parameter_adaptive_position_controller.h"
 #include "systems/disturbances/drag_disturbance.h"
 #include "systems/disturbances/wind_model.h"
+#include "systems/estimators/disturbance_estimator.h"
 #include "systems/estimators/mass_estimator.h"
 #include "systems/estimators/swing_kalman_filter.h"
 #include "systems/plant/quadrotor_slung_load_plant.h"
@@ -113,7 +119,7 @@ void BindSchedules(py::module_& m) {
 
 void BindPlantAndControllers(py::module_& m) {
   using Plant = QuadrotorSlungLoadPlant;
-  py::class_<Plant, LeafSystem>(m, "QuadrotorSlungLoadPlant")
+  py::class_<Plant, LeafSystem>(m, "QuadrotorSlungLoadPlant", py::dynamic_attr())
       .def(py::init<const SlungLoadParameters&, const std::optional<Eigen::VectorXd>&,
                     std::string>(),
            py::arg("parameters") = SlungLoadParameters{}, py::arg("initial_state") = py::none(),
@@ -127,43 +133,65 @@ void BindPlantAndControllers(py::module_& m) {
           py::arg("position"), py::arg("alpha") = 0.0, py::arg("beta") = 0.0,
           py::arg("alpha_dot") = 0.0, py::arg("beta_dot") = 0.0)
       .def("SetPayloadMass", &Plant::SetPayloadMass, py::arg("context"), py::arg("mass"));
-  py::class_<ParameterAdaptivePositionController, LeafSystem>(m,
-                                                              "ParameterAdaptivePositionController")
+  py::class_<ParameterAdaptivePositionController, LeafSystem>(
+      m, "ParameterAdaptivePositionController", py::dynamic_attr())
       .def(py::init<const ControllerModel&, const GainSchedule&, std::string>(), py::arg("model"),
            py::arg("schedule"), py::arg("name") = "position_controller");
-  py::class_<GeometricAttitudeController, LeafSystem>(m, "GeometricAttitudeController")
+  py::class_<GeometricAttitudeController, LeafSystem>(m, "GeometricAttitudeController",
+                                                      py::dynamic_attr())
       .def(py::init<const GeometricAttitudeControllerOptions&, std::string>(),
            py::arg("options") = GeometricAttitudeControllerOptions{},
            py::arg("name") = "attitude_controller");
-  py::class_<MassEstimator, LeafSystem>(m, "MassEstimator")
+  py::class_<MassEstimator, LeafSystem>(m, "MassEstimator", py::dynamic_attr())
       .def(py::init<const GainSchedule&, const MassEstimatorOptions&, std::string>(),
            py::arg("schedule"), py::arg("options") = MassEstimatorOptions{},
            py::arg("name") = "mass_estimator");
-  py::class_<SwingKalmanFilter, LeafSystem>(m, "SwingKalmanFilter")
+  py::class_<SwingKalmanFilter, LeafSystem>(m, "SwingKalmanFilter", py::dynamic_attr())
       .def(py::init<const SwingKalmanFilterParameters&, const std::optional<Eigen::VectorXd>&,
                     std::string>(),
            py::arg("parameters"), py::arg("initial_state") = py::none(),
            py::arg("name") = "swing_filter");
-  py::class_<StateSensor, LeafSystem>(m, "StateSensor")
+  py::class_<StateSensor, LeafSystem>(m, "StateSensor", py::dynamic_attr())
       .def(py::init<const StateSensorParameters&, const std::optional<Eigen::VectorXd>&,
                     std::string>(),
            py::arg("parameters"), py::arg("initial_value") = py::none(),
            py::arg("name") = "state_sensor");
-  py::class_<RotorMixer, LeafSystem>(m, "RotorMixer")
+  py::class_<RotorMixer, LeafSystem>(m, "RotorMixer", py::dynamic_attr())
       .def(py::init<const RotorConfiguration&, std::string>(), py::arg("configuration"),
            py::arg("name") = "rotors");
-  py::class_<DragDisturbance, LeafSystem>(m, "DragDisturbance")
+  py::class_<DragDisturbance, LeafSystem>(m, "DragDisturbance", py::dynamic_attr())
       .def(py::init<const DragParameters&, std::string>(), py::arg("parameters") = DragParameters{},
            py::arg("name") = "drag");
-  py::class_<WindModel, LeafSystem>(m, "WindModel")
+  py::class_<WindModel, LeafSystem>(m, "WindModel", py::dynamic_attr())
       .def(py::init<const Eigen::Vector3d&, const DrydenParameters&, std::vector<Gust>,
                     std::string>(),
            py::arg("mean_wind"), py::arg("dryden") = DrydenParameters{},
            py::arg("gusts") = std::vector<Gust>{}, py::arg("name") = "wind");
 }
 
+// The disturbance-adaptive controller and its estimator (docs/disturbance.md).
+void BindDisturbanceAdaptive(py::module_& m) {
+  py::class_<DisturbanceCompensation>(m, "DisturbanceCompensation")
+      .def(py::init<>()) SLUNG_FIELD(DisturbanceCompensation, drag_compensation)
+          SLUNG_FIELD(DisturbanceCompensation, drag);
+  using Estimator = DisturbanceEstimatorParameters;
+  py::class_<Estimator>(m, "DisturbanceEstimatorParameters")
+      .def(py::init<>()) SLUNG_FIELD(Estimator, rate) SLUNG_FIELD(Estimator, leakage)
+          SLUNG_FIELD(Estimator, max_acceleration) SLUNG_FIELD(Estimator, freeze_input);
+  py::class_<DisturbanceEstimator, LeafSystem>(m, "DisturbanceEstimator", py::dynamic_attr())
+      .def(py::init<const Estimator&, std::string>(), py::arg("parameters") = Estimator{},
+           py::arg("name") = "disturbance_estimator");
+  py::class_<DisturbanceAdaptivePositionController, LeafSystem>(
+      m, "DisturbanceAdaptivePositionController", py::dynamic_attr())
+      .def(py::init<const ControllerModel&, const GainSchedule&, const DisturbanceCompensation&,
+                    std::string>(),
+           py::arg("model"), py::arg("schedule"),
+           py::arg("compensation") = DisturbanceCompensation{},
+           py::arg("name") = "position_controller");
+}
+
 void BindTrajectoriesAndPrimitives(py::module_& m) {
-  py::class_<Trajectory, LeafSystem>(m, "Trajectory");
+  py::class_<Trajectory, LeafSystem>(m, "Trajectory", py::dynamic_attr());
   py::class_<SetPointTrajectory, Trajectory>(m, "SetPointTrajectory")
       .def(py::init<const Eigen::Vector3d&, std::string>(), py::arg("position"),
            py::arg("name") = "trajectory");
@@ -173,22 +201,22 @@ void BindTrajectoriesAndPrimitives(py::module_& m) {
   py::class_<MinimumJerkTrajectory, Trajectory>(m, "MinimumJerkTrajectory")
       .def(py::init<std::vector<Waypoint>, std::string>(), py::arg("waypoints"),
            py::arg("name") = "trajectory");
-  py::class_<ConstantVectorSource, LeafSystem>(m, "ConstantVectorSource")
+  py::class_<ConstantVectorSource, LeafSystem>(m, "ConstantVectorSource", py::dynamic_attr())
       .def(py::init<const Eigen::VectorXd&, std::string>(), py::arg("value"),
            py::arg("name") = "constant");
-  py::class_<Gain, LeafSystem>(m, "Gain")
+  py::class_<Gain, LeafSystem>(m, "Gain", py::dynamic_attr())
       .def(py::init<const Eigen::MatrixXd&, std::string>(), py::arg("k"), py::arg("name") = "gain")
       .def(py::init<double, int, std::string>(), py::arg("k"), py::arg("size"),
            py::arg("name") = "gain");
-  py::class_<Adder, LeafSystem>(m, "Adder")
+  py::class_<Adder, LeafSystem>(m, "Adder", py::dynamic_attr())
       .def(py::init<int, int, std::string>(), py::arg("num_inputs"), py::arg("size"),
            py::arg("name") = "adder");
-  py::class_<ZeroOrderHold, LeafSystem>(m, "ZeroOrderHold")
+  py::class_<ZeroOrderHold, LeafSystem>(m, "ZeroOrderHold", py::dynamic_attr())
       .def(py::init<double, int, std::string>(), py::arg("period"), py::arg("size"),
            py::arg("name") = "zoh")
       .def(py::init<double, const Eigen::VectorXd&, std::string>(), py::arg("period"),
            py::arg("initial_value"), py::arg("name") = "zoh");
-  py::class_<VectorLogSink, LeafSystem>(m, "VectorLogSink")
+  py::class_<VectorLogSink, LeafSystem>(m, "VectorLogSink", py::dynamic_attr())
       .def(py::init<int, double, std::vector<std::string>, std::string>(), py::arg("size"),
            py::arg("period"), py::arg("labels") = std::vector<std::string>{},
            py::arg("name") = "logger")
@@ -210,6 +238,87 @@ void BindTrajectoriesAndPrimitives(py::module_& m) {
           py::arg("root_context"));
 }
 
+// The paper's baseline: the sliding-mode law, its block and its pole-placement design, and
+// the input shaper that shapes its reference (docs/baseline.md).
+void BindBaseline(py::module_& m) {
+  py::class_<SlidingModeGains>(m, "SlidingModeGains")
+      .def(py::init<>()) SLUNG_FIELD(SlidingModeGains, lambda_horizontal)
+          SLUNG_FIELD(SlidingModeGains, swing_rate) SLUNG_FIELD(SlidingModeGains, swing_angle)
+              SLUNG_FIELD(SlidingModeGains, lambda_vertical)
+                  SLUNG_FIELD(SlidingModeGains, switching_gain)
+                      SLUNG_FIELD(SlidingModeGains, boundary_layer);
+  py::class_<SlidingModeDesign>(m, "SlidingModeDesign")
+      .def(py::init<>()) SLUNG_FIELD(SlidingModeDesign, position_bandwidth)
+          SLUNG_FIELD(SlidingModeDesign, swing_frequency)
+              SLUNG_FIELD(SlidingModeDesign, swing_damping)
+                  SLUNG_FIELD(SlidingModeDesign, horizontal_reaching_rate)
+                      SLUNG_FIELD(SlidingModeDesign, vertical_bandwidth)
+                          SLUNG_FIELD(SlidingModeDesign, vertical_reaching_rate)
+                              SLUNG_FIELD(SlidingModeDesign, switching_gain);
+  m.def("DesignSlidingModeGains", &DesignSlidingModeGains, py::arg("design"),
+        py::arg("cable_length") = 1.0, py::arg("gravity") = 9.81);
+  m.def("MatchVarParamAtHover", &MatchVarParamAtHover, py::arg("gains"),
+        py::arg("cable_length") = 1.0, py::arg("gravity") = 9.81,
+        py::arg("switching_gain") = Eigen::Vector3d(1.0, 1.0, 5.0));
+  m.def("VarParamHorizontalPolynomial", &VarParamHorizontalPolynomial, py::arg("gains"),
+        py::arg("cable_length") = 1.0, py::arg("gravity") = 9.81);
+  m.def("SmcHorizontalPolynomial", &SmcHorizontalPolynomial, py::arg("design"));
+
+  py::class_<PositionControlOutput>(m, "PositionControlOutput")
+      .def_readonly("thrust", &PositionControlOutput::thrust)
+      .def_readonly("desired_attitude", &PositionControlOutput::desired_attitude)
+      .def_readonly("force", &PositionControlOutput::force)
+      .def_readonly("u_q", &PositionControlOutput::u_q)
+      .def_readonly("swing", &PositionControlOutput::swing)
+      .def_readonly("surface", &PositionControlOutput::surface);
+  py::class_<SlidingModeControlLaw>(m, "SlidingModeControlLaw")
+      .def(py::init<const ControllerModel&, const SlidingModeGains&>(), py::arg("model"),
+           py::arg("gains"))
+      .def(
+          "Compute",
+          [](const SlidingModeControlLaw& law, const PositionControlLaw::StateVector& state,
+             const Eigen::Matrix<double, 9, 1>& reference, double mass_estimate) {
+            const ReferenceSample r{reference.head<3>(), reference.segment<3>(3),
+                                    reference.tail<3>()};
+            PositionControlOutput out;
+            law.Compute(state, r, mass_estimate, &out);
+            return out;
+          },
+          py::arg("state"), py::arg("reference"), py::arg("mass_estimate"),
+          "The law at a plant state (19) and reference (9: p_d, v_d, a_d, as a Trajectory's "
+          "output) with the mass estimate m_hat (kg).")
+      .def("gains", &SlidingModeControlLaw::gains);
+  py::class_<SlidingModeController, LeafSystem>(m, "SlidingModeController", py::dynamic_attr())
+      .def(py::init<const ControllerModel&, const SlidingModeGains&, std::string>(),
+           py::arg("model"), py::arg("gains"), py::arg("name") = "position_controller")
+      .def("gains", &SlidingModeController::gains);
+
+  py::class_<ShaperImpulses>(m, "ShaperImpulses")
+      .def(py::init<>()) SLUNG_FIELD(ShaperImpulses, amplitudes) SLUNG_FIELD(ShaperImpulses, times);
+  m.def("DesignZvShaper", &DesignZvShaper, py::arg("omega"), py::arg("zeta"));
+  m.def("DesignZvdShaper", &DesignZvdShaper, py::arg("omega"), py::arg("zeta"));
+  m.def("DesignZvddShaper", &DesignZvddShaper, py::arg("omega"), py::arg("zeta"));
+  m.def("ResidualVibration", &ResidualVibration, py::arg("impulses"), py::arg("omega"),
+        py::arg("zeta"));
+  m.def("SuggestShaperSamplePeriod", &SuggestShaperSamplePeriod, py::arg("impulses"),
+        py::arg("max_period"));
+  py::class_<InputShaper, LeafSystem>(m, "InputShaper", py::dynamic_attr())
+      .def(py::init([](int size, const ShaperImpulses& impulses, double sample_period,
+                       const std::optional<Eigen::VectorXd>& initial_input, double start_time,
+                       std::string name) {
+             return std::make_unique<InputShaper>(size, impulses, sample_period,
+                                                  initial_input.value_or(Eigen::VectorXd()),
+                                                  start_time, std::move(name));
+           }),
+           py::arg("size"), py::arg("impulses"), py::arg("sample_period"),
+           py::arg("initial_input") = py::none(), py::arg("start_time") = 0.0,
+           py::arg("name") = "input_shaper")
+      .def("impulses", &InputShaper::impulses)
+      .def("sample_period", &InputShaper::sample_period)
+      .def("history_length", &InputShaper::history_length)
+      .def("SetInitialInput", &InputShaper::SetInitialInput, py::arg("context"), py::arg("value"));
+}
+
 }  // namespace
 
 void BindBlocks(py::module_& m) {
@@ -217,6 +326,8 @@ void BindBlocks(py::module_& m) {
   BindSchedules(m);
   BindPlantAndControllers(m);
   BindTrajectoriesAndPrimitives(m);
+  BindBaseline(m);
+  BindDisturbanceAdaptive(m);
 }
 
 }  // namespace slung::python
