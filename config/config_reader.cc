@@ -67,37 +67,6 @@ long LineAt(const std::string& text, size_t offset) {
   return 1 + std::count(text.begin(), text.begin() + static_cast<long>(offset), '\n');
 }
 
-// The offset of the first byte of `text` that is not part of well-formed UTF-8 (overlong forms,
-// surrogates and code points above U+10FFFF included), or npos.
-size_t InvalidUtf8(const std::string& text) {
-  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
-  const size_t n = text.size();
-  for (size_t i = 0; i < n;) {
-    const unsigned c = b[i];
-    int extra = 0;
-    unsigned min = 0, code = 0;
-    if (c < 0x80) {
-      ++i;
-      continue;
-    } else if ((c & 0xE0) == 0xC0) {
-      extra = 1, min = 0x80, code = c & 0x1F;
-    } else if ((c & 0xF0) == 0xE0) {
-      extra = 2, min = 0x800, code = c & 0x0F;
-    } else if ((c & 0xF8) == 0xF0) {
-      extra = 3, min = 0x10000, code = c & 0x07;
-    } else {
-      return i;
-    }
-    for (int k = 1; k <= extra; ++k) {
-      if (i + k >= n || (b[i + k] & 0xC0) != 0x80) return i;
-      code = (code << 6) | (b[i + k] & 0x3F);
-    }
-    if (code < min || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return i;
-    i += extra + 1;
-  }
-  return std::string::npos;
-}
-
 std::string LineOf(const YAML::Node& n) {
   return n.Mark().line >= 0 ? "line " + std::to_string(n.Mark().line + 1) : "a line";
 }
@@ -138,6 +107,44 @@ void CheckTree(const YAML::Node& node, const std::string& source, int depth, lon
 
 }  // namespace
 
+// Overlong forms, surrogates and code points above U+10FFFF count as malformed.
+size_t InvalidUtf8(const std::string& text) {
+  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
+  const size_t n = text.size();
+  for (size_t i = 0; i < n;) {
+    const unsigned c = b[i];
+    int extra = 0;
+    unsigned min = 0, code = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      extra = 1, min = 0x80, code = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      extra = 2, min = 0x800, code = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      extra = 3, min = 0x10000, code = c & 0x07;
+    } else {
+      return i;
+    }
+    for (int k = 1; k <= extra; ++k) {
+      if (i + k >= n || (b[i + k] & 0xC0) != 0x80) return i;
+      code = (code << 6) | (b[i + k] & 0x3F);
+    }
+    if (code < min || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return i;
+    i += extra + 1;
+  }
+  return std::string::npos;
+}
+
+void CheckUtf8(const std::string& text, const std::string& source) {
+  const size_t bad = InvalidUtf8(text);
+  if (bad == std::string::npos) return;
+  throw ConfigError(source + ": line " + std::to_string(LineAt(text, bad)) +
+                    ": invalid UTF-8 (byte " + std::to_string(bad + 1) +
+                    "); save the file as UTF-8");
+}
+
 ConfigReader ConfigReader::Load(const std::string& path, const std::string& what) {
   std::error_code error;
   if (std::filesystem::is_directory(path, error)) {
@@ -151,12 +158,7 @@ ConfigReader ConfigReader::Load(const std::string& path, const std::string& what
 }
 
 ConfigReader ConfigReader::Parse(const std::string& text, const std::string& source) {
-  const size_t bad = InvalidUtf8(text);
-  if (bad != std::string::npos) {
-    throw ConfigError(source + ": line " + std::to_string(LineAt(text, bad)) +
-                      ": invalid UTF-8 (byte " + std::to_string(bad + 1) +
-                      "); save the file as UTF-8");
-  }
+  CheckUtf8(text, source);
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(text);

@@ -10,6 +10,23 @@
 namespace slung {
 namespace {
 
+// `text` with every byte that is not printable ASCII written as \xHH, for messages.
+std::string Printable(const std::string& text) {
+  static const char* const kHex = "0123456789ABCDEF";
+  std::string out;
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte >= 0x20 && byte < 0x7F) {
+      out += c;
+    } else {
+      out += "\\x";
+      out += kHex[byte >> 4];
+      out += kHex[byte & 0xF];
+    }
+  }
+  return out;
+}
+
 std::vector<std::string> SplitKey(const std::string& key) {
   std::vector<std::string> parts;
   size_t start = 0;
@@ -59,6 +76,9 @@ ScenarioOverlay::ScenarioOverlay(const std::string& scenario_text, const std::st
                                  const Values& overrides, const std::string& overrides_source) {
   const std::filesystem::path directory = std::filesystem::path(scenario_path).parent_path();
   base_directory_ = directory.empty() ? std::string(".") : directory.string();
+  // The file's own checks first (UTF-8, duplicate keys, nesting, ...), so that a message names
+  // the file's lines rather than those of the merged text parsed at the end.
+  ConfigReader::Parse(scenario_text, scenario_path);
   YAML::Node root;
   try {
     root = YAML::Load(scenario_text);
@@ -96,6 +116,12 @@ Scenario ScenarioOverlay::ParseBase(const std::string& scenario_source) const {
 ScenarioOverlay::Values ParseSetArguments(const std::vector<std::string>& sets) {
   ScenarioOverlay::Values values;
   for (const std::string& set : sets) {
+    const size_t bad = InvalidUtf8(set);
+    if (bad != std::string::npos) {
+      throw ConfigError("--set '" + Printable(set) + "': invalid UTF-8 (byte " +
+                        std::to_string(bad + 1) +
+                        " of the argument); pass the value as UTF-8 text");
+    }
     const size_t equals = set.find('=');
     if (equals == std::string::npos || equals == 0) {
       throw ConfigError("--set '" + set +

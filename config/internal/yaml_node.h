@@ -27,6 +27,11 @@ inline YAML::Node YamlAt(const ConfigReader& reader, const std::string& key) {
   return reader.node().yaml[key];
 }
 
+/// The offset of the first byte of `text` that is not well-formed UTF-8, or npos.
+size_t InvalidUtf8(const std::string& text);
+/// Throws ConfigError naming `source`, the line and the byte of the first malformed UTF-8.
+void CheckUtf8(const std::string& text, const std::string& source);
+
 /// `node` as YAML text (YAML::Load of it gives back an equal node).
 inline std::string EmitYaml(const YAML::Node& node) {
   YAML::Emitter out;

@@ -22,6 +22,12 @@ constexpr double kSlackTolerance = 1e-9;
 // A rebound slower than this after an impact is captured (the cable stays taut): without it a
 // payload with e > 0 would rebound ever more weakly on the cable and chatter, m/s.
 constexpr double kCaptureSpeed = 1e-3;
+// The taut-cable dynamics (Eq. 1) eliminate the tension by cancelling terms of size m_p g to
+// leave the vehicle's acceleration, losing about log10(m_p / m_q) of double's 16 digits. From
+// ~1e8 the cable's slack/taut tests (tolerance 1e-9) misfire, from ~1e12 the tension comes out
+// negative, above 2^52 the vehicle's mass vanishes in m_q + m_p and it cannot move at all.
+// No vehicle carries a million times its own mass: beyond that ratio it is an input error.
+constexpr double kMaxPayloadToVehicleMass = 1e6;
 
 Eigen::Matrix<double, QuadrotorSlungLoadPlant::kNumParameters, 1> ToVector(
     const SlungLoadParameters& p) {
@@ -370,6 +376,16 @@ std::string QuadrotorSlungLoadPlant::DoCheckInvariants(const Context& context) c
     message << "plant '" << name() << "' state is not finite: [" << x.transpose() << "]";
     return message.str();
   }
+  const double mq = context.get_numeric_parameters()[kQuadrotorMass];
+  const double mp = context.get_numeric_parameters()[kPayloadMass];
+  if (mp > kMaxPayloadToVehicleMass * mq) {
+    std::ostringstream message;
+    message << "plant '" << name() << "': the payload mass " << mp << " kg is more than "
+            << kMaxPayloadToVehicleMass << " times the vehicle's " << mq
+            << " kg: the dynamics lose all precision at this ratio (the vehicle's acceleration "
+               "is a difference of terms of size m_p g)";
+    return message.str();
+  }
   const double ground = context.get_numeric_parameters()[kGroundHeight];
   const double length = context.get_numeric_parameters()[kCableLength];
   if (!IsGrounded(context) && std::isfinite(ground) &&
@@ -391,7 +407,6 @@ std::string QuadrotorSlungLoadPlant::DoCheckInvariants(const Context& context) c
   }
   // Through the (cached) output port, so a logger reading the tension shares the work.
   const double tension = tension_output().Eval(context)[0];
-  const double mp = context.get_numeric_parameters()[kPayloadMass];
   const double g = context.get_numeric_parameters()[kGravity];
   if (!std::isfinite(tension)) {
     return "plant '" + name() + "': cable tension is not finite (non-finite input?)";

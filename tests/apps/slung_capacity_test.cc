@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "tests/common/cli_runner.h"
@@ -16,6 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::slung::test::CommandResult;
+using ::slung::test::Shell;
 using ::slung::test::Slung;
 using ::slung::test::Slurp;
 using ::testing::HasSubstr;
@@ -62,11 +64,29 @@ TEST_F(SlungCapacityTest, WritesJsonAndMarkdown) {
       Write("short.yaml",
             "name: short\ntrajectory: {type: set_point, position: [0.5, 0.5, 0.5]}\n"
             "rotors: {max_thrust: 6}\nsimulation: {duration: 6}\n");
-  const CommandResult run = Slung("capacity " + yaml +
-                                  " --controllers var_param --tolerance 0.05 --check-points 0 "
-                                  "--final-error 0.2 --out " +
-                                  Out());
+  const std::string args = "capacity " + yaml +
+                           " --controllers var_param --tolerance 0.05 --check-points 0 "
+                           "--final-error 0.2 --out " +
+                           Out();
+  // An older run's set and a file of the user's: a failed write (a file-size limit, as a full
+  // disk would) leaves them exactly as they were; a success replaces the set, keeps the rest.
+  fs::create_directories(Out());
+  std::ofstream(fs::path(Out()) / "capacity.json") << "old";
+  std::ofstream(fs::path(Out()) / "notes.txt") << "mine";
+  const CommandResult failed = Shell("trap '' XFSZ; ulimit -f 4; $SLUNG " + args);
+  EXPECT_EQ(failed.exit_code, 2) << failed.output;
+  EXPECT_THAT(failed.output, HasSubstr((fs::path(Out()) / "capacity.json").string()));
+  std::set<std::string> left;
+  for (const auto& e : fs::directory_iterator(Out())) left.insert(e.path().filename().string());
+  EXPECT_EQ(left, (std::set<std::string>{"capacity.json", "notes.txt"}));
+  EXPECT_EQ(Slurp(fs::path(Out()) / "capacity.json"), "old");
+
+  const CommandResult run = Slung(args);
   ASSERT_EQ(run.exit_code, 0) << run.output;
+  left.clear();
+  for (const auto& e : fs::directory_iterator(Out())) left.insert(e.path().filename().string());
+  EXPECT_EQ(left, (std::set<std::string>{"capacity.json", "capacity.md", "notes.txt"}));
+  EXPECT_EQ(Slurp(fs::path(Out()) / "notes.txt"), "mine");
   EXPECT_THAT(run.output, HasSubstr("static hover bound"));
   EXPECT_THAT(run.output, HasSubstr("var_param m_p = 0.0500 kg: completes"));
   const auto json = nlohmann::json::parse(Slurp(fs::path(Out()) / "capacity.json"));

@@ -42,9 +42,14 @@ class SlungDesignTest : public slung::test::ScratchDirectoryTest {
   }
 };
 
+// From a start detuned on purpose (sluggish horizontal gains), so that the design has a known
+// room for improvement and the summary's objectives must show it.
 TEST_F(SlungDesignTest, WritesScheduleAndSummariesAndShowsProgress) {
   const fs::path out = dir_ / "out" / "schedule.yaml";
-  const CommandResult r = Slung("design " + Config() + " --out " + out.string() + " --jobs 2");
+  const std::string detuned =
+      "parametrisation: {gains: {kpq_xy: {initial: 0.3}, kdq_xy: {initial: 1.0}}}\n";
+  const CommandResult r =
+      Slung("design " + Config(detuned, 12) + " --out " + out.string() + " --jobs 2");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("eval"));
   EXPECT_THAT(r.output, HasSubstr("best feasible"));
@@ -56,8 +61,8 @@ TEST_F(SlungDesignTest, WritesScheduleAndSummariesAndShowsProgress) {
       slung::CertifyGainSchedule(*schedule, slung::ParseMassRange("0:1.5:0.01"), cert).pass);
   const nlohmann::json summary =
       nlohmann::json::parse(Slurp(dir_ / "out" / "schedule.summary.json"));
-  EXPECT_LE(summary["objective"]["designed"].get<double>(),
-            summary["objective"]["start"].get<double>());
+  EXPECT_LT(summary["objective"]["designed"].get<double>(),
+            0.99 * summary["objective"]["start"].get<double>());
   EXPECT_EQ(summary["designed"]["cases"].size(), 1u);
   EXPECT_EQ(summary["paper_table2"]["cases"].size(), 1u);
   EXPECT_LE(summary["designed"]["max_spectral_abscissa"].get<double>(), -0.1);

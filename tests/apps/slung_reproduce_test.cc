@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "tests/common/cli_runner.h"
@@ -22,6 +23,7 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 
 using ::slung::test::CommandResult;
+using ::slung::test::Shell;
 using ::slung::test::Slung;
 using ::slung::test::Slurp;
 
@@ -76,6 +78,44 @@ TEST_F(SlungReproduceTest, MissingGnuplotStillWritesTableAndReport) {
   EXPECT_THAT(Slurp(fs::path(Out()) / "report.md"), HasSubstr("Figures skipped"));
   EXPECT_THAT(Slurp(fs::path(Out()) / "report.html"), HasSubstr("Figures skipped"));
   EXPECT_FALSE(fs::exists(fs::path(Out()) / "figures"));
+}
+
+// The output set is committed whole: a write that fails half-way (a file-size limit, as a full
+// disk would) leaves the previous --out exactly as it was and no staging directory; a success
+// replaces the old files and the old runs/ whole and keeps files it does not write.
+TEST_F(SlungReproduceTest, OutputSetIsCommittedWholeOrNotAtAll) {
+  const auto tree = [](const fs::path& root) {
+    std::set<std::string> names;
+    for (const auto& e : fs::recursive_directory_iterator(root)) {
+      names.insert(fs::relative(e.path(), root).string());
+    }
+    return names;
+  };
+  fs::create_directories(fs::path(Out()) / "runs");
+  std::ofstream(fs::path(Out()) / "table3.csv") << "old table\n";
+  std::ofstream(fs::path(Out()) / "runs" / "old.csv") << "old run\n";
+  std::ofstream(fs::path(Out()) / "notes.txt") << "mine\n";
+  const std::set<std::string> before = tree(dir_);
+  const CommandResult failed = Shell(
+      "trap '' XFSZ; ulimit -f 4; SLUNG_GNUPLOT=/nonexistent/gnuplot $SLUNG reproduce "
+      "--cases p2p-1 --out " +
+      Out());
+  EXPECT_EQ(failed.exit_code, 2) << failed.output;
+  EXPECT_THAT(failed.output, HasSubstr("File too large"));
+  EXPECT_THAT(failed.output, HasSubstr(Out() + "/"));
+  EXPECT_THAT(failed.output, Not(HasSubstr(".slung-stage")));
+  EXPECT_EQ(tree(dir_), before);
+  EXPECT_EQ(Slurp(fs::path(Out()) / "table3.csv"), "old table\n");
+
+  const CommandResult run =
+      Slung("reproduce --cases p2p-1 --out " + Out(), "SLUNG_GNUPLOT=/nonexistent/gnuplot");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(Lines(Slurp(fs::path(Out()) / "table3.csv")), 6);
+  EXPECT_EQ(Slurp(fs::path(Out()) / "notes.txt"), "mine\n");
+  EXPECT_FALSE(fs::exists(fs::path(Out()) / "runs" / "old.csv")) << "runs/ replaced whole";
+  EXPECT_FALSE(fs::is_empty(fs::path(Out()) / "runs"));
+  for (const std::string& name : tree(dir_))
+    EXPECT_EQ(name.find(".slung-stage"), std::string::npos) << name;
 }
 
 // The whole reproduction: progress for every flight, 20 cells, the report's path printed last,

@@ -20,6 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 using ::slung::test::CommandResult;
 using ::slung::test::Shell;
@@ -109,6 +110,9 @@ TEST_F(SlungSimulateTest, AFailedWriteLeavesThePreviousOutputUntouched) {
       Shell("trap '' XFSZ; ulimit -f 4; $SLUNG simulate " + scenario + " --out " + Out());
   EXPECT_NE(run.exit_code, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("File too large"));
+  // The message names the file the user asked for, not its staged name.
+  EXPECT_THAT(run.output, HasSubstr((fs::path(Out()) / "summary.json").string()));
+  EXPECT_THAT(run.output, Not(HasSubstr(".slung-stage")));
   EXPECT_EQ(Slurp(fs::path(Out()) / "summary.json"), "previous run");
   std::set<std::string> left;
   for (const auto& e : fs::directory_iterator(Out())) left.insert(e.path().filename().string());

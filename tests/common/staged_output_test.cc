@@ -96,6 +96,28 @@ TEST_F(StagedOutputTest, WithoutCommitTheTargetIsUntouched) {
   EXPECT_FALSE(fs::exists(dir_ / "never")) << "a failed run leaves no empty directory";
 }
 
+// An error about a staged file names the path the user asked for, also after the StagedOutput
+// is gone (the error is reported after unwinding), for every set of the process.
+TEST_F(StagedOutputTest, ErrorMessagesNameTheFinalPaths) {
+  std::string message;
+  {
+    StagedOutput a((dir_ / "a").string());
+    StagedOutput b((dir_ / "b" / "out").string());
+    message = "cannot write " + a.Staged("x.csv") + ": No space left; then " +
+              a.Staged("plots/p.png") + ", " + b.Staged("s.json") + " and " + a.Staged("x.csv");
+    EXPECT_EQ(WithFinalPaths(message), "cannot write " + (dir_ / "a" / "x.csv").string() +
+                                           ": No space left; then " +
+                                           (dir_ / "a" / "plots" / "p.png").string() + ", " +
+                                           (dir_ / "b" / "out" / "s.json").string() + " and " +
+                                           (dir_ / "a" / "x.csv").string());
+  }
+  EXPECT_EQ(WithFinalPaths(message).find(".slung-stage"), std::string::npos) << message;
+  EXPECT_NE(WithFinalPaths(message).find((dir_ / "a" / "plots" / "p.png").string()),
+            std::string::npos);
+  EXPECT_EQ(WithFinalPaths("nothing staged here: /tmp/x.csv"), "nothing staged here: /tmp/x.csv");
+  EXPECT_FALSE(fs::exists(dir_ / "b")) << "nothing committed, nothing left";
+}
+
 TEST_F(StagedOutputTest, RejectsBadTargetsBeforeAnyWork) {
   EXPECT_THAT([] { StagedOutput out(""); },
               ::testing::ThrowsMessage<FileError>(HasSubstr("the output path is empty")));

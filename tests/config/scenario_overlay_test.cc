@@ -53,5 +53,27 @@ TEST(ScenarioOverlayTest, MalformedScenarioNamesTheFile) {
   }
 }
 
+// The message of a bad file or --set names where the fault is: the file's own line (not one of
+// the merged text), or the --set argument with the bad byte escaped.
+TEST(ScenarioOverlayTest, InvalidUtf8AndDuplicatesNameTheirOwnSource) {
+  const auto error = [](const std::string& text, const std::vector<std::string>& sets) {
+    try {
+      ScenarioOverlay(text, "dir/s.yaml", ParseSetArguments(sets), "--set");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string three_lines = "payload: {mass: 0.5}\nsimulation: {duration: 4}\nname: ok\n";
+  EXPECT_EQ(error(three_lines, {"name=caf\xc3\xa9"}), "");  // é in UTF-8 is fine
+  EXPECT_EQ(error(three_lines, {"name=caf\xe9"}),
+            "--set 'name=caf\\xE9': invalid UTF-8 (byte 9 of the argument); pass the value as "
+            "UTF-8 text");
+  EXPECT_EQ(error("a: 1\nb: 2\nname: \"caf\xe9\"\n", {"payload.mass=1"}),
+            "dir/s.yaml: line 3: invalid UTF-8 (byte 21); save the file as UTF-8");
+  EXPECT_THAT(error("payload: {mass: 0.5}\n\n\npayload: {mass: 1}\n", {"name=x"}),
+              HasSubstr("dir/s.yaml: line 4: key 'payload' given twice"));
+}
+
 }  // namespace
 }  // namespace slung

@@ -408,6 +408,33 @@ TEST(QuadrotorSlungLoadPlantTest, NonFiniteStateIsReported) {
   EXPECT_NE(plant.CheckInvariants(*context).find("not finite"), std::string::npos);
 }
 
+// Vertical cable, thrust below the total weight: both bodies fall together at
+// a_z = F/(m_q + m_p) − g, which tends to −g as the payload grows. Up to a million times the
+// vehicle's mass the plant resolves this; beyond, the cancellation in Eq. (1) eats the digits
+// (at 1e40 the vehicle does not move at all) and CheckInvariants reports it.
+TEST(QuadrotorSlungLoadPlantTest, PayloadMassBeyondDoublePrecisionIsReported) {
+  for (const double mp : {1.0, 1e3, 0.99e6, 1e40}) {
+    SlungLoadParameters p;
+    p.payload_mass = mp;
+    const QuadrotorSlungLoadPlant plant(p);
+    auto context = plant.CreateDefaultContext();
+    plant.thrust_input().FixValue(context.get(), 10.0);
+    plant.torque_input().FixValue(context.get(), Vector3d::Zero());
+    plant.force_quadrotor_input().FixValue(context.get(), Vector3d::Zero());
+    plant.force_payload_input().FixValue(context.get(), Vector3d::Zero());
+    const double exact = 10.0 / (p.quadrotor_mass + mp) - p.gravity;
+    const double az = plant.acceleration_output().Eval(*context)[2];
+    const std::string problem = plant.CheckInvariants(*context);
+    if (mp < 1e6 * p.quadrotor_mass) {
+      EXPECT_NEAR(az, exact, 1e-7) << mp;
+      EXPECT_EQ(problem, "") << mp;
+    } else {
+      EXPECT_GT(std::abs(az - exact), 1.0) << "the precision loss the check is for";
+      EXPECT_NE(problem.find("lose all precision"), std::string::npos) << problem;
+    }
+  }
+}
+
 // A downward force on the quadrotor ramping as F_z = −20 t: while the cable is taut and
 // vertical, both bodies accelerate together at a_z = −20 t/(m_q + m_p) (hover thrust cancels
 // gravity), so T = m_p (g + a_z) falls through zero at t* = (m_q + m_p) g/20. There the cable

@@ -1,0 +1,3 @@
+#set payload.mass=1
+simulation: {duration: 1}
+name: "café"

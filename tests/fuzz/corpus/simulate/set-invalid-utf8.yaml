@@ -1,0 +1,2 @@
+#set name=café
+payload: {mass: 0.5}
