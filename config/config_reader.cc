@@ -1,6 +1,8 @@
 #include "config/config_reader.h"
 
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include <algorithm>
 #include <cmath>
@@ -65,6 +67,44 @@ constexpr long kMaxNodes = 1000000;
 // 1-based line of byte `offset` of `text`.
 long LineAt(const std::string& text, size_t offset) {
   return 1 + std::count(text.begin(), text.begin() + static_cast<long>(offset), '\n');
+}
+
+// Records where each document starts; the events themselves are not needed.
+class DocumentStarts final : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// The number of YAML documents in `text`, from yaml-cpp's event parser (no tree is built).
+// yaml-cpp 0.7's LoadAll loops forever, adding empty documents, on a ',' where a block node
+// should start (",", "\"x\","): its parser returns a document without consuming the token.
+// Two documents starting at the same place are that case, reported as malformed YAML.
+size_t CountDocuments(const std::string& text, const std::string& source) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts handler;
+  while (parser.HandleNextDocument(handler)) {
+    const size_t n = handler.starts.size();
+    if (n >= 2 && handler.starts[n - 1].pos == handler.starts[n - 2].pos) {
+      const YAML::Mark& m = handler.starts.back();
+      throw ConfigError(source + ": malformed YAML at line " + std::to_string(m.line + 1) +
+                        ", column " + std::to_string(m.column + 1) +
+                        ": unexpected ',' (or another token that cannot start a value)");
+    }
+  }
+  return handler.starts.size();
 }
 
 std::string LineOf(const YAML::Node& n) {
@@ -159,21 +199,21 @@ ConfigReader ConfigReader::Load(const std::string& path, const std::string& what
 
 ConfigReader ConfigReader::Parse(const std::string& text, const std::string& source) {
   CheckUtf8(text, source);
-  std::vector<YAML::Node> documents;
+  YAML::Node node;
   try {
-    documents = YAML::LoadAll(text);
-  } catch (const YAML::DeepRecursion& e) {  // yaml-cpp's own guard, before ours (CheckTree)
+    const size_t documents = CountDocuments(text, source);
+    if (documents > 1) {
+      throw ConfigError(source + ": expected one YAML document, found " +
+                        std::to_string(documents) + " (separated by ---)");
+    }
+    if (documents == 1) node = YAML::Load(text);  // one document: Load parses just it
+  } catch (const YAML::DeepRecursion& e) {        // yaml-cpp's own guard, before ours (CheckTree)
     throw ConfigError(source + ": line " + std::to_string(e.mark.line + 1) +
                       ": nesting deeper than " + std::to_string(kMaxDepth) + " levels");
   } catch (const YAML::Exception& e) {
     throw ConfigError(source + ": malformed YAML at line " + std::to_string(e.mark.line + 1) +
                       ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
-  if (documents.size() > 1) {
-    throw ConfigError(source + ": expected one YAML document, found " +
-                      std::to_string(documents.size()) + " (separated by ---)");
-  }
-  YAML::Node node = documents.empty() ? YAML::Node() : documents.front();
   long nodes = 0;
   CheckTree(node, source, 0, &nodes);
   if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);

@@ -43,6 +43,17 @@ TEST(ConfigReaderTest, RefusesASecondDocument) {
   EXPECT_EQ(ErrorOf("---\npayload: {mass: 1}\n"), "");  // one document with its marker
 }
 
+// Found by the fuzzer: yaml-cpp 0.7's LoadAll never returns (and grows without bound) on a ','
+// where a block value should start; these are malformed YAML, refused at once.
+TEST(ConfigReaderTest, RefusesACommaWhereAValueShouldStart) {
+  EXPECT_EQ(ErrorOf(","), "f.yaml: malformed YAML at line 1, column 1: unexpected ',' (or another "
+                          "token that cannot start a value)");
+  EXPECT_THAT(ErrorOf("\"x\","), HasSubstr("f.yaml: malformed YAML at line 1, column 4"));
+  EXPECT_THAT(ErrorOf("- a\n,\n"), HasSubstr("f.yaml: malformed YAML at line 2, column 1"));
+  EXPECT_THAT(ErrorOf(",  payload: {mass:1,  {x: 1}: !}\n"), HasSubstr("malformed YAML"));
+  EXPECT_EQ(ErrorOf("a: [1, 2]\nb: {c: 1, d: 2}\n"), "");  // commas inside flow collections
+}
+
 TEST(ConfigReaderTest, RefusesKeysThatAreNotNames) {
   EXPECT_THAT(ErrorOf("? [a, b]\n: 1\n"),
               HasSubstr("f.yaml: line 1: expected a plain name as key, got a list"));

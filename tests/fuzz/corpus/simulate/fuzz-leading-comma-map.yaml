@@ -1,0 +1,1 @@
+,  payload: {mass:1,  {x: 1}: !}
