@@ -11,6 +11,7 @@ endif
 DEMO_OUT ?= out/demo
 
 FUZZ_RUNS ?= 100000
+FUZZ_SECONDS ?= 0
 FUZZ_TARGETS ?= scenario schedule design sweep journal simulate
 
 .PHONY: all deps configure build test demo bench clean format fuzz
@@ -37,15 +38,17 @@ demo: build
 bench: build
 	@scripts/bench $(BUILD)
 
-# libFuzzer (clang, ASan + UBSan) on every reader for FUZZ_RUNS executions each (docs/fuzzing.md).
+# libFuzzer (clang, ASan + UBSan, assertions on) on every reader for FUZZ_RUNS executions each,
+# or FUZZ_SECONDS seconds if that comes first (docs/robustness.md).
 fuzz:
 	@scripts/install-deps --fuzz
 	@mkdir -p build-fuzz
 	@cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DSLUNG_FUZZ=ON -DSLUNG_BUILD_TESTS=OFF \
-	  -DSLUNG_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo > build-fuzz/configure.log 2>&1 || \
+	  -DSLUNG_BUILD_BENCHMARKS=OFF -DSLUNG_BUILD_PYTHON=OFF -DCMAKE_BUILD_TYPE=None \
+	  -DCMAKE_CXX_FLAGS="-O1 -gline-tables-only" > build-fuzz/configure.log 2>&1 || \
 	  (cat build-fuzz/configure.log; exit 1)
 	cmake --build build-fuzz -j$(JOBS) $(addprefix --target fuzz_,$(FUZZ_TARGETS))
-	@scripts/fuzz build-fuzz $(FUZZ_RUNS) $(FUZZ_TARGETS)
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) scripts/fuzz build-fuzz $(FUZZ_RUNS) $(FUZZ_TARGETS)
 
 format:
 	clang-format -i $$(git ls-files '*.h' '*.cc')

@@ -46,8 +46,9 @@ TEST(ConfigReaderTest, RefusesASecondDocument) {
 // Found by the fuzzer: yaml-cpp 0.7's LoadAll never returns (and grows without bound) on a ','
 // where a block value should start; these are malformed YAML, refused at once.
 TEST(ConfigReaderTest, RefusesACommaWhereAValueShouldStart) {
-  EXPECT_EQ(ErrorOf(","), "f.yaml: malformed YAML at line 1, column 1: unexpected ',' (or another "
-                          "token that cannot start a value)");
+  EXPECT_EQ(ErrorOf(","),
+            "f.yaml: malformed YAML at line 1, column 1: unexpected ',' (or another "
+            "token that cannot start a value)");
   EXPECT_THAT(ErrorOf("\"x\","), HasSubstr("f.yaml: malformed YAML at line 1, column 4"));
   EXPECT_THAT(ErrorOf("- a\n,\n"), HasSubstr("f.yaml: malformed YAML at line 2, column 1"));
   EXPECT_THAT(ErrorOf(",  payload: {mass:1,  {x: 1}: !}\n"), HasSubstr("malformed YAML"));

@@ -205,32 +205,32 @@ TEST(DesignGainScheduleTest, SmoothStageStartIsWithinTheMarginAndLowersTheH2Cost
   EXPECT_EQ(r.local_status, "not run");
 }
 
-// The feasibility branch on a problem with a known answer: a thrust limit between the peak
-// thrust of the default gains (the start, so infeasible) and that of sluggish gains (feasible,
-// evaluated here). The design must leave the infeasible start for a feasible schedule that,
-// re-evaluated independently, meets the limit.
+// The feasibility branch on a problem with a known answer: a stability margin between the
+// spectral abscissa of the default gains (the start, so infeasible) and that of stiffer
+// horizontal gains (feasible, evaluated here). The design must leave the infeasible start for
+// a schedule that, re-evaluated independently, meets the margin.
 TEST(DesignGainScheduleTest, InfeasibleStartReachesFeasibilityWhenAFeasiblePointIsKnown) {
   DesignConfig c = TinyConfig(30);
-  DesignConfig sluggish = c;
-  sluggish.gains[static_cast<int>(KnotGain::kKpqXy)].initial = 0.3;
-  sluggish.gains[static_cast<int>(KnotGain::kKdqXy)].initial = 1.0;
-  const ScheduleParametrization pc(c), ps(sluggish);
+  DesignConfig stiff = c;
+  stiff.gains[static_cast<int>(KnotGain::kKpqXy)].initial = 2.0;
+  stiff.gains[static_cast<int>(KnotGain::kKdqXy)].initial = 3.0;
+  const ScheduleParametrization pc(c), ps(stiff);
   const ScheduleEvaluation start = EvaluateSchedule(pc.ToSchedule(pc.Initial()), c, 2);
-  const ScheduleEvaluation known = EvaluateSchedule(ps.ToSchedule(ps.Initial()), sluggish, 2);
+  const ScheduleEvaluation known = EvaluateSchedule(ps.ToSchedule(ps.Initial()), stiff, 2);
   ASSERT_TRUE(start.feasible());
   ASSERT_TRUE(known.feasible());
-  ASSERT_LT(known.max_thrust, start.max_thrust - 0.2) << "the sluggish gains need less thrust";
-  c.max_thrust = 0.5 * (known.max_thrust + start.max_thrust);
+  ASSERT_LT(known.max_abscissa, start.max_abscissa - 0.05) << "the stiff gains are faster";
+  c.margin = -0.5 * (known.max_abscissa + start.max_abscissa);
   ASSERT_FALSE(EvaluateSchedule(pc.ToSchedule(pc.Initial()), c, 2).feasible());
   ASSERT_TRUE(EvaluateSchedule(ps.ToSchedule(ps.Initial()), c, 2).feasible());
 
   const DesignResult r = DesignGainSchedule(c);
   EXPECT_FALSE(r.start_evaluation.feasible());
-  ASSERT_TRUE(r.feasible) << "limit " << c.max_thrust << " N, start " << start.max_thrust
-                          << " N, known point " << known.max_thrust << " N";
+  ASSERT_TRUE(r.feasible) << "margin " << c.margin << ", start abscissa " << start.max_abscissa
+                          << ", known point " << known.max_abscissa;
   const ScheduleEvaluation again = EvaluateSchedule(*r.schedule, c, 1);
   EXPECT_TRUE(again.feasible());
-  EXPECT_LE(again.max_thrust, c.max_thrust);
+  EXPECT_LE(again.max_abscissa, -c.margin);
   EXPECT_EQ(again.objective, r.evaluation.objective);
 }
 
