@@ -205,6 +205,35 @@ TEST(DesignGainScheduleTest, SmoothStageStartIsWithinTheMarginAndLowersTheH2Cost
   EXPECT_EQ(r.local_status, "not run");
 }
 
+// The feasibility branch on a problem with a known answer: a stability margin between the
+// spectral abscissa of the default gains (the start, so infeasible) and that of stiffer
+// horizontal gains (feasible, evaluated here). The design must leave the infeasible start for
+// a schedule that, re-evaluated independently, meets the margin.
+TEST(DesignGainScheduleTest, InfeasibleStartReachesFeasibilityWhenAFeasiblePointIsKnown) {
+  DesignConfig c = TinyConfig(30);
+  DesignConfig stiff = c;
+  stiff.gains[static_cast<int>(KnotGain::kKpqXy)].initial = 2.0;
+  stiff.gains[static_cast<int>(KnotGain::kKdqXy)].initial = 3.0;
+  const ScheduleParametrization pc(c), ps(stiff);
+  const ScheduleEvaluation start = EvaluateSchedule(pc.ToSchedule(pc.Initial()), c, 2);
+  const ScheduleEvaluation known = EvaluateSchedule(ps.ToSchedule(ps.Initial()), stiff, 2);
+  ASSERT_TRUE(start.feasible());
+  ASSERT_TRUE(known.feasible());
+  ASSERT_LT(known.max_abscissa, start.max_abscissa - 0.05) << "the stiff gains are faster";
+  c.margin = -0.5 * (known.max_abscissa + start.max_abscissa);
+  ASSERT_FALSE(EvaluateSchedule(pc.ToSchedule(pc.Initial()), c, 2).feasible());
+  ASSERT_TRUE(EvaluateSchedule(ps.ToSchedule(ps.Initial()), c, 2).feasible());
+
+  const DesignResult r = DesignGainSchedule(c);
+  EXPECT_FALSE(r.start_evaluation.feasible());
+  ASSERT_TRUE(r.feasible) << "margin " << c.margin << ", start abscissa " << start.max_abscissa
+                          << ", known point " << known.max_abscissa;
+  const ScheduleEvaluation again = EvaluateSchedule(*r.schedule, c, 1);
+  EXPECT_TRUE(again.feasible());
+  EXPECT_LE(again.max_abscissa, -c.margin);
+  EXPECT_EQ(again.objective, r.evaluation.objective);
+}
+
 // An infeasible start: the design either reaches feasibility (and then the result is
 // certified) or says it found none; it never reports the infeasible start as a result.
 TEST(DesignGainScheduleTest, InfeasibleStartIsNeverReturnedAsFeasible) {
