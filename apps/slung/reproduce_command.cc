@@ -14,6 +14,7 @@
 #include "common/string_format.h"
 #include "config/config_error.h"
 #include "config/gain_schedule_yaml.h"
+#include "reports/guarantees_report.h"
 #include "reports/real_conditions_report.h"
 #include "reports/reproduction.h"
 #include "reports/reproduction_report.h"
@@ -69,6 +70,7 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
     bool no_design = false;
     std::vector<std::string> conditions;
     bool no_conditions = false;
+    bool no_guarantees = false;
   };
   auto options = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -107,6 +109,9 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
                   "the source tree)");
   cmd->add_flag("--no-conditions", options->no_conditions,
                 "Leave out the real-flight-conditions section");
+  cmd->add_flag("--no-guarantees", options->no_guarantees,
+                "Leave out the guarantees section (what slung verify proves for Table 2 and the "
+                "designed schedule)");
   cmd->add_flag("--quiet,-q", options->quiet, "Print only errors and the report's path");
   cmd->footer(
       "Example (the paper's four cases, a few minutes on 2 cores):\n  slung reproduce --out "
@@ -191,6 +196,13 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
     } else if (!options->no_design) {
       report.sections.push_back(SkippedScheduleComparisonSection(skipped));
       if (!options->quiet) std::printf("design section skipped: %s\n", skipped.c_str());
+    }
+    if (!options->no_guarantees) {
+      progress("guarantees section: certifying " +
+               std::string(designed ? "Table 2 and " + schedule_file : "Table 2"));
+      const Guarantees guarantees = ComputeGuarantees(
+          cases, designed, std::filesystem::path(schedule_file).filename().string());
+      report.sections.push_back(GuaranteesSection(guarantees, dir, !options->no_figures));
     }
     if (!condition_files.empty()) {
       const std::vector<RealConditionsFlight> flights =

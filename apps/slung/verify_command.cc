@@ -13,6 +13,7 @@
 
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
+#include "apps/slung/verify_region.h"
 #include "common/atomic_file.h"
 #include "common/staged_output.h"
 #include "common/string_format.h"
@@ -57,6 +58,10 @@ struct VerifyOptions {
   std::string moving_estimate;
   bool model_uncertainty = false;
   bool disk_margins = false;
+  std::string region;  // --region-of-attraction: payload mass, kg
+  int region_directions = 64;
+  int region_validation = 1000;
+  int jobs = 0;
   int max_masses = 10000;
   std::string controller = "var_param";
   std::vector<double> rate = {1.0, 1.0, 0.0};
@@ -69,6 +74,7 @@ struct Extras {
   std::optional<MovingEstimateCertificate> moving;
   std::optional<std::vector<DiskMarginRow>> disk_margins;
   std::optional<std::vector<UncertaintyRow>> uncertainty;
+  std::optional<RegionResult> region;
   FullLoopParameters nominal;
 };
 
@@ -85,10 +91,27 @@ FullLoopParameters DefaultFullLoop() {
   return p;
 }
 
+// The payload mass of --region-of-attraction: a number in [0, 10] kg.
+double ParseRegionMass(const std::string& text) {
+  size_t used = 0;
+  double m = 0.0;
+  try {
+    m = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !(m >= 0.0 && m <= 10.0)) {
+    throw BadInput{"--region-of-attraction: expected a payload mass in [0, 10] kg, got '" + text +
+                   "'"};
+  }
+  return m;
+}
+
 Extras ComputeExtras(const VerifyOptions& o, const GainSchedule& schedule,
                      const std::vector<double>& masses) {
   Extras e;
   e.nominal = DefaultFullLoop();
+  const double region_mass = o.region.empty() ? 0.0 : ParseRegionMass(o.region);
   if (!o.continuum.empty()) {
     try {
       ContinuumOptions c;
@@ -114,6 +137,10 @@ Extras ComputeExtras(const VerifyOptions& o, const GainSchedule& schedule,
     e.disk_margins = DiskMargins(schedule, masses, e.nominal.cable_length, e.nominal.gravity);
   }
   if (o.model_uncertainty) e.uncertainty = ModelUncertainty(schedule, masses, e.nominal, o.margin);
+  if (!o.region.empty()) {
+    e.region =
+        RegionOfAttraction(schedule, region_mass, o.region_directions, o.region_validation, o.jobs);
+  }
   return e;
 }
 
@@ -121,6 +148,7 @@ void AddExtras(const Extras& e, double margin, nlohmann::json* json) {
   if (e.continuum) (*json)["continuum"] = ContinuumToJson(*e.continuum);
   if (e.moving) (*json)["moving_estimate"] = MovingEstimateToJson(*e.moving);
   if (e.disk_margins) (*json)["disk_margins"] = DiskMarginsToJson(*e.disk_margins);
+  if (e.region) (*json)["region_of_attraction"] = RegionToJson(*e.region);
   if (e.uncertainty) {
     (*json)["model_uncertainty"] = UncertaintyToJson(*e.uncertainty, e.nominal, margin);
   }
@@ -130,6 +158,7 @@ void PrintExtras(const Extras& e, double margin) {
   if (e.continuum) std::printf("%s", FormatContinuumText(*e.continuum).c_str());
   if (e.moving) std::printf("%s", FormatMovingEstimateText(*e.moving).c_str());
   if (e.disk_margins) std::printf("%s", FormatDiskMarginText(*e.disk_margins).c_str());
+  if (e.region) std::printf("%s", FormatRegionText(*e.region).c_str());
   if (e.uncertainty) {
     std::printf("%s", FormatUncertaintyText(*e.uncertainty, e.nominal, margin).c_str());
   }
@@ -188,6 +217,26 @@ CommandRunner AddVerifyCommand(CLI::App& app) {
                 "Also, at every mass of the grid, the disk margins of the loop broken at the "
                 "collective thrust and at the horizontal acceleration command: the gain range "
                 "and phase each tolerates together");
+  cmd->add_option("--region-of-attraction", options->region,
+                  "Also estimate, at this payload mass (kg), the region of attraction of the "
+                  "nonlinear hover loop (plant, attitude loop, estimator started at the true "
+                  "mass): the largest sublevel set z^T P z <= c of A2's Lyapunov function from "
+                  "whose sampled boundary every simulated flight recovers, validated by more "
+                  "flights on and inside it, and the largest position offset and swing angle "
+                  "recovered alone (EMPIRICAL: flights, not a proof)");
+  cmd->add_option("--roa-directions", options->region_directions,
+                  "--region-of-attraction: boundary states flown at every level tried")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--roa-validation", options->region_validation,
+                  "--region-of-attraction: validation flights at the final level")
+      ->check(CLI::Range(0, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--jobs,-j", options->jobs,
+                  "--region-of-attraction: flights in parallel; 0: one per CPU core (the result "
+                  "does not depend on it)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_flag("--quiet,-q", options->quiet, "Print nothing but errors and the final verdict");
   cmd->add_option("--controller", options->controller,
                   "var_param (A2) or disturbance_adaptive (A2 with the mass and disturbance "
