@@ -115,7 +115,8 @@ std::string MovingCell(const MovingEstimateCertificate& m) {
            ")";
   }
   if (m.certified_rate > 0.0) {
-    return "**yes** for |dm̂/dt| ≤ " + StrFormat("%.2f", m.certified_rate) +
+    // No "|" here: it would split the Markdown table's cell.
+    return "**yes** while dm̂/dt stays within ±" + StrFormat("%.2f", m.certified_rate) +
            " kg/s: P(m) affine in m (no common P)";
   }
   return "**no**: no Lyapunov function found (no common P, no affine P(m))";
@@ -308,12 +309,6 @@ std::vector<Figure> MarginFigures(const Guarantees& g) {
     }
     disk.series.push_back(thrust);
     disk.series.push_back(accel);
-  }
-  // A zero line keeps the bandwidth axis from starting at the curves' minimum.
-  if (!bandwidth.series.empty() && !bandwidth.series.front().x.empty()) {
-    const std::vector<double>& x = bandwidth.series.front().x;
-    disk.series.push_back({"", {x.front()}, {0.0}});
-    bandwidth.series.push_back({"", {x.front()}, {0.0}});
   }
   return {bandwidth, disk};
 }

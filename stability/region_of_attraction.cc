@@ -72,6 +72,30 @@ double LargestOffset(const Eigen::VectorXd& direction, const ConvergenceTest& co
   return pass;
 }
 
+// The largest level c (to the relative tolerance) at which all_converge(c) holds: doubling or
+// halving from `start` (`fail` when a failing level is already known), then geometric bisection.
+template <typename Test>
+double Bisect(const Test& all_converge, double start, double fail,
+              const RegionOfAttractionOptions& o) {
+  double pass = 0.0, c = start;
+  if (fail == kInf && all_converge(c)) {
+    for (pass = c; fail == kInf && pass < o.max_level;) {
+      c = std::min(2.0 * pass, o.max_level);
+      (all_converge(c) ? pass : fail) = c;
+    }
+  } else {
+    for (fail = c; pass == 0.0 && fail > o.min_level;) {
+      c = std::max(fail / 2.0, o.min_level);
+      (all_converge(c) ? pass : fail) = c;
+    }
+  }
+  while (pass > 0.0 && fail < kInf && fail / pass > 1.0 + o.relative_tolerance) {
+    c = std::sqrt(pass * fail);
+    (all_converge(c) ? pass : fail) = c;
+  }
+  return pass;
+}
+
 void CheckOptions(const Eigen::MatrixXd& p, const RegionOfAttractionOptions& o) {
   if (p.rows() == 0 || p.rows() != p.cols() || !p.allFinite() ||
       (p - p.transpose()).norm() > 1e-12 * p.norm()) {
@@ -112,28 +136,12 @@ RegionOfAttractionEstimate EstimateRegionOfAttraction(const Eigen::MatrixXd& p,
     if (bad >= 0 && c < r.failed_level) r.failed_level = c, r.failed_state = states[bad];
     return bad < 0;
   };
-  double pass = 0.0, fail = kInf, c = o.initial_level;
-  if (all_converge(c)) {
-    for (pass = c; fail == kInf && pass < o.max_level;) {
-      c = std::min(2.0 * pass, o.max_level);
-      (all_converge(c) ? pass : fail) = c;
-    }
-  } else {
-    for (fail = c; pass == 0.0 && fail > o.min_level;) {
-      c = std::max(fail / 2.0, o.min_level);
-      (all_converge(c) ? pass : fail) = c;
-    }
-  }
-  while (pass > 0.0 && fail < kInf && fail / pass > 1.0 + o.relative_tolerance) {
-    c = std::sqrt(pass * fail);
-    (all_converge(c) ? pass : fail) = c;
-  }
-  r.level = pass;
-  const Eigen::MatrixXd p_inverse = llt.solve(Eigen::MatrixXd::Identity(n, n));
-  r.axis_extent = (pass * p_inverse.diagonal()).cwiseSqrt();
-  if (pass > 0.0 && o.validation > 0) {
+  double pass = Bisect(all_converge, o.initial_level, kInf, o);
+  // Validation with fresh samples; a failing one joins the boundary directions and the level is
+  // searched again below, so that the level reported has a validation round without failures.
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (int round = 0; pass > 0.0 && o.validation > 0; ++round) {
     std::vector<Eigen::VectorXd> states = Directions(o.validation, n, &rng);
-    std::uniform_real_distribution<double> uniform(0.0, 1.0);
     for (size_t i = 0; i < states.size(); ++i) {
       const double radius = i % 2 == 0 ? 1.0 : std::pow(uniform(rng), 1.0 / n);
       states[i] = std::sqrt(pass) * radius * (to_boundary * states[i]);
@@ -142,11 +150,22 @@ RegionOfAttractionEstimate EstimateRegionOfAttraction(const Eigen::MatrixXd& p,
     ParallelFor(static_cast<int>(states.size()), o.jobs,
                 [&](int i) { ok[i] = converges(states[i]) ? 1 : 0; });
     r.validation_trials = static_cast<int>(states.size());
+    r.validation_failures = 0;
+    r.first_validation_failure.resize(0);
     for (size_t i = 0; i < ok.size(); ++i) {
       if (ok[i]) continue;
       if (r.validation_failures++ == 0) r.first_validation_failure = states[i];
+      unit.push_back(states[i] / std::sqrt(states[i].dot(p * states[i])));
     }
+    if (r.validation_failures == 0 || round == o.max_refinements) break;
+    ++r.refinements;
+    r.refuted_validation_trials += r.validation_trials;
+    r.refuted_validation_failures += r.validation_failures;
+    pass = Bisect(all_converge, pass, pass, o);
   }
+  r.level = pass;
+  const Eigen::MatrixXd p_inverse = llt.solve(Eigen::MatrixXd::Identity(n, n));
+  r.axis_extent = (pass * p_inverse.diagonal()).cwiseSqrt();
   r.axes = axes;
   r.axis_recovery.assign(axes.size(), 0.0);
   std::vector<int> trials(axes.size(), 0);

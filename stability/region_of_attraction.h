@@ -21,6 +21,9 @@ struct RegionOfAttractionOptions {
   double relative_tolerance = 0.01;  ///< bisection on c stops when c_fail/c_pass ≤ 1 + this
   uint64_t seed = 1;                 ///< of the sampled directions (deterministic)
   int jobs = 1;                      ///< convergence tests run in parallel (ParallelFor)
+  /// Validation rounds that may lower the level: a failing validation state joins the boundary
+  /// directions and the level is searched again below, then validated with fresh samples.
+  int max_refinements = 5;
 };
 
 /// The largest sublevel set Ω_c = {x : xᵀPx ≤ c} from whose sampled boundary every trial
@@ -32,8 +35,11 @@ struct RegionOfAttractionEstimate {
   double failed_level = 0.0;     ///< the smallest c tried where some sample did not (∞: none)
   Eigen::VectorXd failed_state;  ///< a sample that did not converge at failed_level (empty: none)
   int boundary_trials = 0;       ///< convergence tests of the search
-  int validation_trials = 0;
-  int validation_failures = 0;               ///< of the validation samples at `level`
+  int validation_trials = 0;     ///< of the last validation round (at `level`)
+  int validation_failures = 0;   ///< of the last round: 0 unless max_refinements ran out
+  int refinements = 0;           ///< earlier rounds whose failures lowered the level
+  int refuted_validation_trials = 0;         ///< flights of those rounds
+  int refuted_validation_failures = 0;       ///< their failures
   Eigen::VectorXd first_validation_failure;  ///< empty: none
   /// Semi-axis of Ω_c along each coordinate axis: √(c / (P⁻¹)_ii⁻¹) = √(c (P⁻¹)_ii), the
   /// largest |x_i| in Ω_c.
@@ -50,7 +56,9 @@ struct RegionOfAttractionEstimate {
 /// them to the boundary x = √c L⁻ᵀu of Ω_c (P = LLᵀ), and finds by doubling, halving and then
 /// geometric bisection the largest c at which `converges` holds for all of them. Then runs
 /// `validation` trials at that c — even-numbered ones on the boundary, odd ones uniform
-/// inside (radius √c·r^(1/n)) — with fresh directions, and for each index in `axes` bisects
+/// inside (radius √c·r^(1/n)) — with fresh directions (and, while some fail, adds them to the
+/// directions, searches again below and validates again: RegionOfAttractionOptions::
+/// max_refinements), and for each index in `axes` bisects
 /// the largest offset along that axis alone. Deterministic for a given seed whatever `jobs`.
 /// Throws std::invalid_argument unless P is symmetric positive definite and the options are
 /// positive and ordered (min_level ≤ initial_level ≤ max_level).

@@ -66,7 +66,14 @@ std::string FormatRegionText(const RegionResult& r) {
       << "  c = " << StrFormat("%.4g", e.level) << " (a boundary flight failed at "
       << (std::isfinite(e.failed_level) ? StrFormat("%.4g", e.failed_level) : "none") << ")\n"
       << "  validation at c: " << e.validation_failures << " of " << e.validation_trials
-      << " flights (half on, half inside the boundary) did not recover\n"
+      << " flights (half on, half inside the boundary) did not recover";
+  if (e.refinements > 0) {
+    out << "\n  (c was lowered " << e.refinements
+        << " times by earlier validation rounds: " << e.refuted_validation_failures << " of "
+        << e.refuted_validation_trials
+        << " flights failed; their states joined the boundary directions)";
+  }
+  out << "\n"
       << "  extent of V <= c along each state:";
   for (int i = 0; i < 10; ++i) {
     out << (i % 5 == 0 ? "\n    " : "  ") << kStateNames[i] << " "
@@ -92,7 +99,10 @@ nlohmann::json RegionToJson(const RegionResult& r) {
   j["boundary_flights"] = e.boundary_trials;
   j["validation"] = {{"flights", e.validation_trials},
                      {"failures", e.validation_failures},
-                     {"first_failure", Vector(e.first_validation_failure)}};
+                     {"first_failure", Vector(e.first_validation_failure)},
+                     {"refinements", e.refinements},
+                     {"refuted_flights", e.refuted_validation_trials},
+                     {"refuted_failures", e.refuted_validation_failures}};
   j["axis_extent"] = Vector(e.axis_extent);
   nlohmann::json axes = nlohmann::json::object();
   for (size_t k = 0; k < e.axes.size(); ++k) axes[kStateNames[e.axes[k]]] = e.axis_recovery[k];

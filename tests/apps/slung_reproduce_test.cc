@@ -166,6 +166,14 @@ TEST_F(SlungReproduceTest, DesignedScheduleOption) {
   run = Slung("reproduce --cases p2p-1 --no-figures --no-design --out " + Out("none"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_THAT(Slurp(fs::path(Out("none")) / "report.md"), Not(HasSubstr("Designed gain")));
+  // The guarantees section is there with Table 2 alone, and --no-guarantees leaves it out.
+  EXPECT_THAT(Slurp(fs::path(Out("none")) / "report.md"),
+              HasSubstr("## Guarantees: what is proven for each schedule\n\nThe flights above show "
+                        "what happened in 1 flight per schedule"));
+  run =
+      Slung("reproduce --cases p2p-1 --no-figures --no-design --no-guarantees --out " + Out("nog"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(Slurp(fs::path(Out("nog")) / "report.md"), Not(HasSubstr("## Guarantees")));
 
   // Table 2 as the "designed" schedule: no reduction, and both fail at 0 kg.
   run = Slung(

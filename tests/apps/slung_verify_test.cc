@@ -345,5 +345,32 @@ TEST_F(SlungVerifyTest, DiskMarginsPerMass) {
   }
 }
 
+// --region-of-attraction: a small empirical run (few flights) writes its JSON with a level
+// whose validation round recovered every flight; bad masses and a mass where A2 is not Hurwitz
+// (Table 2 at 0 kg, the undamped pendulum) exit 2 naming the option.
+TEST_F(SlungVerifyTest, RegionOfAttractionIsEmpiricalAndValidated) {
+  const CommandResult run = Slung("verify " + kDesigned +
+                                  " --masses 1 --region-of-attraction 1 --roa-directions 4 "
+                                  "--roa-validation 8 -j 2 --out " +
+                                  Json());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("EMPIRICAL"));
+  const nlohmann::json r = ReadJson(Json())["region_of_attraction"];
+  EXPECT_TRUE(r["empirical"].get<bool>());
+  EXPECT_GT(r["level"].get<double>(), 0.0);
+  EXPECT_EQ(r["validation"]["flights"].get<int>(), 8);
+  EXPECT_EQ(r["validation"]["failures"].get<int>(), 0);
+  EXPECT_EQ(r["p"].size(), 10u);
+  for (const char* axis : {"e_x", "e_z", "alpha", "beta"}) {
+    EXPECT_GT(r["largest_recovered_offset"][axis].get<double>(), 0.0) << axis;
+  }
+  EXPECT_LT(r["largest_recovered_offset"]["beta"].get<double>(), 1.5);
+  EXPECT_THAT(ExpectBadInput(kPaper + " --region-of-attraction -1"),
+              HasSubstr("--region-of-attraction"));
+  EXPECT_THAT(ExpectBadInput(kPaper + " --region-of-attraction abc"),
+              HasSubstr("--region-of-attraction"));
+  EXPECT_THAT(ExpectBadInput(kPaper + " --region-of-attraction 0"), HasSubstr("not Hurwitz"));
+}
+
 }  // namespace
 }  // namespace slung
