@@ -94,14 +94,14 @@ std::string ContinuumCell(const ContinuumCertificate& cert) {
     for (const ContinuumCondition& c : cert.conditions) {
       if (c.minimum.lo < lowest->minimum.lo) lowest = &c;
     }
-    return "**yes**: all 14 conditions proven > 0; the smallest, " + lowest->name + ", is " +
+    return "**yes**: all 14 conditions proven > 0; the smallest, `" + lowest->name + "`, is " +
            StrFormat("%.4g", lowest->minimum.lo) + " at " + StrFormat("%.3f", lowest->argmin_mass) +
            " kg";
   }
   for (const ContinuumCondition& c : cert.conditions) {
     if (c.pass || c.failing_bands.empty()) continue;
     const MassBand& b = c.failing_bands.front();
-    return "**no**: " + c.name + (b.proven ? " is ≤ 0" : " is not proven > 0") + " on [" +
+    return "**no**: `" + c.name + (b.proven ? "` is ≤ 0" : "` is not proven > 0") + " on [" +
            StrFormat("%.6g", b.lo) + ", " + StrFormat("%.6g", b.hi) + "] kg";
   }
   return "**no**";
@@ -243,7 +243,7 @@ void WriteHowToRead(const Guarantees& g, std::ostringstream& md) {
      << StrFormat("%g", g.nominal.attitude_damping)
      << ") that rows 1–3 idealise away, and a plant whose cable length or quadrotor mass "
         "differs from the controller's model; ranges are scanned over a factor 10 either side "
-        "of the nominal value (“≤ a” or “b+” is an edge at the end of the scan), at ω_att = "
+        "of the nominal value (“≤ a” or “≥ b”: still stable at the end of the scan), at ω_att = "
      << StrFormat("%g", g.nominal.attitude_frequency) << " rad/s.\n"
      << "- **7–8** are disk margins (Seiler, Packard and Gahinet, 2020): each loop, broken at "
         "one input, stays stable for any gain factor in the range and, at the same time, any "

@@ -52,6 +52,7 @@ double LargestOffset(const Eigen::VectorXd& direction, const ConvergenceTest& co
       fail = s;
     }
   }
+  *unbounded = fail == kInf ? 1 : 0;
   if (fail == kInf) return pass;
   if (pass == 0.0) {
     for (s = fail / 2.0; s > 1e-9 * s0; s /= 2.0) {
@@ -169,6 +170,7 @@ RegionOfAttractionEstimate EstimateRegionOfAttraction(const Eigen::MatrixXd& p,
   r.axes = axes;
   r.axis_recovery.assign(axes.size(), 0.0);
   std::vector<int> trials(axes.size(), 0);
+  r.axis_unbounded.assign(axes.size(), 0);
   for (int i : axes) {
     if (i < 0 || i >= n) throw std::invalid_argument("EstimateRegionOfAttraction: bad axis");
   }
@@ -177,7 +179,7 @@ RegionOfAttractionEstimate EstimateRegionOfAttraction(const Eigen::MatrixXd& p,
     const double s0 = pass > 0.0 ? r.axis_extent(i) : std::sqrt(o.min_level * p_inverse(i, i));
     const double s_max = std::sqrt(o.max_level * p_inverse(i, i));
     r.axis_recovery[k] = LargestOffset(Eigen::VectorXd::Unit(n, i), converges, s0, s_max,
-                                       o.relative_tolerance, &trials[k]);
+                                       o.relative_tolerance, &trials[k], &r.axis_unbounded[k]);
   });
   for (int t : trials) r.axis_trials += t;
   return r;

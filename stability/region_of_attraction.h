@@ -49,6 +49,9 @@ struct RegionOfAttractionEstimate {
   /// offset of that coordinate alone the system recovers from; only for `axes` requested.
   std::vector<int> axes;
   std::vector<double> axis_recovery;
+  /// 1 where no offset tried along that axis failed (up to √(max_level (P⁻¹)_ii)): the
+  /// recovery is at least axis_recovery there, not bounded by it.
+  std::vector<char> axis_unbounded;
   int axis_trials = 0;
 };
 

@@ -81,7 +81,8 @@ std::string FormatRegionText(const RegionResult& r) {
   }
   out << "\n  largest offset recovered alone (bisection on flights, 2 %):";
   for (size_t k = 0; k < e.axes.size(); ++k) {
-    out << "  " << kStateNames[e.axes[k]] << " " << StrFormat("%.3g", e.axis_recovery[k]);
+    out << "  " << kStateNames[e.axes[k]] << " " << (e.axis_unbounded[k] ? ">= " : "")
+        << StrFormat("%.3g", e.axis_recovery[k]);
   }
   out << "\n";
   return out.str();
@@ -105,7 +106,10 @@ nlohmann::json RegionToJson(const RegionResult& r) {
                      {"refuted_failures", e.refuted_validation_failures}};
   j["axis_extent"] = Vector(e.axis_extent);
   nlohmann::json axes = nlohmann::json::object();
-  for (size_t k = 0; k < e.axes.size(); ++k) axes[kStateNames[e.axes[k]]] = e.axis_recovery[k];
+  for (size_t k = 0; k < e.axes.size(); ++k) {
+    axes[kStateNames[e.axes[k]]] = {{"offset", e.axis_recovery[k]},
+                                    {"unbounded", e.axis_unbounded[k] != 0}};
+  }
   j["largest_recovered_offset"] = axes;
   j["axis_flights"] = e.axis_trials;
   nlohmann::json p = nlohmann::json::array();

@@ -362,9 +362,10 @@ TEST_F(SlungVerifyTest, RegionOfAttractionIsEmpiricalAndValidated) {
   EXPECT_EQ(r["validation"]["failures"].get<int>(), 0);
   EXPECT_EQ(r["p"].size(), 10u);
   for (const char* axis : {"e_x", "e_z", "alpha", "beta"}) {
-    EXPECT_GT(r["largest_recovered_offset"][axis].get<double>(), 0.0) << axis;
+    EXPECT_GT(r["largest_recovered_offset"][axis]["offset"].get<double>(), 0.0) << axis;
   }
-  EXPECT_LT(r["largest_recovered_offset"]["beta"].get<double>(), 1.5);
+  EXPECT_LT(r["largest_recovered_offset"]["beta"]["offset"].get<double>(), 1.5);
+  EXPECT_FALSE(r["largest_recovered_offset"]["beta"]["unbounded"].get<bool>());
   EXPECT_THAT(ExpectBadInput(kPaper + " --region-of-attraction -1"),
               HasSubstr("--region-of-attraction"));
   EXPECT_THAT(ExpectBadInput(kPaper + " --region-of-attraction abc"),

@@ -47,6 +47,7 @@ TEST(RegionOfAttractionTest, RecoversTheKnownLevelAndAxisOffsets) {
     EXPECT_EQ(r.validation_trials, 400);
     // Along each axis the system recovers from every offset below 1 and from none above.
     ASSERT_EQ(r.axis_recovery.size(), 2u);
+    EXPECT_EQ(r.axis_unbounded, std::vector<char>(2, 0));
     for (double s : r.axis_recovery) {
       EXPECT_LE(s, 1.0);
       EXPECT_GE(s, 1.0 / (1.0 + 2e-3));
