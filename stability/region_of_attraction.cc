@@ -41,7 +41,7 @@ int FirstFailure(const std::vector<Eigen::VectorXd>& states, const ConvergenceTe
 // The largest s ≤ s_max, to a relative tolerance, with `converges(s·direction)` for every s
 // tried (doubling from s0, then bisection).
 double LargestOffset(const Eigen::VectorXd& direction, const ConvergenceTest& converges, double s0,
-                     double s_max, double tolerance, int* trials) {
+                     double s_max, double tolerance, int* trials, char* unbounded) {
   double pass = 0.0, fail = kInf, s = s0;
   while (fail == kInf && s <= s_max) {
     ++*trials;
