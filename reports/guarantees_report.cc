@@ -280,11 +280,13 @@ void WriteRates(const Guarantees& g, std::ostringstream& md) {
 void WriteLimits(std::ostringstream& md) {
   md << "**What none of these covers.** All rows are about the loop linearised about the "
         "trajectory: they prove that *small* errors decay, not that a large initial swing or "
-        "position offset is recovered (that is a region of attraction). Rows 1–3 and 7–8 "
+        "position offset is recovered (that is a region of attraction: `slung verify SCHEDULE "
+        "--region-of-attraction m` estimates it from flights, empirically, `docs/stability.md` "
+        "§15). Rows 1–3 and 7–8 "
         "assume a perfect attitude loop (rows 4–6 do not); none includes thrust saturation, "
         "wind, sensor noise, a slack cable or the estimator's own error dynamics (m̂ is "
         "treated as an input that moves, not as a state). Methods, and the tests that check "
-        "each: `docs/stability.md` §8 and §11–14. Each row is `slung verify SCHEDULE` with "
+        "each: `docs/stability.md` §8, §11–14 and §16. Each row is `slung verify SCHEDULE` with "
         "`--masses`, `--continuum a:b`, `--moving-estimate a:b`, `--model-uncertainty` or "
         "`--disk-margins`.\n\n";
 }
