@@ -88,20 +88,27 @@ std::string GridCell(const StabilityCertificate& cert) {
               : std::string());
 }
 
+// A condition's name for a Markdown cell: "·" for "*", which the renderer takes for emphasis.
+std::string ConditionName(const ContinuumCondition& c) {
+  std::string name;
+  for (char ch : c.name) name += ch == '*' ? std::string("·") : std::string(1, ch);
+  return name;
+}
+
 std::string ContinuumCell(const ContinuumCertificate& cert) {
   if (cert.pass) {
     const ContinuumCondition* lowest = &cert.conditions.front();
     for (const ContinuumCondition& c : cert.conditions) {
       if (c.minimum.lo < lowest->minimum.lo) lowest = &c;
     }
-    return "**yes**: all 14 conditions proven > 0; the smallest, `" + lowest->name + "`, is " +
-           StrFormat("%.4g", lowest->minimum.lo) + " at " + StrFormat("%.3f", lowest->argmin_mass) +
-           " kg";
+    return "**yes**: all 14 conditions proven > 0; the smallest, " + ConditionName(*lowest) +
+           ", is " + StrFormat("%.4g", lowest->minimum.lo) + " at " +
+           StrFormat("%.3f", lowest->argmin_mass) + " kg";
   }
   for (const ContinuumCondition& c : cert.conditions) {
     if (c.pass || c.failing_bands.empty()) continue;
     const MassBand& b = c.failing_bands.front();
-    return "**no**: `" + c.name + (b.proven ? "` is ≤ 0" : "` is not proven > 0") + " on [" +
+    return "**no**: " + ConditionName(c) + (b.proven ? " is ≤ 0" : " is not proven > 0") + " on [" +
            StrFormat("%.6g", b.lo) + ", " + StrFormat("%.6g", b.hi) + "] kg";
   }
   return "**no**";
@@ -124,8 +131,9 @@ std::string MovingCell(const MovingEstimateCertificate& m) {
 
 std::string RangeCell(double lo, double hi, bool lo_open, bool hi_open, const char* unit) {
   if (!std::isfinite(lo) || !std::isfinite(hi)) return "**no**: unstable at the nominal model";
-  return std::string(lo_open ? "≤ " : "") + StrFormat("%.3g", lo) + " … " + StrFormat("%.3g", hi) +
-         (hi_open ? "+" : "") + " " + unit;
+  const std::string range = std::string(lo_open ? "≤ " : "") + StrFormat("%.3g", lo) + " … " +
+                            (hi_open ? "≥ " : "") + StrFormat("%.3g", hi) + " " + unit;
+  return lo_open && hi_open ? "the whole scan, " + range : range;
 }
 
 // The range every mass of the grid tolerates: the intersection of the rows' ranges.
