@@ -43,7 +43,9 @@ TEST(RegionOfAttractionTest, RecoversTheKnownLevelAndAxisOffsets) {
     EXPECT_LE(r.failed_level / r.level, 1.0 + 1e-3 + 1e-12);
     ASSERT_EQ(r.failed_state.size(), 2);
     EXPECT_GE(r.failed_state.maxCoeff(), 1.0);  // outside the true region
-    if (r.validation_failures > 0) EXPECT_GE(r.first_validation_failure.maxCoeff(), 1.0);
+    if (r.validation_failures > 0) {
+      EXPECT_GE(r.first_validation_failure.maxCoeff(), 1.0);
+    }
     EXPECT_EQ(r.validation_trials, 400);
     // Along each axis the system recovers from every offset below 1 and from none above.
     ASSERT_EQ(r.axis_recovery.size(), 2u);
