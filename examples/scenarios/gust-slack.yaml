@@ -20,7 +20,3 @@ wind:
   payload_drag: {enabled: true, mu2: 0.1}
 simulation:
   duration: 12
-  # With CVODE's default (unbounded) steps a step across the slackening can miss the tension's
-  # zero crossing (exit 3, "cable tension is negative ... while the cable is taut"); 10-ms
-  # steps at most find it.
-  max_step_size: 0.01

@@ -34,6 +34,10 @@ WindModel::WindModel(const Eigen::Vector3d& mean_wind, const DrydenParameters& d
       throw std::invalid_argument("wind: a gust needs duration > 0 and a direction");
     }
     g.direction.normalize();
+    // A gust can start while everything rests in equilibrium, where an error-controlled step
+    // would pass over the whole gust unseen.
+    DeclareBreakpoint(g.start);
+    DeclareBreakpoint(g.start + g.duration);
   }
   // Turbulence axes: u along the mean wind's horizontal direction (x if calm), w up.
   Eigen::Vector3d u(mean_wind.x(), mean_wind.y(), 0.0);

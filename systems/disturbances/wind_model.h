@@ -41,7 +41,8 @@ struct DrydenParameters {
 /// component u is along the mean wind (x if there is none), v across it horizontally, w up.
 ///
 /// Output "wind" (3, m/s), no direct feedthrough. Continuous state: the 5 filter states.
-/// Discrete state: the noise sample index and the current 3 samples.
+/// Discrete state: the noise sample index and the current 3 samples. Breakpoints: each gust's
+/// start and end (the integrator restarts there; LeafSystem::DeclareBreakpoint).
 class WindModel final : public LeafSystem {
  public:
   WindModel(const Eigen::Vector3d& mean_wind, const DrydenParameters& dryden,

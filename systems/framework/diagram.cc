@@ -96,6 +96,10 @@ void Diagram::DoCollectWitnessFunctions(Context* context,
   }
 }
 
+void Diagram::DoCollectBreakpoints(std::vector<double>* times) const {
+  for (const auto& system : systems_) system->DoCollectBreakpoints(times);
+}
+
 const Eigen::VectorXd& Diagram::DoEvalOutput(const Context& context, int index) const {
   const OutputSource& src = output_sources_[index];
   return systems_[src.system]->DoEvalOutput(context.subcontext(src.system), src.port);

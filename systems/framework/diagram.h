@@ -53,6 +53,7 @@ class Diagram final : public System {
   void DoCollectPeriodicEvents(Context* context, std::vector<PeriodicEvent>* events) const final;
   void DoCollectWitnessFunctions(Context* context,
                                  std::vector<BoundWitness>* witnesses) const final;
+  void DoCollectBreakpoints(std::vector<double>* times) const final;
   const Eigen::VectorXd& DoEvalOutput(const Context& context, int index) const final;
   const Eigen::VectorXd& DoEvalChildInput(const Context& context, int child, int port) const final;
 

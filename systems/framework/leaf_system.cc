@@ -97,6 +97,17 @@ void LeafSystem::DoCollectWitnessFunctions(Context* context,
   for (int i = 0; i < num_witness_functions(); ++i) witnesses->push_back({this, context, i});
 }
 
+void LeafSystem::DeclareBreakpoint(double time) {
+  if (!std::isfinite(time)) {
+    throw std::invalid_argument("system '" + name() + "': a breakpoint must be a finite time");
+  }
+  breakpoints_.push_back(time);
+}
+
+void LeafSystem::DoCollectBreakpoints(std::vector<double>* times) const {
+  times->insert(times->end(), breakpoints_.begin(), breakpoints_.end());
+}
+
 void LeafSystem::HandleWitness(Context* context, int index) const {
   ValidateContext(*context);
   witnesses_.at(index).handler(context);

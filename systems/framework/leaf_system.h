@@ -132,6 +132,15 @@ class LeafSystem : public System {
                           [self, handler](Context* c) { (self->*handler)(c); }});
   }
 
+  /// Declares a breakpoint: a time at which an output of this system starts (or stops) to
+  /// depend on time in a way the integrator cannot foresee from the state, e.g. the onset of a
+  /// gust while everything rests in equilibrium. An error-controlled integrator sees nothing
+  /// wrong in a step across such a time (the state's derivatives at the step's points can all
+  /// vanish) and may step over the whole disturbance; the Simulator therefore ends a step at
+  /// each breakpoint and restarts the integrator there, whose first step is then short.
+  /// Throws std::invalid_argument unless `time` is finite.
+  void DeclareBreakpoint(double time);
+
   /// Override when the system has continuous state.
   void DoCalcTimeDerivatives(const Context& context,
                              Eigen::Ref<Eigen::VectorXd> derivatives) const override;
@@ -162,6 +171,7 @@ class LeafSystem : public System {
   void DoCollectPeriodicEvents(Context* context, std::vector<PeriodicEvent>* events) const final;
   void DoCollectWitnessFunctions(Context* context,
                                  std::vector<BoundWitness>* witnesses) const final;
+  void DoCollectBreakpoints(std::vector<double>* times) const final;
   const Eigen::VectorXd& DoEvalOutput(const Context& context, int index) const final;
 
   Eigen::VectorXd default_continuous_state_;
@@ -175,6 +185,7 @@ class LeafSystem : public System {
   std::vector<std::function<void(const Context&)>> publishes_;
   std::vector<EventSpec> events_;
   std::vector<WitnessSpec> witnesses_;
+  std::vector<double> breakpoints_;
 };
 
 }  // namespace slung

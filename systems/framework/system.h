@@ -66,6 +66,8 @@ class System {
   void CollectPeriodicEvents(Context* context, std::vector<PeriodicEvent>* events) const;
   /// Appends this system's witness functions, bound to the leaf contexts under `context`.
   void CollectWitnessFunctions(Context* context, std::vector<BoundWitness>* witnesses) const;
+  /// Appends this system's breakpoints (LeafSystem::DeclareBreakpoint), unsorted.
+  void CollectBreakpoints(std::vector<double>* times) const { DoCollectBreakpoints(times); }
 
   /// Throws std::logic_error unless `context` was created by this system.
   void ValidateContext(const Context& context) const;
@@ -97,6 +99,7 @@ class System {
                                        std::vector<PeriodicEvent>* events) const = 0;
   virtual void DoCollectWitnessFunctions(Context* context,
                                          std::vector<BoundWitness>* witnesses) const = 0;
+  virtual void DoCollectBreakpoints(std::vector<double>* times) const = 0;
   // Computes (or fetches from cache) output `index` in `context`.
   virtual const Eigen::VectorXd& DoEvalOutput(const Context& context, int index) const = 0;
   // Value of input `port` of child `child` of this (diagram) system.

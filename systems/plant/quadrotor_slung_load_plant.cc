@@ -16,8 +16,10 @@ using StateVector = SlungLoadDynamics::StateVector;
 
 namespace {
 
-// Tension below −kSlackTolerance·m_p·g counts as slack; the margin keeps a cable that is
-// exactly unloaded (free fall) from tripping on round-off.
+// Tension below −kSlackTolerance·m_p·g counts as slack: the cable slackens when the tension
+// falls through that level, stays taut after a snatch unless it is below it, and the taut-mode
+// check allows it. The band keeps a cable at exactly zero tension (free fall, a payload held up
+// by a force equal to its weight) from flipping between taut and slack on round-off.
 constexpr double kSlackTolerance = 1e-9;
 // A rebound slower than this after an impact is captured (the cable stays taut): without it a
 // payload with e > 0 would rebound ever more weakly on the cable and chatter, m/s.
@@ -148,10 +150,15 @@ double QuadrotorSlungLoadPlant::dissipated_energy(const Context& context) const 
   return context.get_discrete_state()[kDissipatedEnergy];
 }
 
+bool QuadrotorSlungLoadPlant::IsBelowSlackLevel(const Context& context) const {
+  const VectorXd& p = context.get_numeric_parameters();
+  return tension_output().Eval(context)[0] < -kSlackTolerance * p[kPayloadMass] * p[kGravity];
+}
+
 double QuadrotorSlungLoadPlant::SlackeningGuard(const Context& context) const {
   if (IsSlack(context)) return 1.0;
   const VectorXd& p = context.get_numeric_parameters();
-  return tension_output().Eval(context)[0] / (p[kPayloadMass] * p[kGravity]);
+  return tension_output().Eval(context)[0] / (p[kPayloadMass] * p[kGravity]) + kSlackTolerance;
 }
 
 double QuadrotorSlungLoadPlant::TighteningGuard(const Context& context) const {
@@ -209,7 +216,7 @@ void QuadrotorSlungLoadPlant::Tighten(Context* context) const {
   // The cable is taut afterwards only if it then pulls; else the bodies drift back together.
   context->SetContinuousState(HybridCable::ToTaut(x));
   xd[kMode] = static_cast<double>(CableMode::kTaut);
-  if (tension_output().Eval(*context)[0] < 0.0) {
+  if (IsBelowSlackLevel(*context)) {
     context->get_mutable_discrete_state()[kMode] = static_cast<double>(CableMode::kSlack);
   }
 }
@@ -268,7 +275,7 @@ void QuadrotorSlungLoadPlant::Land(Context* context) const {
 void QuadrotorSlungLoadPlant::LiftOff(Context* context) const {
   context->get_mutable_discrete_state()[kGrounded] = 0.0;
   context->SetContinuousState(SlungLoadDynamics::Normalized(context->get_continuous_state()));
-  if (tension_output().Eval(*context)[0] < 0.0) {
+  if (IsBelowSlackLevel(*context)) {
     context->get_mutable_discrete_state()[kMode] = static_cast<double>(CableMode::kSlack);
   }
 }
@@ -277,7 +284,7 @@ void QuadrotorSlungLoadPlant::SettleOnGround(Context* context) const {
   context->SetContinuousState(SlungLoadDynamics::Normalized(context->get_continuous_state()));
   Eigen::VectorXd& xd = context->get_mutable_discrete_state();
   xd[kMode] = static_cast<double>(CableMode::kTaut);
-  if (tension_output().Eval(*context)[0] < 0.0) {
+  if (IsBelowSlackLevel(*context)) {
     context->get_mutable_discrete_state()[kMode] = static_cast<double>(CableMode::kSlack);
   }
 }

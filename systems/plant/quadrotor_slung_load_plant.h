@@ -138,6 +138,9 @@ class QuadrotorSlungLoadPlant final : public LeafSystem {
   void Tighten(Context* context) const;
   void Land(Context* context) const;
   void LiftOff(Context* context) const;
+  // Whether the tension the taut equations give is below the slack level (−1e-9 m_p g): a
+  // cable that does not pull even so much cannot be taut.
+  bool IsBelowSlackLevel(const Context& context) const;
   // After a change of the cable's mode on the ground: taut only if the tether then pulls.
   void SettleOnGround(Context* context) const;
   static bool IsSlack(const Context& context) { return context.get_discrete_state()[kMode] != 0.0; }

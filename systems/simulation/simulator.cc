@@ -76,6 +76,11 @@ void Simulator::Initialize() {
       next_discrete_[i].resize(e.context->get_discrete_state().size());
     }
   }
+  breakpoints_.clear();
+  system_.CollectBreakpoints(&breakpoints_);
+  std::sort(breakpoints_.begin(), breakpoints_.end());
+  breakpoints_.erase(std::unique(breakpoints_.begin(), breakpoints_.end()), breakpoints_.end());
+  next_breakpoint_ = 0;
   initialized_ = true;
   witness_events_.clear();
   InitializeWitnesses();
@@ -249,8 +254,15 @@ void Simulator::AdvanceTo(double t_final) {
     throw std::invalid_argument("AdvanceTo: t_final is before the current time");
   }
   while (context_->get_time() < t_final) {
-    const double t_discrete = NextEventTime(true);
-    const double t_event = NextEventTime(false);
+    while (next_breakpoint_ < breakpoints_.size() &&
+           breakpoints_[next_breakpoint_] <= context_->get_time()) {
+      ++next_breakpoint_;
+    }
+    const double t_break = next_breakpoint_ < breakpoints_.size()
+                               ? breakpoints_[next_breakpoint_]
+                               : std::numeric_limits<double>::infinity();
+    const double t_discrete = std::min(NextEventTime(true), t_break);
+    const double t_event = std::min(NextEventTime(false), t_break);
     const double t_target = std::min(t_final, t_event);
     const double t_stop = std::min(t_final, t_discrete);
     while (context_->get_time() < t_target) {
@@ -265,7 +277,8 @@ void Simulator::AdvanceTo(double t_final) {
       CheckAndMonitor();
     }
     if (t_event <= t_target) {
-      if (FireEventsDueAt(t_target)) integrator_->Reset();
+      // At a breakpoint the integrator restarts (LeafSystem::DeclareBreakpoint).
+      if (FireEventsDueAt(t_target) || t_break <= t_target) integrator_->Reset();
       CheckAndMonitor();
     }
   }

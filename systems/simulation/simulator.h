@@ -34,7 +34,8 @@ struct WitnessEventRecord {
 
 /// Advances a System through time: owns the root Context and an Integrator, fires periodic
 /// discrete updates and publishes at exactly t = offset + k * period (re-initialising the
-/// integrator after each discrete update), localises witness-function crossings (CVODE root
+/// integrator after each discrete update) and at each breakpoint the systems declare
+/// (LeafSystem::DeclareBreakpoint), localises witness-function crossings (CVODE root
 /// finding, or bisection for RK4), applies their handlers at the crossing time and restarts the
 /// integrator, checks the system's invariants after every step and calls an optional monitor.
 class Simulator {
@@ -94,8 +95,10 @@ class Simulator {
   std::vector<PeriodicEvent> events_;
   std::vector<long> next_k_;  // next firing of event i is at offset + next_k_[i] * period
   std::vector<Eigen::VectorXd> next_discrete_;
-  Eigen::VectorXd previous_state_;  // the continuous state before the last step
-  Eigen::VectorXd rate_scratch_;    // its time derivative, when checked
+  std::vector<double> breakpoints_;  // the systems' breakpoints, sorted, distinct
+  size_t next_breakpoint_ = 0;       // first breakpoint not yet passed
+  Eigen::VectorXd previous_state_;   // the continuous state before the last step
+  Eigen::VectorXd rate_scratch_;     // its time derivative, when checked
   bool initialized_ = false;
   int64_t last_change_count_ = -1;  // context's change count when AdvanceTo last returned
 };

@@ -83,6 +83,43 @@ TEST(CableEventLogTest, EstimateIsHeldWhileSlackAndWindsOtherwise) {
   }
 }
 
+TEST(CableEventLogTest, SampledTautFlagHoldsTheEstimateFromTheNextSample) {
+  // In a sampled loop the estimator reads the load cell's flag through a zero-order hold at
+  // the sensor's period h ("taut_check"): the hold starts at the first sample after the cable
+  // slackens, at most h late, and lasts until a sample sees it taut again. So m̂ is constant
+  // from h after each slackening to its re-tightening; without the hold it winds there.
+  Scenario s = LoadScenario(SLUNG_SOURCE_DIR "/examples/scenarios/fast-descent-slack.yaml");
+  s.measurement.enabled = true;
+  const double h = s.measurement.sensor.sample_period;
+  for (bool hold : {true, false}) {
+    s.hold_estimate_when_slack = hold;
+    const FlightResult result = RunScenario(s);
+    const nlohmann::json& changes = result.cable["mode_changes"];
+    const TimeSeries& log = result.log;
+    const Eigen::VectorXd m_hat = log.Column("m_hat");
+    int checked = 0;
+    double spread = 0.0;
+    for (size_t i = 0; i + 1 < changes.size(); ++i) {
+      if (changes[i]["mode"] != "slack") continue;
+      const double from = changes[i]["time"].get<double>() + h;
+      const double to = changes[i + 1]["time"].get<double>();
+      int first = -1;
+      for (int k = 0; k < log.size(); ++k) {
+        if (log.time(k) < from || log.time(k) > to) continue;
+        if (first < 0) first = k;
+        spread = std::max(spread, std::abs(m_hat[k] - m_hat[first]));
+        ++checked;
+      }
+    }
+    ASSERT_GE(checked, 10) << "hold " << hold;
+    if (hold) {
+      EXPECT_EQ(spread, 0.0);
+    } else {
+      EXPECT_GT(spread, 1e-3);
+    }
+  }
+}
+
 TEST(CableEventLogTest, ControllersSeeThePayloadsDirectionWhileSlack) {
   // While slack (in the air or on the ground) the swing angles the controllers read are those
   // of the unit vector from the vehicle to the payload,
@@ -134,6 +171,31 @@ TEST(CableEventLogTest, PickUpFromTheGroundSnatchesThePayloadOff) {
   }
   // The payload ends above the ground, carried.
   EXPECT_GT(log.value(log.size() - 1, log.ColumnIndex("zl")), s.vehicle.ground_height + 1.0);
+}
+
+TEST(CableEventLogTest, GustSlackensTheCableWithUnboundedSteps) {
+  // The gust example hovers at rest until its gust at 3 s. CVODE's unbounded steps used to
+  // pass over the whole gust (exit 3: a negative tension while taut at a log sample inside
+  // that step); the gust's breakpoints now restart the integrator at its start and end. The
+  // flight matches one with steps bounded to 5 ms: same events, same snatch.
+  Scenario s = LoadScenario(SLUNG_SOURCE_DIR "/examples/scenarios/gust-slack.yaml");
+  s.integrator.max_step_size = 0.0;
+  const FlightResult free_steps = RunScenario(s);
+  s.integrator.max_step_size = 0.005;
+  const FlightResult bounded = RunScenario(s);
+  const nlohmann::json& a = free_steps.cable;
+  const nlohmann::json& b = bounded.cable;
+  ASSERT_GE(a["slack_intervals"].get<int>(), 1);
+  ASSERT_EQ(a["mode_changes"].size(), b["mode_changes"].size());
+  EXPECT_EQ(a["mode_changes"][0]["mode"], "slack");
+  EXPECT_GT(a["mode_changes"][0]["time"].get<double>(), 3.0);
+  for (size_t i = 0; i < a["mode_changes"].size(); ++i) {
+    EXPECT_EQ(a["mode_changes"][i]["mode"], b["mode_changes"][i]["mode"]);
+    EXPECT_NEAR(a["mode_changes"][i]["time"].get<double>(),
+                b["mode_changes"][i]["time"].get<double>(), 1e-3);
+  }
+  EXPECT_NEAR(a["peak_tension"].get<double>(), b["peak_tension"].get<double>(),
+              0.01 * b["peak_tension"].get<double>());
 }
 
 TEST(CableEventLogTest, ReleaseLeavesTheHookHanging) {

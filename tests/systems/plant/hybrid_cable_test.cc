@@ -327,6 +327,44 @@ TEST(HybridCableTest, TautOnTheGroundTheTetherHoldsUntilTheNormalForceVanishes) 
   EXPECT_EQ(rig.plant->impacts(rig.context()), 0);
 }
 
+TEST(HybridCableTest, GroundHoldsThePayloadAgainstASidewaysPull) {
+  // The model's friction assumption (docs/model.md): on the ground the payload stays put
+  // whatever the tether's horizontal pull. The vehicle, 30° off the vertical above the
+  // payload, is pushed away from it sideways (2 N): the tether pulls the payload with a
+  // horizontal force T sin θ > 0, yet its position and velocity do not change while the
+  // vehicle swings on the tether's sphere about it.
+  const SlungLoadParameters p = WithGround({});
+  const double theta = M_PI / 6.0;
+  GroundRig rig(p, 0.5, 1.05 * p.quadrotor_mass * p.gravity, 0.0, Rk4());
+  Vector3d payload;
+  {
+    Context& c = rig.mutable_context();
+    VectorXd x = c.get_continuous_state();
+    payload = x.segment<3>(0) + p.cable_length * x.segment<3>(SlungLoadState::kCableDirection);
+    const Vector3d n(-std::sin(theta), 0.0, -std::cos(theta));
+    x.segment<3>(SlungLoadState::kCableDirection) = n;
+    x.segment<3>(0) = payload - p.cable_length * n;
+    c.SetContinuousState(x);
+    c.get_mutable_discrete_state()[Plant::kMode] = 0.0;
+    rig.diagram->get_input_port(1).FixValue(&rig.simulator->get_mutable_context(),
+                                            Vector3d(2.0, 0.0, 0.0));
+  }
+  double max_pull = 0.0;
+  for (int k = 1; k <= 30; ++k) {
+    rig.simulator->AdvanceTo(0.01 * k);
+    const Context& c = rig.context();
+    ASSERT_EQ(rig.plant->mode(c), Plant::CableMode::kOnGroundTaut) << "t = " << 0.01 * k;
+    const VectorXd& l = rig.plant->payload_output().Eval(c);
+    EXPECT_LT((l.head<3>() - payload).norm(), 1e-12);
+    EXPECT_LT(l.tail<3>().norm(), 1e-12);
+    const VectorXd& state = rig.plant->state_output().Eval(c);
+    EXPECT_NEAR((payload - state.head<3>()).norm(), p.cable_length, 1e-9);
+    const Vector3d n = state.segment<3>(SlungLoadState::kCableDirection);
+    max_pull = std::max(max_pull, rig.plant->tension_output().Eval(c)[0] * n.head<2>().norm());
+  }
+  EXPECT_GT(max_pull, 0.5);
+}
+
 TEST(HybridCableTest, SlackPayloadLandsAndStaysOnTheGround) {
   // The payload falls freely from 0.3 m beside a hovering vehicle at 0.5 m: it lands at
   // t = √(0.6/g) at g t, loses ½ m_p (g t)², then rests while the vehicle hovers on.

@@ -1,5 +1,6 @@
 #include "systems/plant/quadrotor_slung_load_plant.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -442,6 +443,68 @@ TEST(QuadrotorSlungLoadPlantTest, CableGoesSlackWhenTheTensionFallsThroughZero) 
   const double z_star = -20.0 * std::pow(t_slack, 3) / (6.0 * total) - p.cable_length;
   const double z_l = z_star + v_star * tau - 0.5 * p.gravity * tau * tau;
   EXPECT_NEAR(plant.payload_output().Eval(c)[2], z_l, 1e-7);
+}
+
+// A hovering vehicle (thrust m_q g) with a vertical cable and an upward force F on the
+// payload: taut, both bodies share a_z = (f + F)/(m_q + m_p) − g, so
+// T = m_q (m_p g − F)/(m_q + m_p). Rig with F(t) given.
+Rig ZeroTensionRig(const SlungLoadParameters& p, InputSignals::Signal payload_force) {
+  VectorXd thrust(1);
+  thrust << p.quadrotor_mass * p.gravity;
+  auto inputs = std::make_unique<InputSignals>(
+      InputSignals::Constant(thrust), InputSignals::Constant(VectorXd::Zero(3)),
+      InputSignals::Constant(VectorXd::Zero(3)), std::move(payload_force));
+  return MakeRig(p, QuadrotorSlungLoadPlant::MakeState(Vector3d::Zero()), std::move(inputs), false,
+                 false);
+}
+
+TEST(QuadrotorSlungLoadPlantTest, PayloadHoveringAtZeroTensionDoesNotChatter) {
+  // F = m_p g: T = 0 in exact arithmetic, round-off either side of it. The cable slackens
+  // only when T falls below −1e-9 m_p g (the band the taut-mode check allows), so round-off
+  // cannot flip it between taut and slack at every step.
+  const SlungLoadParameters p;
+  for (auto integrator :
+       {SimulatorConfig::Integrator::kCvodeAdams, SimulatorConfig::Integrator::kRungeKutta4}) {
+    Rig rig =
+        ZeroTensionRig(p, [&p](double, VectorXd* v) { *v << 0, 0, p.payload_mass * p.gravity; });
+    SimulatorConfig config;
+    config.integrator = integrator;
+    Simulator simulator(*rig.diagram, nullptr, config);
+    simulator.AdvanceTo(5.0);
+    EXPECT_TRUE(simulator.witness_events().empty());
+    const Context& c = rig.diagram->GetSubsystemContext(*rig.plant, simulator.get_context());
+    EXPECT_EQ(rig.plant->mode(c), QuadrotorSlungLoadPlant::CableMode::kTaut);
+    EXPECT_NEAR(rig.plant->tension_output().Eval(c)[0], 0.0, 1e-9 * p.payload_mass * p.gravity);
+  }
+}
+
+TEST(QuadrotorSlungLoadPlantTest, TensionOscillatingAboutZeroIsStoppedAsChattering) {
+  // F = m_p g (0.99 + 0.02 sin 2π·100 t): T changes sign twice per 10-ms period, and the
+  // cable goes slack and is snatched taut again about once per period. Every event is
+  // localised; a minimum event interval above the period stops the run as chattering
+  // (exit 3 in the CLI) naming the cable's event instead of grinding through it.
+  const SlungLoadParameters p;
+  const auto force = [&p](double t, VectorXd* v) {
+    *v << 0, 0, p.payload_mass * p.gravity * (0.99 + 0.02 * std::sin(2.0 * M_PI * 100.0 * t));
+  };
+  {
+    Rig rig = ZeroTensionRig(p, force);
+    Simulator simulator(*rig.diagram, nullptr, SimulatorConfig{});
+    simulator.AdvanceTo(0.5);
+    EXPECT_GE(simulator.witness_events().size(), 40u);
+  }
+  Rig rig = ZeroTensionRig(p, force);
+  SimulatorConfig config;
+  config.min_event_interval = 0.05;
+  Simulator simulator(*rig.diagram, nullptr, config);
+  try {
+    simulator.AdvanceTo(0.5);
+    ADD_FAILURE() << "no chattering error";
+  } catch (const SimulationError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("plant: cable"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("Zeno"));
+    EXPECT_LT(e.time(), 0.1);
+  }
 }
 
 }  // namespace

@@ -269,6 +269,51 @@ TEST(SimulatorTest, ChangesToTheContextBetweenAdvancesAreHonoured) {
   EXPECT_EQ(sim.statistics().reinitializations, 2);
 }
 
+// ẋ = w(t): a 1-cosine bump (A/2)(1 − cos(2π(t − t0)/d)) on [t0, t0 + d], zero elsewhere,
+// with or without breakpoints at its ends. Its integral is A d / 2.
+class Bump final : public LeafSystem {
+ public:
+  Bump(double t0, double d, double amplitude, bool breakpoints)
+      : LeafSystem("bump"), t0_(t0), d_(d), amplitude_(amplitude) {
+    DeclareContinuousState(Eigen::VectorXd::Zero(1));
+    if (breakpoints) {
+      DeclareBreakpoint(t0);
+      DeclareBreakpoint(t0 + d);
+    }
+  }
+
+ private:
+  void DoCalcTimeDerivatives(const Context& c, Eigen::Ref<Eigen::VectorXd> dx) const override {
+    const double tau = (c.get_time() - t0_) / d_;
+    dx[0] = (tau > 0.0 && tau < 1.0) ? 0.5 * amplitude_ * (1.0 - std::cos(2.0 * M_PI * tau)) : 0.0;
+  }
+  double t0_, d_, amplitude_;
+};
+
+TEST(SimulatorTest, BreakpointsKeepAStepFromPassingOverAnInputUnseen) {
+  // At rest before the bump, CVODE's error estimate is zero and its steps grow until one
+  // passes over the whole bump (every point it samples has ẋ = 0): x stays 0. With the bump's
+  // ends declared as breakpoints the integrator restarts at t0 and integrates it.
+  const double t0 = 3.0, d = 2.0, amplitude = 8.0;
+  for (bool breakpoints : {false, true}) {
+    Bump bump(t0, d, amplitude, breakpoints);
+    Simulator sim(bump);
+    sim.AdvanceTo(12.0);
+    const double x = sim.get_context().get_continuous_state()[0];
+    if (breakpoints) {
+      EXPECT_NEAR(x, 0.5 * amplitude * d, 1e-5);
+    } else {
+      // The control: without them the bump is (at least half) missed.
+      EXPECT_LT(std::abs(x), 0.25 * amplitude * d);
+    }
+  }
+  Bump bump(t0, d, amplitude, true);
+  std::vector<double> times;
+  bump.CollectBreakpoints(&times);
+  EXPECT_EQ(times, (std::vector<double>{t0, t0 + d}));
+  EXPECT_THROW(Bump(NAN, d, amplitude, true), std::invalid_argument);
+}
+
 TEST(SimulatorTest, AdvanceBackwardsIsRejected) {
   test::ClosedLoopSpringMass system(1.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0);
   Simulator sim(system);
