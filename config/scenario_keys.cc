@@ -468,6 +468,11 @@ std::vector<ScenarioKey> TrajectoryAndSimulationKeys() {
              [](Scenario& s) -> double& { return s.integrator.max_step_size; }),
       Number("simulation.rk4_step_size", 1e-7, 1.0, "0.001", "s", "RK4 only",
              [](Scenario& s) -> double& { return s.integrator.rk4_step_size; }),
+      Number("simulation.min_event_interval", 0.0, 1.0, "1e-4", "s",
+             "an event (the cable slackening or tightening, the payload landing or lifting off) "
+             "that happens again sooner than this after its previous one stops the flight as "
+             "chattering (exit 3)",
+             [](Scenario& s) -> double& { return s.integrator.min_event_interval; }),
   };
 }
 

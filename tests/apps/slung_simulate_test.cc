@@ -98,6 +98,23 @@ TEST_F(SlungSimulateTest, NumericalFailureExitsWith3AndTheTime) {
   EXPECT_EQ(Listing(), std::set<std::string>{"scenario.yaml"});
 }
 
+TEST_F(SlungSimulateTest, ChatteringEventsExitWith3NamingTheEvent) {
+  // A snatch with restitution 0.5 rebounds, and the cable tightens again ever sooner until a
+  // rebound is captured: with a minimum event interval of 1 s that is chattering.
+  const CommandResult run =
+      Slung("simulate " +
+            Scenario("payload: {mass: 0.5}\ninitial_state: {position: [0, 0, 10]}\n"
+                     "trajectory: {type: set_point, position: [0, 0, 2]}\n"
+                     "vehicle: {cable: {restitution: 0.5}}\n"
+                     "simulation: {duration: 3, min_event_interval: 1}\n") +
+            " --out " + Out());
+  EXPECT_EQ(run.exit_code, 3) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("simulation failed at t = "));
+  EXPECT_THAT(run.output, HasSubstr("plant: cable"));
+  EXPECT_THAT(run.output, HasSubstr("chattering (Zeno) events"));
+  EXPECT_FALSE(fs::exists(Out()));
+}
+
 // A write that fails half-way through the set (here the file-size limit, as a full disk would)
 // leaves the previous run's files as they were and no new file beside them.
 TEST_F(SlungSimulateTest, AFailedWriteLeavesThePreviousOutputUntouched) {

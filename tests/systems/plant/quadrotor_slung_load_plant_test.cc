@@ -448,18 +448,20 @@ TEST(QuadrotorSlungLoadPlantTest, CableGoesSlackWhenTheTensionFallsThroughZero) 
 // A hovering vehicle (thrust m_q g) with a vertical cable and an upward force F on the
 // payload: taut, both bodies share a_z = (f + F)/(m_q + m_p) − g, so
 // T = m_q (m_p g − F)/(m_q + m_p). Rig with F(t) given.
-Rig ZeroTensionRig(const SlungLoadParameters& p, InputSignals::Signal payload_force) {
+Rig ZeroTensionRig(const SlungLoadParameters& p, InputSignals::Signal payload_force,
+                   const VectorXd& x0 = QuadrotorSlungLoadPlant::MakeState(Vector3d::Zero())) {
   VectorXd thrust(1);
   thrust << p.quadrotor_mass * p.gravity;
   auto inputs = std::make_unique<InputSignals>(
       InputSignals::Constant(thrust), InputSignals::Constant(VectorXd::Zero(3)),
       InputSignals::Constant(VectorXd::Zero(3)), std::move(payload_force));
-  return MakeRig(p, QuadrotorSlungLoadPlant::MakeState(Vector3d::Zero()), std::move(inputs), false,
-                 false);
+  return MakeRig(p, x0, std::move(inputs), false, false);
 }
 
 TEST(QuadrotorSlungLoadPlantTest, PayloadHoveringAtZeroTensionDoesNotChatter) {
-  // F = m_p g: T = 0 in exact arithmetic, round-off either side of it. The cable slackens
+  // F = m_p g, the cable tilted and at rest: the vehicle's net force is the cable's alone and
+  // the payload's too, so T = 0 in exact arithmetic (any direction), round-off either side of
+  // it in the computed one. The cable slackens
   // only when T falls below −1e-9 m_p g (the band the taut-mode check allows), so round-off
   // cannot flip it between taut and slack at every step.
   const SlungLoadParameters p;

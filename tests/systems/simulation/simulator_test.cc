@@ -297,11 +297,13 @@ TEST(SimulatorTest, BreakpointsKeepAStepFromPassingOverAnInputUnseen) {
   const double t0 = 3.0, d = 2.0, amplitude = 8.0;
   for (bool breakpoints : {false, true}) {
     Bump bump(t0, d, amplitude, breakpoints);
-    Simulator sim(bump);
+    SimulatorConfig config;
+    config.relative_tolerance = config.absolute_tolerance = 1e-10;
+    Simulator sim(bump, nullptr, config);
     sim.AdvanceTo(12.0);
     const double x = sim.get_context().get_continuous_state()[0];
     if (breakpoints) {
-      EXPECT_NEAR(x, 0.5 * amplitude * d, 1e-5);
+      EXPECT_NEAR(x, 0.5 * amplitude * d, 1e-7);
     } else {
       // The control: without them the bump is (at least half) missed.
       EXPECT_LT(std::abs(x), 0.25 * amplitude * d);
