@@ -24,6 +24,11 @@ constexpr double kSlackTolerance = 1e-9;
 // A rebound slower than this after an impact is captured (the cable stays taut): without it a
 // payload with e > 0 would rebound ever more weakly on the cable and chatter, m/s.
 constexpr double kCaptureSpeed = 1e-3;
+// A rebound that the bodies' relative acceleration would bring back to full length within
+// this time is captured too: the rebounds of a snatch under a vehicle that keeps pulling come
+// ever sooner, and without it they would reach the simulator's chattering limit before their
+// speed fell below kCaptureSpeed, s.
+constexpr double kCaptureTime = 1e-3;
 
 Eigen::Matrix<double, QuadrotorSlungLoadPlant::kNumParameters, 1> ToVector(
     const SlungLoadParameters& p) {
@@ -180,7 +185,15 @@ void QuadrotorSlungLoadPlant::Tighten(Context* context) const {
   // The radial speed, to decide on capture before applying the impact.
   const Vector3d n = x.segment<3>(SlungLoadState::kCableDirection).normalized();
   const double v_r = p.cable_length * n.dot(x.segment<3>(SlungLoadState::kCableRate));
-  const double restitution = (e * v_r < kCaptureSpeed) ? 0.0 : e;
+  double restitution = (e * v_r < kCaptureSpeed) ? 0.0 : e;
+  if (restitution > 0.0 && !IsGrounded(*context)) {
+    // A rebound of speed e v_r against a separating relative acceleration a_r returns after
+    // 2 e v_r / a_r.
+    SlungLoadEvaluation free;
+    Evaluate(*context, &free);
+    const double a_r = n.dot(free.payload_acceleration - free.quadrotor_acceleration);
+    if (2.0 * e * v_r < kCaptureTime * a_r) restitution = 0.0;
+  }
   Eigen::VectorXd& xd = context->get_mutable_discrete_state();
   if (IsGrounded(*context)) {
     // The snatch lifts the payload off when the free impact gives it an upward speed above the

@@ -198,6 +198,23 @@ TEST(CableEventLogTest, GustSlackensTheCableWithUnboundedSteps) {
               0.01 * b["peak_tension"].get<double>());
 }
 
+TEST(CableEventLogTest, ReboundsOfAnElasticSnatchEndCapturedNotChattering) {
+  // The fast descent with restitution 0.5: the vehicle keeps pulling after the snatch, so the
+  // payload's rebounds return ever sooner. Each rebound that would return within 1 ms is
+  // captured; before, the rebounds came 0.07 ms apart and the flight stopped as chattering.
+  Scenario s = LoadScenario(SLUNG_SOURCE_DIR "/examples/scenarios/fast-descent-slack.yaml");
+  s.vehicle.cable_restitution = 0.5;
+  const FlightResult result = RunScenario(s);
+  const nlohmann::json& changes = result.cable["mode_changes"];
+  EXPECT_GE(result.cable["impacts"].get<int>(), 3);
+  ASSERT_FALSE(changes.empty());
+  EXPECT_EQ(changes.back()["mode"], "taut");
+  EXPECT_EQ(result.log.value(result.log.size() - 1, result.log.ColumnIndex("mode")), 0.0);
+  for (size_t i = 1; i < changes.size(); ++i) {
+    EXPECT_GE(changes[i]["time"].get<double>() - changes[i - 1]["time"].get<double>(), 1e-4);
+  }
+}
+
 TEST(CableEventLogTest, ReleaseLeavesTheHookHanging) {
   // After the release the cable carries the hook alone: hovering at the set point at the end,
   // the tension is the hook's weight.
