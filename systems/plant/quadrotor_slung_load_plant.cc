@@ -16,8 +16,10 @@ using StateVector = SlungLoadDynamics::StateVector;
 
 namespace {
 
-// Tension below −kSlackTolerance·m_p·g counts as slack; the margin keeps a cable that is
-// exactly unloaded (free fall) from tripping on round-off.
+// Tension below −kSlackTolerance·m_p·g counts as slack: the cable slackens when the tension
+// falls through that level, stays taut after a snatch unless it is below it, and the taut-mode
+// check allows it. The band keeps a cable at exactly zero tension (free fall, a payload held up
+// by a force equal to its weight) from flipping between taut and slack on round-off.
 constexpr double kSlackTolerance = 1e-9;
 // A rebound slower than this after an impact is captured (the cable stays taut): without it a
 // payload with e > 0 would rebound ever more weakly on the cable and chatter, m/s.
@@ -28,6 +30,11 @@ constexpr double kCaptureSpeed = 1e-3;
 // negative, above 2^52 the vehicle's mass vanishes in m_q + m_p and it cannot move at all.
 // No vehicle carries a million times its own mass: beyond that ratio it is an input error.
 constexpr double kMaxPayloadToVehicleMass = 1e6;
+// A rebound that the bodies' relative acceleration would bring back to full length within
+// this time is captured too: the rebounds of a snatch under a vehicle that keeps pulling come
+// ever sooner, and without it they would reach the simulator's chattering limit before their
+// speed fell below kCaptureSpeed, s.
+constexpr double kCaptureTime = 1e-3;
 
 Eigen::Matrix<double, QuadrotorSlungLoadPlant::kNumParameters, 1> ToVector(
     const SlungLoadParameters& p) {
@@ -154,10 +161,15 @@ double QuadrotorSlungLoadPlant::dissipated_energy(const Context& context) const 
   return context.get_discrete_state()[kDissipatedEnergy];
 }
 
+bool QuadrotorSlungLoadPlant::IsBelowSlackLevel(const Context& context) const {
+  const VectorXd& p = context.get_numeric_parameters();
+  return tension_output().Eval(context)[0] < -kSlackTolerance * p[kPayloadMass] * p[kGravity];
+}
+
 double QuadrotorSlungLoadPlant::SlackeningGuard(const Context& context) const {
   if (IsSlack(context)) return 1.0;
   const VectorXd& p = context.get_numeric_parameters();
-  return tension_output().Eval(context)[0] / (p[kPayloadMass] * p[kGravity]);
+  return tension_output().Eval(context)[0] / (p[kPayloadMass] * p[kGravity]) + kSlackTolerance;
 }
 
 double QuadrotorSlungLoadPlant::TighteningGuard(const Context& context) const {
@@ -179,7 +191,15 @@ void QuadrotorSlungLoadPlant::Tighten(Context* context) const {
   // The radial speed, to decide on capture before applying the impact.
   const Vector3d n = x.segment<3>(SlungLoadState::kCableDirection).normalized();
   const double v_r = p.cable_length * n.dot(x.segment<3>(SlungLoadState::kCableRate));
-  const double restitution = (e * v_r < kCaptureSpeed) ? 0.0 : e;
+  double restitution = (e * v_r < kCaptureSpeed) ? 0.0 : e;
+  if (restitution > 0.0 && !IsGrounded(*context)) {
+    // A rebound of speed e v_r against a separating relative acceleration a_r returns after
+    // 2 e v_r / a_r.
+    SlungLoadEvaluation free;
+    Evaluate(*context, &free);
+    const double a_r = n.dot(free.payload_acceleration - free.quadrotor_acceleration);
+    if (2.0 * e * v_r < kCaptureTime * a_r) restitution = 0.0;
+  }
   Eigen::VectorXd& xd = context->get_mutable_discrete_state();
   if (IsGrounded(*context)) {
     // The snatch lifts the payload off when the free impact gives it an upward speed above the
@@ -215,7 +235,7 @@ void QuadrotorSlungLoadPlant::Tighten(Context* context) const {
   // The cable is taut afterwards only if it then pulls; else the bodies drift back together.
   context->SetContinuousState(HybridCable::ToTaut(x));
   xd[kMode] = static_cast<double>(CableMode::kTaut);
-  if (tension_output().Eval(*context)[0] < 0.0) {
+  if (IsBelowSlackLevel(*context)) {
     context->get_mutable_discrete_state()[kMode] = static_cast<double>(CableMode::kSlack);
   }
 }
@@ -274,7 +294,7 @@ void QuadrotorSlungLoadPlant::Land(Context* context) const {
 void QuadrotorSlungLoadPlant::LiftOff(Context* context) const {
   context->get_mutable_discrete_state()[kGrounded] = 0.0;
   context->SetContinuousState(SlungLoadDynamics::Normalized(context->get_continuous_state()));
-  if (tension_output().Eval(*context)[0] < 0.0) {
+  if (IsBelowSlackLevel(*context)) {
     context->get_mutable_discrete_state()[kMode] = static_cast<double>(CableMode::kSlack);
   }
 }
@@ -283,7 +303,7 @@ void QuadrotorSlungLoadPlant::SettleOnGround(Context* context) const {
   context->SetContinuousState(SlungLoadDynamics::Normalized(context->get_continuous_state()));
   Eigen::VectorXd& xd = context->get_mutable_discrete_state();
   xd[kMode] = static_cast<double>(CableMode::kTaut);
-  if (tension_output().Eval(*context)[0] < 0.0) {
+  if (IsBelowSlackLevel(*context)) {
     context->get_mutable_discrete_state()[kMode] = static_cast<double>(CableMode::kSlack);
   }
 }
