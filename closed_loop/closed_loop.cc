@@ -17,7 +17,6 @@
 #include "systems/estimators/mass_estimator.h"
 #include "systems/estimators/swing_kalman_filter.h"
 #include "systems/framework/diagram_builder.h"
-#include "systems/primitives/adder.h"
 #include "systems/primitives/constant_vector_source.h"
 #include "systems/primitives/zero_order_hold.h"
 #include "systems/sensors/state_sensor.h"
@@ -131,22 +130,25 @@ void AddPositionController(Wiring* w) {
 
 void AddEstimatorAndAttitude(Wiring* w) {
   const Scenario& s = w->s;
+  // The disturbance-adaptive controller holds both estimates while the rotors saturate (whatever
+  // rotors.freeze_estimator_when_saturated says) and while the cable is slack (whatever
+  // controller.hold_estimate_when_slack says).
+  const bool adaptive = s.controller == ControllerType::kDisturbanceAdaptive;
+  w->freeze_estimator = s.rotors.enabled && (s.rotors.freeze_estimator_when_saturated || adaptive);
+  const bool hold_when_slack = s.hold_estimate_when_slack || adaptive;
   MassEstimatorOptions estimator_options;
   estimator_options.initial_estimate = s.initial_mass_estimate;
   estimator_options.max_estimate = s.max_mass_estimate;
-  estimator_options.freeze_input = s.rotors.enabled && s.rotors.freeze_estimator_when_saturated;
-  // The disturbance-adaptive controller also holds both estimates while the cable is slack.
-  const bool adaptive = s.controller == ControllerType::kDisturbanceAdaptive;
-  if (adaptive) estimator_options.freeze_input = true;
-  w->freeze_estimator = estimator_options.freeze_input;
-  estimator_options.cable_taut_input = s.hold_estimate_when_slack;
+  estimator_options.freeze_input = w->freeze_estimator;
+  estimator_options.cable_taut_input = hold_when_slack;
   w->estimator = w->builder.AddSystem<MassEstimator>(*s.gain_schedule, estimator_options);
   if (adaptive) {
     DisturbanceEstimatorParameters parameters = s.disturbance_estimator;
-    parameters.freeze_input = true;
+    parameters.freeze_input = w->freeze_estimator;
+    parameters.cable_taut_input = true;
     w->disturbance_estimator = w->builder.AddSystem<DisturbanceEstimator>(parameters);
   }
-  if (s.hold_estimate_when_slack) {
+  if (hold_when_slack) {
     // The load cell's "cable taut" flag: sampled with the sensors in a sampled loop; in the
     // continuous loop read as it is (it changes only at the plant's events, so unlike the
     // saturation flag it cannot chatter; docs/real-conditions.md).
@@ -159,6 +161,9 @@ void AddEstimatorAndAttitude(Wiring* w) {
       taut = &check->GetOutputPort("y");
     }
     w->builder.Connect(*taut, w->estimator->GetInputPort("cable_taut"));
+    if (w->disturbance_estimator != nullptr) {
+      w->builder.Connect(*taut, w->disturbance_estimator->GetInputPort("cable_taut"));
+    }
   }
 
   GeometricAttitudeControllerOptions attitude_options;
@@ -284,25 +289,14 @@ void AddActuators(Wiring* w) {
   w->rotors = rotors;
 }
 
-// What holds the estimates: the sampled saturation flag, and for the disturbance-adaptive
-// controller also the cable mode (non-zero while slack or on the ground; it changes only at
-// events, so it cannot chatter). Either one above 0.5 holds. The mass estimate is also held
-// while slack through its cable_taut input.
+// The sampled saturation flag holds the estimates while a rotor is at its limit (the cable's
+// hold is wired with the estimators).
 void ConnectEstimatorFreeze(Wiring* w) {
-  DiagramBuilder& builder = w->builder;
-  const OutputPort* freeze = w->freeze;
+  if (w->freeze == nullptr) return;
+  w->builder.Connect(*w->freeze, w->estimator->GetInputPort("freeze"));
   if (w->disturbance_estimator != nullptr) {
-    if (freeze != nullptr) {
-      auto* either = builder.AddSystem<Adder>(2, 1, "estimator_hold");
-      builder.Connect(*freeze, either->GetInputPort("u0"));
-      builder.Connect(w->plant->mode_output(), either->GetInputPort("u1"));
-      freeze = &either->GetOutputPort("sum");
-    } else {
-      freeze = &w->plant->mode_output();
-    }
-    builder.Connect(*freeze, w->disturbance_estimator->GetInputPort("freeze"));
+    w->builder.Connect(*w->freeze, w->disturbance_estimator->GetInputPort("freeze"));
   }
-  if (freeze != nullptr) builder.Connect(*freeze, w->estimator->GetInputPort("freeze"));
 }
 
 void ConnectControllersAndPlant(Wiring* w) {
@@ -331,7 +325,8 @@ void ConnectControllersAndPlant(Wiring* w) {
 const VectorLogSink* AddLogging(Wiring* w) {
   DiagramBuilder& builder = w->builder;
   const QuadrotorSlungLoadPlant& plant = *w->plant;
-  auto* channels = builder.AddSystem<FlightLogChannels>();
+  const bool adaptive = w->disturbance_estimator != nullptr;
+  auto* channels = builder.AddSystem<FlightLogChannels>(adaptive);
   builder.Connect(plant.state_output(), channels->GetInputPort("state"));
   builder.Connect(plant.swing_output(), channels->GetInputPort("swing"));
   builder.Connect(plant.payload_output(), channels->GetInputPort("payload"));
@@ -358,7 +353,11 @@ const VectorLogSink* AddLogging(Wiring* w) {
                 ->get_output_port();
   }
   builder.Connect(*wind, channels->GetInputPort("wind"));
-  const auto& labels = FlightLogChannels::ChannelLabels();
+  if (adaptive) {
+    builder.Connect(w->disturbance_estimator->GetOutputPort("disturbance_estimate"),
+                    channels->GetInputPort("disturbance_estimate"));
+  }
+  const auto& labels = FlightLogChannels::ChannelLabels(adaptive);
   auto* logger = builder.AddSystem<VectorLogSink>(static_cast<int>(labels.size()), w->s.log_period,
                                                   labels, "logger");
   builder.Connect(channels->get_output_port(), logger->get_input_port());

@@ -54,6 +54,9 @@ const std::vector<FlightLogChannelDoc>& FlightLogChannelDocs() {
       {"alpha_dot_seen", "rad/s", "cable", "rate of α as the position controller sees it"},
       {"beta_dot_seen", "rad/s", "cable", "rate of β as the position controller sees it"},
       {"mode", "", "—", "cable mode: 0 taut, 1 slack, 2 payload on the ground with the cable slack, 3 on the ground with the cable taut (tension below the weight) (docs/model.md, slack cable)"},
+      {"d_hat_x", "m/s²", "inertial", "only with `controller.type: disturbance_adaptive`: the external-force estimate δ̂ ≈ F_e/m_q it cancels (docs/disturbance.md §2); held while the rotors saturate or the cable is slack"},
+      {"d_hat_y", "m/s²", "inertial", "only with `controller.type: disturbance_adaptive`: δ̂"},
+      {"d_hat_z", "m/s²", "inertial", "only with `controller.type: disturbance_adaptive`: δ̂ (0 unless `controller.disturbance.rate` has a vertical rate)"},
   };
   // clang-format on
   return docs;

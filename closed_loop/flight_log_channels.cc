@@ -5,7 +5,7 @@
 
 namespace slung {
 
-const std::vector<std::string>& FlightLogChannels::ChannelLabels() {
+const std::vector<std::string>& FlightLogChannels::ChannelLabels(bool disturbance_estimate) {
   // clang-format off
   static const std::vector<std::string> labels = {
       "x", "y", "z", "vx", "vy", "vz", "alpha", "beta", "alpha_dot", "beta_dot",
@@ -15,10 +15,16 @@ const std::vector<std::string>& FlightLogChannels::ChannelLabels() {
       "thrust_produced", "rotor_saturated", "wind_x", "wind_y", "wind_z",
       "alpha_seen", "beta_seen", "alpha_dot_seen", "beta_dot_seen", "mode"};
   // clang-format on
-  return labels;
+  static const std::vector<std::string> with_estimate = [] {
+    std::vector<std::string> all = labels;
+    all.insert(all.end(), {"d_hat_x", "d_hat_y", "d_hat_z"});
+    return all;
+  }();
+  return disturbance_estimate ? with_estimate : labels;
 }
 
-FlightLogChannels::FlightLogChannels() : LeafSystem("flight_log_channels") {
+FlightLogChannels::FlightLogChannels(bool disturbance_estimate)
+    : LeafSystem("flight_log_channels") {
   DeclareVectorInputPort("state", SlungLoadState::kSize);
   DeclareVectorInputPort("swing", 4);
   DeclareVectorInputPort("payload", 6);
@@ -33,7 +39,10 @@ FlightLogChannels::FlightLogChannels() : LeafSystem("flight_log_channels") {
   DeclareVectorInputPort("wind", 3);
   DeclareVectorInputPort("measured_state", SlungLoadState::kSize);
   DeclareVectorInputPort("mode", 1);
-  DeclareVectorOutputPort("channels", static_cast<int>(ChannelLabels().size()),
+  if (disturbance_estimate) {
+    disturbance_port_ = DeclareVectorInputPort("disturbance_estimate", 3).index();
+  }
+  DeclareVectorOutputPort("channels", static_cast<int>(ChannelLabels(disturbance_estimate).size()),
                           &FlightLogChannels::CalcChannels, DirectFeedthrough::kYes);
 }
 
@@ -65,6 +74,7 @@ void FlightLogChannels::CalcChannels(const Context& context, Eigen::VectorXd* ou
   y.segment<4>(43) = SlungLoadDynamics::SwingFromCable(seen.segment<3>(S::kCableDirection),
                                                        seen.segment<3>(S::kCableRate));
   y[47] = get_input_port(13).Eval(context)[0];
+  if (disturbance_port_ >= 0) y.segment<3>(48) = get_input_port(disturbance_port_).Eval(context);
 }
 
 }  // namespace slung

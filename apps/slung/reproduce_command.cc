@@ -18,6 +18,7 @@
 #include "reports/reproduction.h"
 #include "reports/reproduction_report.h"
 #include "reports/schedule_comparison.h"
+#include "reports/wind_comparison_report.h"
 
 namespace slung::cli {
 namespace {
@@ -37,9 +38,9 @@ std::string FindDefaultDesignedSchedule() {
   return fs::is_regular_file(candidate, ec) ? candidate.string() : "";
 }
 
-// The real-condition example scenarios: examples/scenarios/ in the working directory, else in
-// the source tree of a build-tree binary; empty if neither has all of them.
-std::vector<std::string> FindRealConditionExamples() {
+// The example scenarios `names`: examples/scenarios/ in the working directory, else in the
+// source tree of a build-tree binary; empty if neither has all of them.
+std::vector<std::string> FindExamples(const std::vector<std::string>& names) {
   namespace fs = std::filesystem;
   std::vector<fs::path> roots = {fs::path(".")};
   std::error_code ec;
@@ -47,11 +48,11 @@ std::vector<std::string> FindRealConditionExamples() {
   if (!ec) roots.push_back(exe.parent_path().parent_path().parent_path());
   for (const fs::path& root : roots) {
     std::vector<std::string> files;
-    for (const std::string& name : RealConditionsExampleNames()) {
+    for (const std::string& name : names) {
       const fs::path file = root / "examples" / "scenarios" / (name + ".yaml");
       if (fs::is_regular_file(file, ec)) files.push_back(file.lexically_normal().string());
     }
-    if (files.size() == RealConditionsExampleNames().size()) return files;
+    if (files.size() == names.size()) return files;
   }
   return {};
 }
@@ -69,6 +70,7 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
     bool no_design = false;
     std::vector<std::string> conditions;
     bool no_conditions = false;
+    bool no_wind = false;
   };
   auto options = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -107,6 +109,9 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
                   "the source tree)");
   cmd->add_flag("--no-conditions", options->no_conditions,
                 "Leave out the real-flight-conditions section");
+  cmd->add_flag("--no-wind", options->no_wind,
+                "Leave out the section comparing var_param, disturbance_adaptive and smc in "
+                "wind (examples/scenarios/{steady-wind-disturbance-adaptive,gusty-wind}.yaml)");
   cmd->add_flag("--quiet,-q", options->quiet, "Print only errors and the report's path");
   cmd->footer(
       "Example (the paper's four cases, a few minutes on 2 cores):\n  slung reproduce --out "
@@ -143,10 +148,13 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
     }
     std::vector<std::string> condition_files = options->conditions;
     if (condition_files.empty() && !options->no_conditions) {
-      condition_files = FindRealConditionExamples();
+      condition_files = FindExamples(RealConditionsExampleNames());
     }
+    const std::vector<std::string> wind_files =
+        options->no_wind ? std::vector<std::string>{} : FindExamples(WindComparisonExampleNames());
     // Read the scenarios before flying anything: a bad file is bad input (exit 2).
     for (const std::string& file : condition_files) LoadScenario(file);
+    for (const std::string& file : wind_files) LoadScenario(file);
     // Everything is written under a staging directory and moved into --out at the end.
     StagedOutput output(options->out);
     const std::string dir = output.staging();
@@ -202,6 +210,17 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
           "directory nor in the source tree; pass them with --conditions FILE...";
       report.sections.push_back(SkippedRealConditionsSection(why));
       if (!options->quiet) std::printf("real-conditions section skipped: %s\n", why.c_str());
+    }
+    if (!wind_files.empty()) {
+      const std::vector<WindComparisonFlight> flights =
+          RunWindComparison(wind_files, options->jobs, progress);
+      report.sections.push_back(WindComparisonSection(flights, dir, !options->no_figures));
+    } else if (!options->no_wind) {
+      const std::string why =
+          "the wind scenarios (examples/scenarios/) were found neither in the working directory "
+          "nor in the source tree";
+      report.sections.push_back(SkippedWindComparisonSection(why));
+      if (!options->quiet) std::printf("wind section skipped: %s\n", why.c_str());
     }
     const ReportFiles files = WriteReproductionReport(cases, dir, report);
     // Counted before the commit moves them.

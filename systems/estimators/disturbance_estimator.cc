@@ -27,6 +27,7 @@ DisturbanceEstimator::DisturbanceEstimator(const DisturbanceEstimatorParameters&
   DeclareContinuousState(Eigen::VectorXd::Zero(3));
   uq_port_ = DeclareVectorInputPort("u_q", 3).index();
   if (p.freeze_input) freeze_port_ = DeclareVectorInputPort("freeze", 1).index();
+  if (p.cable_taut_input) cable_taut_port_ = DeclareVectorInputPort("cable_taut", 1).index();
   DeclareVectorOutputPort("disturbance_estimate", 3, &DisturbanceEstimator::CalcEstimate,
                           DirectFeedthrough::kNo);
 }
@@ -49,7 +50,10 @@ void DisturbanceEstimator::DoCalcTimeDerivatives(const Context& context,
                                                  Eigen::Ref<Eigen::VectorXd> derivatives) const {
   const Eigen::Vector3d estimate = context.get_continuous_state().head<3>();
   const Eigen::Vector3d u_q = get_input_port(uq_port_).Eval(context).head<3>();
-  const bool frozen = freeze_port_ >= 0 && get_input_port(freeze_port_).Eval(context)(0) > 0.5;
+  const bool saturated = freeze_port_ >= 0 && get_input_port(freeze_port_).Eval(context)(0) > 0.5;
+  const bool slack =
+      cable_taut_port_ >= 0 && get_input_port(cable_taut_port_).Eval(context)(0) < 0.5;
+  const bool frozen = saturated || slack;
   derivatives.head<3>() = EstimateRate(estimate, u_q, frozen);
 }
 

@@ -17,8 +17,11 @@ struct DisturbanceEstimatorParameters {
   Eigen::Vector3d leakage = Eigen::Vector3d(0.0, 0.0, 1.0);
   /// Bound on every component, |δ̂_i| ≤ a_max, m/s².
   double max_acceleration = 5.0;
-  /// Adds input "freeze" (1): while its value is > 0.5 the estimate is held.
+  /// Adds input "freeze" (1): while its value is > 0.5 (rotors saturated) the estimate is held.
   bool freeze_input = false;
+  /// Adds input "cable_taut" (1): while its value is < 0.5 (the cable is slack, in the air or
+  /// with the payload on the ground) the estimate is held.
+  bool cable_taut_input = false;
 };
 
 /// Adaptive estimate of the external disturbance as an acceleration, δ̂ ≈ g_q F_e (m/s²),
@@ -27,10 +30,12 @@ struct DisturbanceEstimatorParameters {
 /// the Lyapunov update of the error system ë_p = u_q + (δ − δ̂) + …, run alongside the mass
 /// estimate (69), which integrates the same u_q,z. The bound works like the mass estimate's
 /// clamp: a component's derivative is zero at the bound when it points outward, and the output
-/// is the clamped state. While "freeze" is set (rotors saturated, cable slack) δ̂ is held.
+/// is the clamped state. While "freeze" is set (rotors saturated) or "cable_taut" is clear (the
+/// cable slack: u_q,z then says nothing about the forces on the vehicle) δ̂ is held.
 ///
-/// Input "u_q" (3, m/s²), optionally "freeze" (1). Output "disturbance_estimate" (3, m/s²; no
-/// direct feedthrough). Continuous state: δ̂ (3), starting at zero.
+/// Input "u_q" (3, m/s²), optionally "freeze" (1) and "cable_taut" (1). Output
+/// "disturbance_estimate" (3, m/s²; no direct feedthrough). Continuous state: δ̂ (3), starting at
+/// zero.
 class DisturbanceEstimator final : public LeafSystem {
  public:
   /// Throws std::invalid_argument for a negative or non-finite rate or leakage, a vertical
@@ -52,6 +57,7 @@ class DisturbanceEstimator final : public LeafSystem {
   DisturbanceEstimatorParameters parameters_;
   int uq_port_ = -1;
   int freeze_port_ = -1;
+  int cable_taut_port_ = -1;
 };
 
 }  // namespace slung

@@ -16,6 +16,7 @@
 #include "systems/estimators/disturbance_estimator.h"
 #include "systems/plant/slung_load_dynamics.h"
 #include "systems/simulation/simulator.h"
+#include "tests/common/allocation_counter.h"
 
 namespace slung {
 namespace {
@@ -49,6 +50,32 @@ TEST(DisturbanceEstimatorTest, RateLawBoundAndHold) {
   p.leakage.z() = 1.0;
   p.rate.x() = -1.0;
   EXPECT_THROW(DisturbanceEstimator{p}, std::invalid_argument);
+}
+
+TEST(DisturbanceEstimatorTest, SaturationAndASlackCableEachHoldTheEstimate) {
+  DisturbanceEstimatorParameters p;
+  p.freeze_input = true;
+  p.cable_taut_input = true;
+  const DisturbanceEstimator e(p);
+  auto context = e.CreateDefaultContext();
+  const Eigen::Vector3d u(0.4, -0.2, 0.1);
+  e.GetInputPort("u_q").FixValue(context.get(), u);
+  Eigen::VectorXd rate(3);
+  // Each of the four flag combinations: only "not saturated and taut" adapts.
+  for (const double freeze : {0.0, 1.0}) {
+    for (const double taut : {0.0, 1.0}) {
+      e.GetInputPort("freeze").FixValue(context.get(), freeze);
+      e.GetInputPort("cable_taut").FixValue(context.get(), taut);
+      e.CalcTimeDerivatives(*context, rate);
+      const bool adapts = freeze < 0.5 && taut > 0.5;
+      EXPECT_EQ(Eigen::Vector3d(rate), adapts ? e.EstimateRate(Eigen::Vector3d::Zero(), u, false)
+                                              : Eigen::Vector3d::Zero())
+          << "freeze " << freeze << ", taut " << taut;
+    }
+  }
+  // Without the optional inputs there are no such ports.
+  const DisturbanceEstimator plain;
+  EXPECT_EQ(plain.num_input_ports(), 1);
 }
 
 TEST(DisturbanceAdaptiveControlLawTest, IsVarParamMinusTheEstimatedForce) {
@@ -224,33 +251,81 @@ simulation: {duration: 40}
 }
 
 TEST(DisturbanceAdaptiveFlightTest, EstimatesHeldWhileTheCableIsSlack) {
-  // The fast descent of examples/scenarios/fast-descent-slack.yaml slackens the cable: neither
-  // m̂ nor δ̂ may move while it is slack.
-  Scenario s =
-      LoadScenario(std::string(SLUNG_SOURCE_DIR) + "/examples/scenarios/fast-descent-slack.yaml");
-  s.controller = ControllerType::kDisturbanceAdaptive;
-  s.disturbance_estimator.rate = Eigen::Vector3d(1.0, 1.0, 1.0);
-  ClosedLoop loop = BuildClosedLoop(s, false);
+  // The fast descent of examples/scenarios/fast-descent-slack.yaml slackens the cable in the
+  // air; pickup-from-ground.yaml starts with the payload on the ground and the cable slack.
+  // Neither m̂ nor δ̂ may move while the cable is slack, even with
+  // controller.hold_estimate_when_slack off: this controller always holds them.
+  for (const char* file : {"fast-descent-slack.yaml", "pickup-from-ground.yaml"}) {
+    Scenario s = LoadScenario(std::string(SLUNG_SOURCE_DIR) + "/examples/scenarios/" + file);
+    s.hold_estimate_when_slack = false;
+    s.controller = ControllerType::kDisturbanceAdaptive;
+    s.disturbance_estimator.rate = Eigen::Vector3d(1.0, 1.0, 1.0);
+    ClosedLoop loop = BuildClosedLoop(s, false);
+    Simulator simulator(*loop.diagram, nullptr, s.integrator);
+    int slack_steps = 0, moved_while_slack = 0, moved_while_taut = 0;
+    Eigen::Vector4d last = Eigen::Vector4d::Zero();
+    bool slack_before = false;
+    simulator.set_monitor([&](const Context& root) {
+      Eigen::Vector4d estimates;
+      estimates << loop.diagram->GetSubsystemContext(*loop.mass_estimator, root)
+                       .get_continuous_state()(0),
+          loop.diagram->GetSubsystemContext(*loop.disturbance_estimator, root)
+              .get_continuous_state();
+      const bool slack = loop.plant->cable_taut_output().Eval(
+                             loop.diagram->GetSubsystemContext(*loop.plant, root))(0) < 0.5;
+      const bool moved = (estimates - last).norm() > 1e-12;
+      if (slack && slack_before && moved) ++moved_while_slack;
+      if (!slack && !slack_before && moved) ++moved_while_taut;
+      slack_steps += slack ? 1 : 0;
+      slack_before = slack;
+      last = estimates;
+    });
+    simulator.Initialize();
+    simulator.AdvanceTo(s.duration);
+    EXPECT_GT(slack_steps, 0) << file;
+    EXPECT_EQ(moved_while_slack, 0) << file;
+    EXPECT_GT(moved_while_taut, 0) << file;  // the hold is not stuck on
+  }
+}
+
+TEST(DisturbanceAdaptiveFlightTest, RightHandSideOfTheClosedLoopDoesNotAllocate) {
+  if (!test::kAllocationCounting) GTEST_SKIP() << "allocation counting is off under sanitizers";
+  // The built loop in gusty wind with payload drag, drag compensation, a vertical rate and
+  // lagged, saturating rotors: every block CVODE evaluates, wired as `slung simulate` wires it.
+  const Scenario s = ParseScenario(R"(
+payload: {mass: 1.0}
+trajectory: {type: set_point, position: [1, 1, 1]}
+controller:
+  type: disturbance_adaptive
+  drag_compensation: true
+  disturbance: {rate: [1, 1, 1], leakage: [0, 0, 1]}
+rotors: {frame: x, arm_length: 0.17, yaw_coefficient: 0.016, max_thrust: 6.0, time_constant: 0.02}
+wind:
+  mean: [3, 0, 0]
+  turbulence: {sigma: [1.5, 1.5, 0.77], scale_length: [23, 23, 3], airspeed: 3}
+  gusts: [{start: 0, duration: 2, amplitude: 3, direction: [0, 1, 0]}]
+  payload_drag: {enabled: true}
+)",
+                                   "alloc.yaml");
+  ClosedLoop loop = BuildClosedLoop(s, true);
   Simulator simulator(*loop.diagram, nullptr, s.integrator);
-  int slack_steps = 0, moved_while_slack = 0;
-  Eigen::Vector4d last = Eigen::Vector4d::Zero();
-  bool slack_before = false;
-  simulator.set_monitor([&](const Context& root) {
-    Eigen::Vector4d estimates;
-    estimates
-        << loop.diagram->GetSubsystemContext(*loop.mass_estimator, root).get_continuous_state()(0),
-        loop.diagram->GetSubsystemContext(*loop.disturbance_estimator, root).get_continuous_state();
-    const bool slack = loop.plant->mode_output().Eval(
-                           loop.diagram->GetSubsystemContext(*loop.plant, root))(0) > 0.5;
-    if (slack && slack_before && (estimates - last).norm() > 1e-12) ++moved_while_slack;
-    slack_steps += slack ? 1 : 0;
-    slack_before = slack;
-    last = estimates;
-  });
   simulator.Initialize();
-  simulator.AdvanceTo(s.duration);
-  EXPECT_GT(slack_steps, 0);
-  EXPECT_EQ(moved_while_slack, 0);
+  simulator.AdvanceTo(0.5);  // past the first samples: every cache sized, the gust under way
+  Context& root = simulator.get_mutable_context();
+  Eigen::VectorXd xdot(loop.diagram->num_continuous_states());
+  loop.diagram->CalcTimeDerivatives(root, xdot);
+  const Eigen::VectorXd x0 = root.get_continuous_state();
+  double sink = 0.0;
+  const long allocations = test::CountAllocations([&] {
+    for (int i = 0; i < 50; ++i) {
+      root.SetTime(0.5 + 0.01 * i);
+      root.get_mutable_continuous_state()(2) = x0(2) + 0.01 * i;
+      loop.diagram->CalcTimeDerivatives(root, xdot);
+      sink += xdot.sum();
+    }
+  });
+  EXPECT_EQ(allocations, 0);
+  EXPECT_TRUE(std::isfinite(sink));
 }
 
 TEST(DisturbanceAdaptiveKeysTest, BadGainsNameTheKey) {

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -21,9 +22,14 @@ TEST(FlightLogChannelDocsTest, OneRowPerLoggedChannelInOrder) {
     EXPECT_STRNE(d.frame, "") << d.name;
   }
   std::vector<std::string> logged = {"t"};
-  for (const std::string& label : FlightLogChannels::ChannelLabels()) logged.push_back(label);
+  // The last rows are the disturbance-adaptive controller's extra columns.
+  for (const std::string& label : FlightLogChannels::ChannelLabels(true)) logged.push_back(label);
   EXPECT_EQ(documented, logged) << "add the new column's row to closed_loop/"
                                    "flight_log_channel_docs.cc and to docs/outputs.md";
+  const auto& plain = FlightLogChannels::ChannelLabels();
+  const auto& extended = FlightLogChannels::ChannelLabels(true);
+  ASSERT_EQ(extended.size(), plain.size() + 3);
+  EXPECT_TRUE(std::equal(plain.begin(), plain.end(), extended.begin()));
 }
 
 TEST(FlightLogChannelDocsTest, DocsShowTheGeneratedTable) {

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "analysis/metrics.h"
+#include "closed_loop/scenario_runner.h"
+#include "config/scenario.h"
+#include "reports/report_builder.h"
+
+namespace slung {
+
+/// One wind case flown by one controller.
+struct WindComparisonFlight {
+  std::string file;  ///< the scenario file as given
+  std::string
+      controller;  ///< controller.type set on it ("var_param", "disturbance_adaptive", "smc")
+  Scenario scenario;
+  FlightResult result;
+  RunMetrics metrics;
+  std::string failure;  ///< empty if the flight completed; else why (with the time)
+};
+
+/// The wind scenarios of examples/scenarios/ the comparison flies, in report order: the steady
+/// 3 m/s wind at 0.8 kg, the gusty wind at 1 kg.
+const std::vector<std::string>& WindComparisonExampleNames();
+
+/// The controllers compared, in column order: var_param, disturbance_adaptive, smc.
+const std::vector<std::string>& WindComparisonControllers();
+
+/// Loads every file once per controller (as `slung simulate FILE --set controller.type=C`;
+/// ConfigError propagates: bad input) and flies them, `jobs` at a time (0: hardware
+/// concurrency; results do not depend on it). A flight that fails (SimulationError) is kept
+/// with its `failure` text. Flights are ordered file by file, controllers in the order above.
+std::vector<WindComparisonFlight> RunWindComparison(
+    const std::vector<std::string>& files, int jobs,
+    const std::function<void(const std::string&)>& progress = {});
+
+/// The report section "Beyond the paper: the controllers in wind": a table per scenario of
+/// final and steady position error, position IAE, peak swing and the final mass estimate for
+/// each controller, and (with `figures`) DIRECTORY/figures/wind-comparison.png (‖e_p‖ and the
+/// swing from the vertical against time, one row per scenario). Throws FileError if the figure
+/// cannot be written; a gnuplot failure is noted in the text.
+ReportSection WindComparisonSection(const std::vector<WindComparisonFlight>& flights,
+                                    const std::string& directory, bool figures);
+
+/// The section when nothing is flown, stating `reason`.
+ReportSection SkippedWindComparisonSection(const std::string& reason);
+
+/// Title of the sections above.
+inline constexpr const char* kWindComparisonTitle = "Beyond the paper: the controllers in wind";
+
+}  // namespace slung

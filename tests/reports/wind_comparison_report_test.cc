@@ -1,0 +1,69 @@
+// The wind comparison section: every scenario flown by every controller, the steady offset of
+// each law as the theory predicts it, and the same text whatever the thread count.
+#include "reports/wind_comparison_report.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "config/config_error.h"
+
+namespace slung {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::vector<std::string> WindFiles() {
+  std::vector<std::string> files;
+  for (const std::string& name : WindComparisonExampleNames()) {
+    files.push_back(std::string(SLUNG_SOURCE_DIR) + "/examples/scenarios/" + name + ".yaml");
+  }
+  return files;
+}
+
+TEST(WindComparisonReportTest, EveryControllerFliesEveryScenarioWithARow) {
+  const std::vector<WindComparisonFlight> flights = RunWindComparison(WindFiles(), 2);
+  ASSERT_EQ(flights.size(), WindFiles().size() * WindComparisonControllers().size());
+  for (size_t i = 0; i < flights.size(); ++i) {
+    const WindComparisonFlight& f = flights[i];
+    EXPECT_EQ(f.failure, "") << f.file << " " << f.controller;
+    EXPECT_EQ(f.controller, WindComparisonControllers()[i % WindComparisonControllers().size()]);
+    EXPECT_STREQ(ControllerTypeName(f.scenario.controller), f.controller.c_str());
+  }
+  // The steady 3-m/s wind: only the law with a horizontal integrator removes the offset
+  // (docs/disturbance.md §4); the proportional laws keep one of the order of F/(m_q k_p).
+  const WindComparisonFlight& var_param = flights[0];
+  const WindComparisonFlight& adaptive = flights[1];
+  const Eigen::Vector3d w = var_param.scenario.wind.mean;
+  const double force =
+      var_param.scenario.drag_mu1 * w.norm() + var_param.scenario.drag_mu2 * w.squaredNorm();
+  const double offset = force / var_param.scenario.vehicle.quadrotor_mass;  // k_p = 1 (Table 2)
+  EXPECT_GT(var_param.metrics.steady_state_position_error, 0.9 * offset);
+  EXPECT_LT(adaptive.metrics.steady_state_position_error, 0.01 * offset);
+  const ReportSection section = WindComparisonSection(flights, ::testing::TempDir(), false);
+  EXPECT_EQ(section.title, std::string(kWindComparisonTitle));
+  for (const WindComparisonFlight& f : flights) {
+    EXPECT_THAT(section.markdown,
+                HasSubstr("| `" + f.scenario.name + "` | " + f.controller + " |"));
+  }
+  EXPECT_EQ(section.markdown,
+            WindComparisonSection(RunWindComparison(WindFiles(), 1), ::testing::TempDir(), false)
+                .markdown);
+}
+
+TEST(WindComparisonReportTest, BadInputStopsBeforeAnyFlightAndSkippedStatesWhy) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "wind";
+  std::filesystem::create_directories(dir);
+  const std::string bad = (dir / "bad.yaml").string();
+  std::ofstream(bad) << "wind: {mean: [1, 0]}\n";
+  EXPECT_THROW(RunWindComparison({WindFiles()[0], bad}, 1), ConfigError);
+  const ReportSection section = SkippedWindComparisonSection("no scenarios here");
+  EXPECT_EQ(section.markdown, "Skipped: no scenarios here.\n");
+  EXPECT_TRUE(section.figures.empty());
+}
+
+}  // namespace
+}  // namespace slung
