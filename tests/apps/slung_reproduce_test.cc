@@ -101,6 +101,9 @@ TEST_F(SlungReproduceTest, FullRunIsDeterministic) {
   EXPECT_THAT(html, HasSubstr("Summed IAE of the 4 cases"));
   EXPECT_THAT(html, HasSubstr("Table 2: NOT certified"));
   EXPECT_THAT(first.output, HasSubstr("design section: summed IAE"));
+  // The wind comparison: both wind scenarios, each by the three controllers.
+  EXPECT_THAT(html, HasSubstr("<h2>Beyond the paper: the controllers in wind</h2>"));
+  EXPECT_THAT(first.output, HasSubstr("wind: gusty-wind smc done"));
   if (!fs::exists(fs::path(Out("a")) / "figures")) {
     EXPECT_THAT(first.output, HasSubstr("warning"));  // no gnuplot on this machine
   } else {

@@ -85,7 +85,8 @@ TEST_F(SweepCommandTest, ShippedExamplesRunAsIs) {
     EXPECT_TRUE(fs::exists(Out("grid") + "/plots/vs_payload_mass.png"));
   }
   // The larger examples: valid as shipped and flying (a few flights each, to stay fast).
-  for (const char* example : {"p2p-monte-carlo.yaml", "gusty-wind-intensity.yaml"}) {
+  for (const char* example :
+       {"p2p-monte-carlo.yaml", "gusty-wind-intensity.yaml", "wind-direction-speed.yaml"}) {
     const CommandResult part = Slung("sweep " + source + "/examples/sweeps/" + example + " --out " +
                                      Out(example) + " --limit 2 --quiet");
     ASSERT_EQ(part.exit_code, 0) << example << "\n" << part.output;
