@@ -40,7 +40,6 @@ struct Flight {
   FlightResult result;
   nlohmann::json summary;
   std::vector<std::string> warnings;
-  std::vector<double> rows;  // the log's rows, for numpy (LogArrays)
 };
 
 double ThreadCpuSeconds() {
@@ -111,23 +110,17 @@ std::unique_ptr<Flight> Fly(const ScenarioHandle& h) {
   return flight;
 }
 
-// The log: "t" and every trajectory.csv column. "t" is a view of the recorded times; the
-// channels are strided views into one row-major copy of the recorded rows, made once per
-// flight (TimeSeries offers its rows only by value). Views keep the flight alive.
+// The log: "t" and every trajectory.csv column, as views of the recorded TimeSeries (no
+// copy): "t" of its times, each channel a strided view of its row-major values. Views keep the
+// flight alive.
 py::dict LogArrays(py::object self) {
   Flight& flight = self.cast<Flight&>();
   const TimeSeries& log = flight.result.log;
-  if (flight.rows.size() != static_cast<size_t>(log.size()) * log.width()) {
-    flight.rows.resize(static_cast<size_t>(log.size()) * log.width());
-    for (int k = 0; k < log.size(); ++k) {
-      for (int c = 0; c < log.width(); ++c) flight.rows[k * log.width() + c] = log.value(k, c);
-    }
-  }
   py::dict out;
   out["t"] = DoubleView(log.times().data(), log.size(), 1, self);
   for (int c = 0; c < log.width(); ++c) {
     out[py::str(log.labels()[c])] =
-        DoubleView(flight.rows.data() + c, log.size(), log.width(), self);
+        DoubleView(log.values().data() + c, log.size(), log.width(), self);
   }
   return out;
 }

@@ -30,6 +30,8 @@ class TimeSeries {
   double value(int k, int column) const { return data_[static_cast<size_t>(k) * width_ + column]; }
   Eigen::VectorXd row(int k) const;
   const std::vector<double>& times() const { return times_; }
+  /// Every sample's values, row-major: value(k, c) is values()[k * width() + c].
+  const std::vector<double>& values() const { return data_; }
   /// One channel over all samples.
   Eigen::VectorXd Column(int column) const;
   Eigen::VectorXd Column(const std::string& label) const { return Column(ColumnIndex(label)); }

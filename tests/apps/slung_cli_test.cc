@@ -157,16 +157,26 @@ TEST_F(SlungCliTest, OutputsRecordTheVersion) {
   EXPECT_EQ(Json(certificate)["slung"]["version"], ProjectVersion());
 }
 
+// The columns of every controller's flights together are the documented ones (the
+// disturbance-adaptive controller adds its estimate's).
 TEST_F(SlungCliTest, OutputsMdDocumentsEveryColumnAndKey) {
   const fs::path out = dir_ / "out";
-  const CommandResult run = Slung("simulate examples/scenarios/noisy-sensors.yaml -q --out " +
-                                  out.string() + " --set simulation.duration=1");
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  const std::string csv = Slurp(out / "trajectory.csv");
   std::set<std::string> columns;
-  std::istringstream header(csv.substr(0, csv.find('\n')));
-  for (std::string c; std::getline(header, c, ',');) columns.insert(c);
+  for (const char* controller : {"var_param", "disturbance_adaptive"}) {
+    const fs::path dir = dir_ / controller;
+    const CommandResult run =
+        Slung("simulate examples/scenarios/noisy-sensors.yaml -q --out " + dir.string() +
+              " --set simulation.duration=1 --set " + "controller.type=" + controller);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const std::string csv = Slurp(dir / "trajectory.csv");
+    std::istringstream header(csv.substr(0, csv.find('\n')));
+    for (std::string c; std::getline(header, c, ',');) columns.insert(c);
+  }
   EXPECT_EQ(columns, DocumentedNames("| column | unit | frame | meaning |"));
+  ASSERT_EQ(Slung("simulate examples/scenarios/noisy-sensors.yaml -q --out " + out.string() +
+                  " --set simulation.duration=1")
+                .exit_code,
+            0);
   std::set<std::string> keys;
   CollectKeys(Json(out / "summary.json"), "", &keys);
   EXPECT_EQ(keys, DocumentedNames("| key | unit | meaning |"));

@@ -366,6 +366,7 @@ TEST_F(SlungVerifyTest, RegionOfAttractionIsEmpiricalAndValidated) {
   }
   EXPECT_LT(r["largest_recovered_offset"]["beta"]["offset"].get<double>(), 1.5);
   EXPECT_FALSE(r["largest_recovered_offset"]["beta"]["unbounded"].get<bool>());
+  fs::remove(Json());
   EXPECT_THAT(ExpectBadInput(kPaper + " --region-of-attraction -1"),
               HasSubstr("--region-of-attraction"));
   EXPECT_THAT(ExpectBadInput(kPaper + " --region-of-attraction abc"),
