@@ -24,17 +24,6 @@ std::vector<double> Grid(double lo, double hi, double step) {
   return masses;
 }
 
-FullLoopParameters NominalOf(const Scenario& s) {
-  FullLoopParameters p;
-  p.quadrotor_mass = p.assumed_quadrotor_mass = s.vehicle.quadrotor_mass;
-  p.cable_length = p.assumed_cable_length = s.vehicle.cable_length;
-  p.gravity = s.vehicle.gravity;
-  p.inertia_diagonal = s.vehicle.inertia_diagonal;
-  p.attitude_frequency = s.attitude_natural_frequency;
-  p.attitude_damping = s.attitude_damping_ratio;
-  return p;
-}
-
 ScheduleGuarantees Certify(const std::string& name, std::shared_ptr<const GainSchedule> schedule,
                            const FullLoopParameters& nominal, const GuaranteesOptions& o) {
   ScheduleGuarantees g;
@@ -385,7 +374,7 @@ Guarantees ComputeGuarantees(const std::vector<ReproductionCase>& flown,
   Guarantees g;
   g.options = o;
   const Scenario& first = flown.front().var_param.scenario;
-  g.nominal = NominalOf(first);
+  g.nominal = NominalFullLoop(first);
   g.initial_estimate = first.initial_mass_estimate;
   if (!first.gain_schedule) throw std::invalid_argument("ComputeGuarantees: no schedule flown");
   g.schedules.push_back(Certify("Table 2", first.gain_schedule, g.nominal, o));
@@ -415,6 +404,17 @@ ReportSection GuaranteesSection(const Guarantees& g, const std::string& report_d
   WriteFigure(g, report_directory, figures, md, &section);
   section.markdown = md.str();
   return section;
+}
+
+FullLoopParameters NominalFullLoop(const Scenario& s) {
+  FullLoopParameters p;
+  p.quadrotor_mass = p.assumed_quadrotor_mass = s.vehicle.quadrotor_mass;
+  p.cable_length = p.assumed_cable_length = s.vehicle.cable_length;
+  p.gravity = s.vehicle.gravity;
+  p.inertia_diagonal = s.vehicle.inertia_diagonal;
+  p.attitude_frequency = s.attitude_natural_frequency;
+  p.attitude_damping = s.attitude_damping_ratio;
+  return p;
 }
 
 }  // namespace slung

@@ -204,6 +204,18 @@ const std::vector<std::string>& RealConditionsExampleNames() {
   return names;
 }
 
+std::string FlyAndMeasure(const Scenario& scenario, FlightResult* result, RunMetrics* metrics) {
+  try {
+    *result = RunScenario(scenario);
+    MetricsOptions options;
+    options.payload_mass = scenario.final_payload_mass();
+    *metrics = ComputeRunMetrics(result->log, options);
+  } catch (const SimulationError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 std::vector<RealConditionsFlight> RunRealConditions(
     const std::vector<std::string>& files, int jobs,
     const std::function<void(const std::string&)>& progress) {
@@ -215,14 +227,7 @@ std::vector<RealConditionsFlight> RunRealConditions(
   std::mutex mutex;
   ParallelFor(static_cast<int>(flights.size()), jobs, [&](int i) {
     RealConditionsFlight& f = flights[i];
-    try {
-      f.result = RunScenario(f.scenario);
-      MetricsOptions options;
-      options.payload_mass = f.scenario.final_payload_mass();
-      f.metrics = ComputeRunMetrics(f.result.log, options);
-    } catch (const SimulationError& e) {
-      f.failure = e.what();
-    }
+    f.failure = FlyAndMeasure(f.scenario, &f.result, &f.metrics);
     if (progress) {
       std::lock_guard<std::mutex> lock(mutex);
       progress("conditions: " + f.scenario.name + (f.failure.empty() ? " done" : " FAILED"));

@@ -20,6 +20,10 @@ struct RealConditionsFlight {
   std::string failure;  ///< empty if the flight completed; else why (with the time)
 };
 
+/// Flies `scenario` into `result` and computes its `metrics` (payload mass: the final one);
+/// returns "" or, if the flight fails (SimulationError), why, with the time.
+std::string FlyAndMeasure(const Scenario& scenario, FlightResult* result, RunMetrics* metrics);
+
 /// The example scenarios of real flight conditions shipped in examples/scenarios/, in report
 /// order: gusty wind, payload pick-up and release, thrust-limited heavy payload, noisy sensors.
 const std::vector<std::string>& RealConditionsExampleNames();

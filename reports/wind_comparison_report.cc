@@ -10,7 +10,7 @@
 #include "analysis/gnuplot.h"
 #include "common/parallel_for.h"
 #include "config/scenario_overlay.h"
-#include "systems/simulation/simulation_error.h"
+#include "reports/real_conditions_report.h"
 
 namespace slung {
 namespace {
@@ -103,14 +103,7 @@ std::vector<WindComparisonFlight> RunWindComparison(
   std::mutex mutex;
   ParallelFor(static_cast<int>(flights.size()), jobs, [&](int i) {
     WindComparisonFlight& f = flights[i];
-    try {
-      f.result = RunScenario(f.scenario);
-      MetricsOptions options;
-      options.payload_mass = f.scenario.final_payload_mass();
-      f.metrics = ComputeRunMetrics(f.result.log, options);
-    } catch (const SimulationError& e) {
-      f.failure = e.what();
-    }
+    f.failure = FlyAndMeasure(f.scenario, &f.result, &f.metrics);
     if (progress) {
       std::lock_guard<std::mutex> lock(mutex);
       progress("wind: " + f.scenario.name + " " + f.controller +

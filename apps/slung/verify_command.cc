@@ -21,6 +21,7 @@
 #include "config/config_error.h"
 #include "config/gain_schedule_yaml.h"
 #include "config/scenario.h"
+#include "reports/guarantees_report.h"
 #include "stability/continuum_certificate.h"
 #include "stability/disk_margin.h"
 #include "stability/full_loop_matrix.h"
@@ -78,19 +79,6 @@ struct Extras {
   FullLoopParameters nominal;
 };
 
-// The nominal model of the default scenario (vehicle, attitude loop).
-FullLoopParameters DefaultFullLoop() {
-  const Scenario defaults;
-  FullLoopParameters p;
-  p.quadrotor_mass = p.assumed_quadrotor_mass = defaults.vehicle.quadrotor_mass;
-  p.cable_length = p.assumed_cable_length = defaults.vehicle.cable_length;
-  p.gravity = defaults.vehicle.gravity;
-  p.inertia_diagonal = defaults.vehicle.inertia_diagonal;
-  p.attitude_frequency = defaults.attitude_natural_frequency;
-  p.attitude_damping = defaults.attitude_damping_ratio;
-  return p;
-}
-
 // The payload mass of --region-of-attraction: a number in [0, 10] kg.
 double ParseRegionMass(const std::string& text) {
   size_t used = 0;
@@ -110,7 +98,7 @@ double ParseRegionMass(const std::string& text) {
 Extras ComputeExtras(const VerifyOptions& o, const GainSchedule& schedule,
                      const std::vector<double>& masses) {
   Extras e;
-  e.nominal = DefaultFullLoop();
+  e.nominal = NominalFullLoop(Scenario{});
   const double region_mass = o.region.empty() ? 0.0 : ParseRegionMass(o.region);
   if (!o.continuum.empty()) {
     try {
