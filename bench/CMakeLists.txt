@@ -4,7 +4,7 @@ foreach(src ${SLUNG_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE slung benchmark::benchmark benchmark::benchmark_main
                         slung_options)
-  target_compile_definitions(${name} PRIVATE SLUNG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(${name} PRIVATE ${PROJECT_BINARY_DIR}/generated)
 endforeach()
 if(TARGET slung_cli AND TARGET cli_process_bench)
   target_compile_definitions(cli_process_bench PRIVATE SLUNG_CLI="$<TARGET_FILE:slung_cli>")

@@ -6,13 +6,13 @@
 // without a log (the BM_HelixFlightDiagram work of helix_flight_bench), measured in the same
 // run, and the process's peak resident memory.
 #include <benchmark/benchmark.h>
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 
 #include <algorithm>
 #include <chrono>
-#include <fcntl.h>
 #include <filesystem>
 #include <map>
 #include <stdexcept>
@@ -21,6 +21,7 @@
 
 #include "closed_loop/closed_loop.h"
 #include "config/scenario.h"
+#include "slung_source_paths.h"
 #include "systems/simulation/simulator.h"
 
 extern char** environ;
@@ -32,8 +33,8 @@ const std::string kSource = SLUNG_SOURCE_DIR;
 const std::string kHelix = kSource + "/examples/scenarios/paper-helix-1kg.yaml";
 
 struct ProcessRun {
-  double wall = 0.0;       // s
-  double peak_rss = 0.0;   // MB
+  double wall = 0.0;      // s
+  double peak_rss = 0.0;  // MB
 };
 
 // Runs `args` (args[0] the program) with stdout and stderr discarded; throws unless it exits 0.
@@ -63,7 +64,8 @@ ProcessRun Run(const std::vector<std::string>& args) {
 }
 
 std::string ScratchDirectory(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("slung-bench-" + name);
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("slung-bench-" + name);
   std::filesystem::remove_all(dir);
   return dir.string();
 }
@@ -80,7 +82,8 @@ double IntegrationTime(double duration) {
     const auto start = std::chrono::steady_clock::now();
     Simulator sim(*loop.diagram, nullptr, s.integrator);
     sim.AdvanceTo(s.duration);
-    walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    walls.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   std::sort(walls.begin(), walls.end());
   return cache[duration] = walls[1];
@@ -110,8 +113,9 @@ void BM_SlungSimulateHelix(benchmark::State& state, double duration) {
   const std::string out = ScratchDirectory("simulate");
   std::vector<ProcessRun> runs;
   for (auto _ : state) {
-    runs.push_back(Run({SLUNG_CLI, "simulate", kHelix, "--quiet", "--set",
-                        "simulation.duration=" + std::to_string(static_cast<int>(duration)), "--out", out}));
+    runs.push_back(
+        Run({SLUNG_CLI, "simulate", kHelix, "--quiet", "--set",
+             "simulation.duration=" + std::to_string(static_cast<int>(duration)), "--out", out}));
     state.SetIterationTime(runs.back().wall);
   }
   Report(state, runs);

@@ -10,6 +10,7 @@
 
 #include "closed_loop/closed_loop.h"
 #include "config/scenario.h"
+#include "slung_source_paths.h"
 #include "systems/controllers/geometric_attitude_controller.h"
 #include "systems/controllers/parameter_adaptive_control_law.h"
 #include "systems/disturbances/drag_disturbance.h"

@@ -3,9 +3,8 @@ find_package(GTest REQUIRED)
 # Compile settings every test shares, so that one precompiled header serves them all.
 function(slung_test_settings target)
   target_link_libraries(${target} PRIVATE slung GTest::gtest_main GTest::gmock slung_options)
-  target_compile_definitions(${target} PRIVATE SLUNG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                             SLUNG_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}
+                             ${PROJECT_BINARY_DIR}/generated)
 endfunction()
 
 if(SLUNG_PRECOMPILE_HEADERS)

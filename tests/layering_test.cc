@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "slung_source_paths.h"
+
 namespace slung {
 namespace {
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "slung_source_paths.h"
 #include "tests/common/cli_runner.h"
 #include "tests/common/scratch_directory.h"
 

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "config/gain_schedule_yaml.h"
+#include "slung_source_paths.h"
 #include "stability/stability_certificate.h"
 #include "tests/common/cli_runner.h"
 #include "tests/common/scratch_directory.h"

@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "slung_source_paths.h"
 #include "tests/common/cli_runner.h"
 #include "tests/common/scratch_directory.h"
 

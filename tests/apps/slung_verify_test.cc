@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "config/gain_schedule_yaml.h"
+#include "slung_source_paths.h"
 #include "stability/closed_loop_matrix.h"
 #include "systems/controllers/paper_gain_schedule.h"
 #include "tests/common/cli_runner.h"

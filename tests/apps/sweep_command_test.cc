@@ -9,6 +9,7 @@
 #include <sstream>
 #include <vector>
 
+#include "slung_source_paths.h"
 #include "tests/common/cli_runner.h"
 #include "tests/common/scratch_directory.h"
 

@@ -10,6 +10,7 @@
 #include "closed_loop/scenario_runner.h"
 #include "config/paper_cases.h"
 #include "config/scenario.h"
+#include "slung_source_paths.h"
 
 namespace slung {
 namespace {

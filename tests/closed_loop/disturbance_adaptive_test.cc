@@ -10,6 +10,7 @@
 #include "closed_loop/closed_loop.h"
 #include "config/config_error.h"
 #include "config/scenario.h"
+#include "slung_source_paths.h"
 #include "stability/disturbance_closed_loop.h"
 #include "systems/controllers/disturbance_adaptive_control_law.h"
 #include "systems/controllers/paper_gain_schedule.h"

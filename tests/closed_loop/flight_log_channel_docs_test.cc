@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "closed_loop/flight_log_channels.h"
+#include "slung_source_paths.h"
 
 namespace slung {
 namespace {

@@ -8,6 +8,7 @@
 #include "closed_loop/scenario_runner.h"
 #include "config/config_error.h"
 #include "config/scenario.h"
+#include "slung_source_paths.h"
 #include "systems/simulation/simulation_error.h"
 
 namespace slung {

@@ -11,6 +11,7 @@
 #include "closed_loop/scenario_runner.h"
 #include "config/config_error.h"
 #include "config/scenario.h"
+#include "slung_source_paths.h"
 #include "systems/disturbances/drag_disturbance.h"
 
 namespace slung {

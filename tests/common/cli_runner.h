@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include "slung_source_paths.h"
+
 namespace slung::test {
 
 struct CommandResult {

@@ -14,6 +14,7 @@
 #include "config/scenario.h"
 #include "config/scenario_keys.h"
 #include "config/sweep_config.h"
+#include "slung_source_paths.h"
 
 namespace slung {
 namespace {

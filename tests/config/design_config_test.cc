@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "config/config_error.h"
+#include "slung_source_paths.h"
 
 namespace slung {
 namespace {

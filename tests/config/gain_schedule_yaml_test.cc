@@ -13,6 +13,7 @@
 #include <string>
 
 #include "config/config_error.h"
+#include "slung_source_paths.h"
 #include "systems/controllers/knot_gain_schedule.h"
 #include "systems/controllers/paper_gain_schedule.h"
 #include "tests/common/table2.h"

@@ -15,6 +15,7 @@
 #include "analysis/metrics.h"
 #include "closed_loop/scenario_runner.h"
 #include "config/scenario.h"
+#include "slung_source_paths.h"
 
 namespace slung {
 namespace {

@@ -6,6 +6,7 @@
 #include "config/design_config.h"
 #include "config/gain_schedule_yaml.h"
 #include "design/gain_schedule_design.h"
+#include "slung_source_paths.h"
 #include "stability/stability_certificate.h"
 #include "systems/controllers/paper_gain_schedule.h"
 

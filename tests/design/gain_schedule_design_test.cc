@@ -5,6 +5,7 @@
 #include "config/design_config.h"
 #include "config/gain_schedule_yaml.h"
 #include "design/gain_schedule_optimizer.h"
+#include "slung_source_paths.h"
 #include "stability/closed_loop_matrix.h"
 #include "stability/stability_certificate.h"
 #include "systems/controllers/paper_gain_schedule.h"

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <string>
 
+#include "slung_source_paths.h"
+
 namespace {
 
 std::string Read(const std::string& relative) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "slung_source_paths.h"
 #include "tests/fuzz/fuzz_targets.h"
 
 namespace {

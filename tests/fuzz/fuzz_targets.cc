@@ -12,6 +12,7 @@
 #include "config/scenario.h"
 #include "config/scenario_overlay.h"
 #include "config/sweep_config.h"
+#include "slung_source_paths.h"
 #include "systems/framework/diagram.h"
 
 namespace slung::fuzz {

@@ -13,6 +13,7 @@
 
 #include "analysis/gnuplot.h"
 #include "config/gain_schedule_yaml.h"
+#include "slung_source_paths.h"
 #include "stability/closed_loop_matrix.h"
 #include "tests/common/scratch_directory.h"
 

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "config/config_error.h"
+#include "slung_source_paths.h"
 
 namespace slung {
 namespace {

@@ -16,6 +16,7 @@
 #include "closed_loop/scenario_runner.h"
 #include "common/string_format.h"
 #include "config/gain_schedule_yaml.h"
+#include "slung_source_paths.h"
 #include "stability/closed_loop_matrix.h"
 #include "tests/common/scratch_directory.h"
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "config/gain_schedule_yaml.h"
+#include "slung_source_paths.h"
 #include "stability/closed_loop_matrix.h"
 #include "stability/stability_certificate.h"
 #include "systems/controllers/knot_gain_schedule.h"

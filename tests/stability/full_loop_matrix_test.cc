@@ -13,6 +13,7 @@
 #include "closed_loop/scenario_runner.h"
 #include "config/gain_schedule_yaml.h"
 #include "config/scenario.h"
+#include "slung_source_paths.h"
 #include "stability/closed_loop_matrix.h"
 #include "systems/controllers/paper_gain_schedule.h"
 #include "tests/stability/reference_closed_loop.h"

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "config/gain_schedule_yaml.h"
+#include "slung_source_paths.h"
 #include "stability/closed_loop_matrix.h"
 #include "stability/lmi_solver.h"
 #include "systems/controllers/paper_gain_schedule.h"
