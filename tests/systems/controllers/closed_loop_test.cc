@@ -29,8 +29,9 @@ struct ClosedLoop {
   const DragDisturbance* drag = nullptr;  // null without drag
 };
 
+// `drag` scales the paper's drag law on the quadrotor (0: none).
 ClosedLoop Build(double payload_mass, const Eigen::VectorXd& x0,
-                 std::unique_ptr<Trajectory> trajectory, double initial_estimate, bool drag) {
+                 std::unique_ptr<Trajectory> trajectory, double initial_estimate, double drag) {
   SlungLoadParameters params;
   params.payload_mass = payload_mass;
   DiagramBuilder b;
@@ -47,8 +48,11 @@ ClosedLoop Build(double payload_mass, const Eigen::VectorXd& x0,
       b.AddSystem<ConstantVectorSource>(Eigen::VectorXd::Zero(3), "zero_payload_force");
   test::ConnectPaperLoop(&b, *plant, *att, *pos, *est, *traj);
   b.Connect(zero_payload_force->get_output_port(), plant->GetInputPort("force_payload"));
-  if (drag) {
-    auto* d = b.AddSystem<DragDisturbance>();
+  if (drag > 0.0) {
+    DragParameters dp;
+    dp.linear *= drag;
+    dp.quadratic *= drag;
+    auto* d = b.AddSystem<DragDisturbance>(dp);
     b.Connect(plant->GetOutputPort("state"), d->GetInputPort("state"));
     b.Connect(d->GetOutputPort("force"), plant->GetInputPort("force_quadrotor"));
     loop.drag = d;
@@ -74,7 +78,7 @@ TEST(ClosedLoopTest, HoverWithCorrectEstimateIsAnEquilibrium) {
   for (double mp : {0.5, 1.0}) {
     const Eigen::Vector3d p(1, -2, 3);
     ClosedLoop loop = Build(mp, QuadrotorSlungLoadPlant::MakeState(p),
-                            std::make_unique<SetPointTrajectory>(p), mp, /*drag=*/true);
+                            std::make_unique<SetPointTrajectory>(p), mp, /*drag=*/1.0);
     auto context = loop.diagram->CreateDefaultContext();
     Eigen::VectorXd xdot(loop.diagram->num_continuous_states());
     loop.diagram->CalcTimeDerivatives(*context, xdot);
@@ -90,7 +94,7 @@ TEST(ClosedLoopTest, VerticalLoopLinearisationAndEstimatorSign) {
   const double mp = 0.5;
   const Eigen::Vector3d p(0, 0, 1);
   ClosedLoop loop = Build(mp, QuadrotorSlungLoadPlant::MakeState(p),
-                          std::make_unique<SetPointTrajectory>(p), mp, /*drag=*/false);
+                          std::make_unique<SetPointTrajectory>(p), mp, /*drag=*/0.0);
   auto context = loop.diagram->CreateDefaultContext();
   const int plant_offset =
       loop.diagram->continuous_state_offset(loop.diagram->GetSubsystemIndex(*loop.plant));
@@ -143,7 +147,7 @@ TEST(ClosedLoopTest, EstimatorConvergesToTrueMassInHover) {
   for (double mp : {0.5, 1.0}) {
     const Eigen::Vector3d p(0, 0, 2);
     ClosedLoop loop = Build(mp, QuadrotorSlungLoadPlant::MakeState(p),
-                            std::make_unique<SetPointTrajectory>(p), 0.0, /*drag=*/true);
+                            std::make_unique<SetPointTrajectory>(p), 0.0, /*drag=*/1.0);
     Simulator sim(*loop.diagram, nullptr, TightConfig());
     sim.Initialize();
     sim.AdvanceTo(15.0);
@@ -163,7 +167,7 @@ TEST(ClosedLoopTest, PaperTrajectory1SettlesAndEstimatesMass) {
   for (double mp : {0.5, 1.0}) {
     ClosedLoop loop = Build(mp, QuadrotorSlungLoadPlant::MakeState(Eigen::Vector3d::Zero()),
                             std::make_unique<SetPointTrajectory>(Eigen::Vector3d(1, 1, 1)), 0.0,
-                            /*drag=*/true);
+                            /*drag=*/1.0);
     Simulator sim(*loop.diagram, nullptr, TightConfig());
     sim.Initialize();
     sim.AdvanceTo(40.0);
@@ -174,35 +178,59 @@ TEST(ClosedLoopTest, PaperTrajectory1SettlesAndEstimatesMass) {
   }
 }
 
-// The paper's trajectory 2 (Sec. IV-B): the helix with drag stays tracked (no integral action
-// in x, y, so drag leaves a small lag; z drag biases m̂ by about F_z/g).
-TEST(ClosedLoopTest, PaperHelixIsTrackedWithDrag) {
+// The paper's trajectory 2 (Sec. IV-B): the helix with drag stays tracked. With no integral
+// action in x, y the drag leaves a lag: the error it adds (flight with drag minus flight
+// without) points back along the velocity, is a steady periodic response (the same size at two
+// late times) and is linear in the drag (twice the drag, twice the error). z drag biases m̂ by
+// F_z/g.
+TEST(ClosedLoopTest, PaperHelixWithDragLagsInProportionToTheDrag) {
+  const double t1 = 35.0, t2 = 40.0;
   for (double mp : {0.5, 1.0}) {
-    double late_error[2] = {0.0, 0.0};  // without, with drag
-    double estimate[2] = {0.0, 0.0};
-    double drag_z = 0.0;  // F_z on the vehicle at the end, N
-    for (int with_drag = 0; with_drag < 2; ++with_drag) {
+    Eigen::Vector3d error[3][2];      // drag scale 0, 1, 2; at t1, t2
+    double late_error = 0.0;          // max ‖e_p‖ over [20, 40] s with the paper's drag
+    double estimate[2] = {0.0, 0.0};  // without, with drag
+    double drag_z = 0.0;              // F_z on the vehicle at the end, N
+    for (int scale = 0; scale < 3; ++scale) {
       ClosedLoop loop = Build(mp, QuadrotorSlungLoadPlant::MakeState(Eigen::Vector3d(1, 0, 0)),
-                              std::make_unique<HelixTrajectory>(), 0.0, with_drag == 1);
+                              std::make_unique<HelixTrajectory>(), 0.0, scale);
       Simulator sim(*loop.diagram, nullptr, TightConfig());
-      sim.set_monitor([&](const Context& root) {
-        if (root.get_time() < 20.0) return;
-        const Eigen::VectorXd x = PlantState(loop, root);
-        const Eigen::Vector3d pd = loop.trajectory->Evaluate(root.get_time()).position;
-        late_error[with_drag] = std::max(late_error[with_drag], (x.segment<3>(0) - pd).norm());
-      });
+      auto position_error = [&](const Context& root) {
+        return Eigen::Vector3d(PlantState(loop, root).segment<3>(0) -
+                               loop.trajectory->Evaluate(root.get_time()).position);
+      };
+      if (scale == 1) {
+        sim.set_monitor([&](const Context& root) {
+          if (root.get_time() >= 20.0)
+            late_error = std::max(late_error, position_error(root).norm());
+        });
+      }
       sim.Initialize();
-      sim.AdvanceTo(40.0);
-      estimate[with_drag] = Estimate(loop, sim.get_context());
-      if (loop.drag != nullptr) {
+      sim.AdvanceTo(t1);
+      error[scale][0] = position_error(sim.get_context());
+      sim.AdvanceTo(t2);
+      error[scale][1] = position_error(sim.get_context());
+      if (scale < 2) estimate[scale] = Estimate(loop, sim.get_context());
+      if (scale == 1) {
         drag_z = loop.drag->GetOutputPort("force").Eval(
             loop.diagram->GetSubsystemContext(*loop.drag, sim.get_context()))[2];
       }
     }
-    // Without drag the helix is tracked and the mass found; drag adds a lag (no integral
-    // action in x, y) that stays small.
-    EXPECT_LT(late_error[0], late_error[1]) << mp;
-    EXPECT_LT(late_error[1], 0.15) << mp;
+    const HelixTrajectory helix;
+    for (int k = 0; k < 2; ++k) {
+      const double t = k == 0 ? t1 : t2;
+      const Eigen::Vector3d lag = error[1][k] - error[0][k];
+      Eigen::Vector3d direction = helix.Evaluate(t).velocity;
+      direction.z() = 0.0;
+      direction.normalize();
+      EXPECT_GT(lag.norm(), 1e-3) << mp;  // the drag does something
+      EXPECT_LT(lag.dot(direction), -0.5 * lag.norm()) << mp << " at " << t;
+      const Eigen::Vector3d double_lag = error[2][k] - error[0][k];
+      EXPECT_LT((double_lag - 2.0 * lag).norm(), 0.1 * 2.0 * lag.norm()) << mp << " at " << t;
+    }
+    const double lag1 = (error[1][0] - error[0][0]).norm();
+    const double lag2 = (error[1][1] - error[0][1]).norm();
+    EXPECT_NEAR(lag1, lag2, 0.05 * lag2) << mp;
+    EXPECT_LT(late_error, 0.1) << mp;  // still tracked
     EXPECT_LT(std::abs(estimate[0] - mp), 0.01 * mp) << mp;
     // In the steady climb the vertical balance (m_q + m_hat) g = (m_q + m_p) g - F_z puts the
     // drag into the estimate: m_hat - m_p = -F_z / g, climbing so F_z < 0.
