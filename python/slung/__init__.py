@@ -14,6 +14,7 @@ subclasses in Python, linearisation, certificates). docs/python.md is the guide.
 import functools
 import json
 import os
+import pathlib
 
 from . import _slung
 from ._slung import *  # noqa: F401,F403  (the C++ classes and functions)
@@ -189,14 +190,36 @@ def design(config, jobs=0):
     return _slung._design(os.fspath(config), jobs)
 
 
-def reproduce(cases=(), jobs=0, out=None, figures=False):
+def reproduce(cases=(), jobs=0, out=None, figures=False, design=True, designed_schedule=None,
+              guarantees=True, conditions=True, condition_files=(), wind=True):
     """The paper's comparison of `slung reproduce` (docs/report.md): both controllers on the
     Table 3 cases named in `cases` (as --cases; empty: all four). Returns "cases" (per case
     eta, paper_eta, same_side_as_paper and each controller's IAE), "table3_csv" (the text of
-    table3.csv) and "agreement" (cells on the same side of 1 as the paper, cells). With `out`
-    (a directory), also writes report.md, report.html, table3.csv and runs/ there (figures/
-    too if `figures`), as `slung reproduce --no-design --no-conditions` does."""
-    return _slung._reproduce(list(cases), jobs, os.fspath(out) if out else "", figures)
+    table3.csv) and "agreement" (cells on the same side of 1 as the paper, cells).
+
+    With `out` (a directory), also writes the whole report there, the same files as
+    `slung reproduce --out` with the same options, all or nothing (on an error `out` is left
+    as it was), and returns their paths as "files". The keywords are the CLI's options:
+    figures=False is --no-figures, design=False --no-design, designed_schedule
+    --designed-schedule, guarantees=False --no-guarantees, conditions=False --no-conditions,
+    condition_files --conditions, wind=False --no-wind. The default inputs (examples/) are
+    looked for in the working directory, then in the source tree of a build-tree module.
+    Raises ConfigError for a bad schedule or scenario, ValueError for an unknown case or
+    contradictory options, OSError if a file cannot be written."""
+    options = _slung.ReproductionJobOptions()
+    options.cases = list(cases)
+    options.jobs = jobs
+    options.figures = figures
+    options.design = design
+    options.designed_schedule = os.fspath(designed_schedule) if designed_schedule else ""
+    options.guarantees = guarantees
+    options.conditions = conditions
+    options.condition_files = [os.fspath(f) for f in condition_files]
+    options.wind = wind
+    # As the CLI's SOURCE/build*/bin/slung: this file is SOURCE/build*/python/slung/__init__.py.
+    here = pathlib.Path(__file__).resolve().parents
+    options.search_roots = ["."] + ([os.fspath(here[3])] if len(here) > 3 else [])
+    return _slung._reproduce(options, os.fspath(out) if out else "")
 
 
 def capacity(scenario, controllers=("var_param", "smc"), mass_min=0.05, mass_max=None,

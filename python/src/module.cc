@@ -3,6 +3,8 @@
 #include <string>
 
 #include "bindings.h"
+#include "common/atomic_file.h"
+#include "common/staged_output.h"
 #include "config/config_error.h"
 #include "systems/simulation/simulation_error.h"
 
@@ -70,6 +72,9 @@ void BindExceptions(py::module_& m) {
       error.attr("time") = e.time();
       error.attr("cause") = e.cause();
       PyErr_SetObject(simulation_error.ptr(), error.ptr());
+    } catch (const FileError& e) {
+      // As the CLI says it: the path the user asked for, not the staging directory's.
+      PyErr_SetString(PyExc_OSError, WithFinalPaths(e.what()).c_str());
     }
   });
 }

@@ -1,11 +1,13 @@
 """Design, reproduction and capacity from Python: the same results as the CLI's files."""
 import json
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
 import slung
-from conftest import SCENARIOS
+from conftest import ROOT, SCENARIOS
 
 SHORT_P2P = """name: short-p2p
 payload: {mass: 0.5}
@@ -57,17 +59,30 @@ def test_bad_design_file_is_a_config_error(tmp_path):
         slung.design(config)
 
 
-def test_reproduce_gives_table3_of_the_cli(cli, tmp_path):
+def _tree(root):
+    """Every file under `root` (relative path: bytes)."""
+    return {p.relative_to(root).as_posix(): p.read_bytes() for p in root.rglob("*") if p.is_file()}
+
+
+def test_reproduce_writes_the_report_of_the_cli(cli, tmp_path, monkeypatch):
+    # The slow sections left out on both sides; the guarantees and wind sections stay in.
     out = tmp_path / "cli"
     run = cli("reproduce", "--cases", "p2p-0.5", "--no-figures", "--no-design",
               "--no-conditions", "-q", "--out", out)
     assert run.returncode == 0, run.stderr
+    monkeypatch.chdir(ROOT)  # the CLI runs there too: the wind scenarios are found the same way
     py_out = tmp_path / "py"
-    result = slung.reproduce(["p2p-0.5"], out=py_out)
+    result = slung.reproduce(["p2p-0.5"], out=py_out, design=False, conditions=False)
+    cli_files, py_files = _tree(out), _tree(py_out)
+    assert sorted(py_files) == sorted(cli_files)
+    for name, data in cli_files.items():
+        assert py_files[name] == data, name
+    report = (py_out / "report.md").read_text()
+    assert "## Guarantees: what is proven for each schedule" in report
+    assert "## Beyond the paper: the controllers in wind" in report
+    assert "Designed gain schedule" not in report
+    assert result["files"]["html"] == str(py_out / "report.html")
     assert result["table3_csv"] == (out / "table3.csv").read_text()
-    assert (py_out / "table3.csv").read_text() == result["table3_csv"]
-    assert (py_out / "runs" / "p2p-0.5-var_param.csv").read_bytes() == \
-        (out / "runs" / "p2p-0.5-var_param.csv").read_bytes()
     (case,) = result["cases"]
     assert case["name"] == "p2p-0.5"
     for c in ("x", "y", "z", "alpha", "beta"):  # eta is eq. (95): IAE(var-param) / IAE(SMC)
@@ -75,6 +90,57 @@ def test_reproduce_gives_table3_of_the_cli(cli, tmp_path):
                                                rel=1e-12)
     same = sum(case["same_side_as_paper"])
     assert result["agreement"] == (same, 5)
+
+
+def test_reproduce_without_out_flies_the_cases_only(cli, tmp_path):
+    out = tmp_path / "cli"
+    run = cli("reproduce", "--cases", "p2p-0.5", "--no-figures", "--no-design",
+              "--no-conditions", "--no-guarantees", "--no-wind", "-q", "--out", out)
+    assert run.returncode == 0, run.stderr
+    result = slung.reproduce(["p2p-0.5"])
+    assert "files" not in result
+    assert result["table3_csv"] == (out / "table3.csv").read_text()
+
+
+def test_reproduce_out_is_all_or_nothing(tmp_path):
+    out = tmp_path / "out"
+    (out / "runs").mkdir(parents=True)
+    (out / "table3.csv").write_text("old table\n")
+    (out / "runs" / "old.csv").write_text("old run\n")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: bad\npayload: {mass: -1}\n")
+    before = _tree(tmp_path)
+    # Bad input is found before anything is written.
+    with pytest.raises(slung.ConfigError, match="bad.yaml"):
+        slung.reproduce(["p2p-0.5"], out=out, condition_files=[bad])
+    with pytest.raises(ValueError, match="design section left out"):
+        slung.reproduce(["p2p-0.5"], out=out, design=False, designed_schedule=bad)
+    with pytest.raises(ValueError, match="unknown case 'circle'"):
+        slung.reproduce(["circle"], out=tmp_path / "new")
+    # A write that fails half-way (files limited to 4 kB) leaves `out` as it was.
+    script = (
+        "import resource, signal, sys, slung\n"
+        "signal.signal(signal.SIGXFSZ, signal.SIG_IGN)\n"
+        "resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096))\n"
+        "try:\n"
+        "    slung.reproduce(['p2p-0.5'], out=sys.argv[1], design=False, guarantees=False,\n"
+        "                    conditions=False, wind=False)\n"
+        "except OSError as e:\n"
+        "    print(e)\n"
+        "    sys.exit(7)\n")
+    run = subprocess.run([sys.executable, "-c", script, str(out)], capture_output=True, text=True)
+    assert run.returncode == 7, run.stdout + run.stderr
+    assert "File too large" in run.stdout
+    assert str(out) + "/" in run.stdout and ".slung-stage" not in run.stdout
+    assert _tree(tmp_path) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.yaml", "out"]
+    # Committed: the old table replaced, runs/ replaced whole.
+    slung.reproduce(["p2p-0.5"], out=out, design=False, guarantees=False, conditions=False,
+                    wind=False)
+    assert (out / "table3.csv").read_text() != "old table\n"
+    assert not (out / "runs" / "old.csv").exists()
+    assert sorted(p.name for p in (out / "runs").iterdir()) == [
+        "p2p-0.5-smc.csv", "p2p-0.5-var_param.csv"]
 
 
 def test_capacity_equals_the_clis_capacity_json(cli, tmp_path):
