@@ -178,6 +178,7 @@ std::string MakeGnuplotScript(const std::vector<Figure>& panels, const std::stri
   if (!options.title.empty()) s += " title " + GnuplotQuote(options.title);
   s += "\n";
   int block = 0;
+  bool y_min_set = false;  // a panel fixed the y axis's start: later ones autoscale again
   for (const Figure& f : panels) {
     s += "set title " + GnuplotQuote(f.title) + "\n";
     s += "set xlabel " + GnuplotQuote(f.xlabel) + "\n";
@@ -191,6 +192,15 @@ std::string MakeGnuplotScript(const std::vector<Figure>& panels, const std::stri
       } else {
         s += "set xtics autofreq\n";
       }
+    }
+    if (std::isfinite(f.y_min)) {
+      char line[64];
+      std::snprintf(line, sizeof(line), "set yrange [%.9g:*]\n", f.y_min);
+      s += line;
+      y_min_set = true;
+    } else if (y_min_set) {
+      s += "set yrange [*:*]\n";
+      y_min_set = false;
     }
     for (size_t i = 0; i < f.shaded.size(); ++i) {
       char line[200];

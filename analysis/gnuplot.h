@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -22,6 +23,9 @@ struct Figure {
   std::vector<PlotSeries> series;
   /// x intervals [from, to] shaded grey behind the curves (e.g. a slack cable's intervals).
   std::vector<std::pair<double, double>> shaded = {};
+  /// Finite: the y axis starts here (0 for a magnitude or an angle that cannot be negative),
+  /// without the headroom below the data; NaN: autoscaled.
+  double y_min = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Where a panel's legend goes. A panel with one curve never has one (its title and axis

@@ -53,13 +53,17 @@ void ErrorAndSwing(const TimeSeries& log, std::vector<double>* error, std::vecto
   }
 }
 
-std::vector<Figure> Panels(const std::vector<WindComparisonFlight>& flights) {
+}  // namespace
+
+std::vector<Figure> WindComparisonPanels(const std::vector<WindComparisonFlight>& flights) {
   std::vector<Figure> panels;
   for (size_t i = 0; i < flights.size(); ++i) {
     const WindComparisonFlight& first = flights[i];
     if (i > 0 && flights[i - 1].file == first.file) continue;
     Figure error{first.scenario.name + ": position error", "t [s]", "|e_p| [m]", {}};
     Figure swing{first.scenario.name + ": swing from the vertical", "t [s]", "swing [deg]", {}};
+    error.y_min = 0.0;  // both are magnitudes: no headroom below zero
+    swing.y_min = 0.0;
     for (size_t j = i; j < flights.size() && flights[j].file == first.file; ++j) {
       const WindComparisonFlight& f = flights[j];
       if (!f.failure.empty()) continue;
@@ -73,8 +77,6 @@ std::vector<Figure> Panels(const std::vector<WindComparisonFlight>& flights) {
   }
   return panels;
 }
-
-}  // namespace
 
 const std::vector<std::string>& WindComparisonExampleNames() {
   static const std::vector<std::string> names = {"steady-wind-disturbance-adaptive", "gusty-wind"};
@@ -158,7 +160,8 @@ ReportSection WindComparisonSection(const std::vector<WindComparisonFlight>& fli
       options.panel_height = 280;
       options.title = "the controllers in wind";
       try {
-        RenderPng(Panels(flights), (std::filesystem::path(directory) / relative).string(), options);
+        RenderPng(WindComparisonPanels(flights),
+                  (std::filesystem::path(directory) / relative).string(), options);
         section.figures.push_back(
             {relative,
              "Position error and swing of each controller in the wind scenarios (one row per "

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/gnuplot.h"
 #include "analysis/metrics.h"
 #include "closed_loop/scenario_runner.h"
 #include "config/scenario.h"
@@ -36,6 +37,11 @@ const std::vector<std::string>& WindComparisonControllers();
 std::vector<WindComparisonFlight> RunWindComparison(
     const std::vector<std::string>& files, int jobs,
     const std::function<void(const std::string&)>& progress = {});
+
+/// The figure's panels: per scenario ‖e_p‖ [m] and the swing from the vertical,
+/// acos(cos α cos β) [deg], against time, one curve per controller that flew; both axes start
+/// at 0.
+std::vector<Figure> WindComparisonPanels(const std::vector<WindComparisonFlight>& flights);
 
 /// The report section "Beyond the paper: the controllers in wind": a table per scenario of
 /// final and steady position error, position IAE, peak swing and the final mass estimate for

@@ -393,15 +393,15 @@ std::string QuadrotorSlungLoadPlant::DoCheckInvariants(const Context& context) c
   const auto x = context.get_continuous_state();
   if (!x.allFinite()) {
     std::ostringstream message;
-    message << "plant '" << name() << "' state is not finite: [" << x.transpose() << "]";
+    message << "state is not finite: [" << x.transpose() << "]";
     return message.str();
   }
   const double mq = context.get_numeric_parameters()[kQuadrotorMass];
   const double mp = context.get_numeric_parameters()[kPayloadMass];
   if (mp > kMaxPayloadToVehicleMass * mq) {
     std::ostringstream message;
-    message << "plant '" << name() << "': the payload mass " << mp << " kg is more than "
-            << kMaxPayloadToVehicleMass << " times the vehicle's " << mq
+    message << "the payload mass " << mp << " kg is more than " << kMaxPayloadToVehicleMass
+            << " times the vehicle's " << mq
             << " kg: the dynamics lose all precision at this ratio (the vehicle's acceleration "
                "is a difference of terms of size m_p g)";
     return message.str();
@@ -411,16 +411,14 @@ std::string QuadrotorSlungLoadPlant::DoCheckInvariants(const Context& context) c
   if (!IsGrounded(context) && std::isfinite(ground) &&
       x[SlungLoadState::kPosition + 2] + length * x[SlungLoadState::kCableDirection + 2] <
           ground - 1e-6 * length) {
-    return "plant '" + name() +
-           "': the payload is below the ground: a missed \"payload lands\" "
-           "event";
+    return "the payload is below the ground: a missed \"payload lands\" event";
   }
   if (IsSlack(context)) {
     const double excess = x.segment<3>(SlungLoadState::kCableDirection).norm() - 1.0;
     if (excess > 1e-6) {
       std::ostringstream message;
-      message << "plant '" << name() << "': the slack payload is beyond the cable's length ("
-              << excess << " L too far): a missed \"cable tightens\" event";
+      message << "the slack payload is beyond the cable's length (" << excess
+              << " L too far): a missed \"cable tightens\" event";
       return message.str();
     }
     return {};

@@ -103,6 +103,24 @@ TEST_F(GnuplotTest, ShadedIntervalsAreRectanglesBehindTheirPanelOnly) {
             std::string::npos);
 }
 
+// A panel whose axis starts at y_min fixes only that end, and the next panel autoscales again.
+TEST_F(GnuplotTest, YAxisStartIsFixedForItsPanelOnly) {
+  Figure magnitude = DampedSine("magnitude", 1.0);
+  magnitude.y_min = 0.0;
+  const Figure plain = DampedSine("plain", 1.0);
+  const std::string script =
+      MakeGnuplotScript({plain, magnitude, plain}, "d", "o", PngOptions{}, "png");
+  const size_t fixed = script.find("set yrange [0:*]");
+  ASSERT_NE(fixed, std::string::npos);
+  EXPECT_GT(fixed, script.find("set title 'magnitude'"));
+  const size_t reset = script.find("set yrange [*:*]");
+  ASSERT_NE(reset, std::string::npos);
+  EXPECT_GT(reset, fixed);
+  EXPECT_GT(reset, script.rfind("set title 'plain'"));
+  EXPECT_EQ(MakeGnuplotScript({plain, plain}, "d", "o", PngOptions{}, "png").find("yrange"),
+            std::string::npos);
+}
+
 TEST_F(GnuplotTest, LegendsStayOutOfTheAxesAndSingleCurvesHaveNone) {
   Figure one{"one curve", "t [s]", "y [m]", {{"only", {0.0, 1.0}, {0.0, 1.0}}}};
   const Figure two = DampedSine("two curves", 1.0);

@@ -63,6 +63,8 @@ TEST(PayloadChangeTest, AbsurdMassThroughTheLibraryIsANumericalFailure) {
     EXPECT_EQ(e.time(), 0.0);
     EXPECT_THAT(e.cause(), ::testing::HasSubstr("lose all precision"));
     EXPECT_THAT(e.cause(), ::testing::HasSubstr("1e+40 kg"));
+    // The diagram names the system once; the plant's own text does not repeat it.
+    EXPECT_THAT(e.cause(), ::testing::StartsWith("'plant': the payload mass 1e+40 kg"));
   }
   Scenario pickup = s;
   pickup.payload_changes.push_back({0.5, 1e40, false});

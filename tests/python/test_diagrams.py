@@ -275,6 +275,36 @@ def test_a_diagram_holding_a_python_leaf_is_freed_when_dropped():
     assert "to_be_freed" not in slung._slung._live_python_leaves()
 
 
+def test_a_simulator_stored_on_a_python_leaf_of_its_diagram_is_freed_with_it():
+    b, leaf, diagram = _integrator_diagram("holds_its_simulator")
+    leaf.sim = slung.Simulator(diagram)
+    leaf.sim.AdvanceTo(0.5)
+    leaf.context = leaf.sim.get_mutable_context()
+    assert leaf.context.get_time() == 0.5
+    refs = [weakref.ref(o) for o in (b, leaf, diagram, leaf.sim, leaf.context)]
+    del b, leaf, diagram
+    gc.collect()
+    assert [r() for r in refs] == [None] * 5
+    assert "holds_its_simulator" not in slung._slung._live_python_leaves()
+
+
+def test_a_simulator_keeps_its_diagram_and_its_context_keeps_the_simulator():
+    b, leaf, diagram = _integrator_diagram("kept_by_its_simulator")
+    del b, leaf
+    sim = slung.Simulator(diagram, slung.SimulatorConfig())
+    context = sim.get_context()
+    diagram_ref, sim_ref = weakref.ref(diagram), weakref.ref(sim)
+    del diagram, sim
+    gc.collect()
+    assert diagram_ref() is not None and sim_ref() is not None
+    sim = sim_ref()
+    sim.AdvanceTo(1.0)
+    assert context.get_time() == 1.0
+    del sim, context
+    gc.collect()
+    assert diagram_ref() is None and sim_ref() is None
+
+
 def test_a_python_leaf_lives_as_long_as_its_diagram_and_the_other_way_round():
     b, leaf, diagram = _integrator_diagram()
     leaf_ref, diagram_ref = weakref.ref(leaf), weakref.ref(diagram)

@@ -44,6 +44,16 @@ TEST(WindComparisonReportTest, EveryControllerFliesEveryScenarioWithARow) {
   const double offset = force / var_param.scenario.vehicle.quadrotor_mass;  // k_p = 1 (Table 2)
   EXPECT_GT(var_param.metrics.steady_state_position_error, 0.9 * offset);
   EXPECT_LT(adaptive.metrics.steady_state_position_error, 0.01 * offset);
+  // The figure: two panels per scenario, magnitudes on axes that start at 0, all data on them.
+  const std::vector<Figure> panels = WindComparisonPanels(flights);
+  ASSERT_EQ(panels.size(), 2 * WindFiles().size());
+  for (const Figure& panel : panels) {
+    EXPECT_EQ(panel.y_min, 0.0) << panel.title;
+    ASSERT_EQ(panel.series.size(), WindComparisonControllers().size()) << panel.title;
+    for (const PlotSeries& series : panel.series) {
+      for (double y : series.y) EXPECT_GE(y, 0.0) << panel.title << " " << series.label;
+    }
+  }
   const ReportSection section = WindComparisonSection(flights, ::testing::TempDir(), false);
   EXPECT_EQ(section.title, std::string(kWindComparisonTitle));
   for (const WindComparisonFlight& f : flights) {
