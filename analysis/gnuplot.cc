@@ -197,9 +197,11 @@ std::string MakeGnuplotScript(const std::vector<Figure>& panels, const std::stri
       char line[64];
       std::snprintf(line, sizeof(line), "set yrange [%.9g:*]\n", f.y_min);
       s += line;
+      s += "set offsets graph 0, graph 0, graph 0.05, 0\n";  // gnuplot extends a fixed end too
       y_min_set = true;
     } else if (y_min_set) {
       s += "set yrange [*:*]\n";
+      s += "set offsets graph 0, graph 0, graph 0.05, graph 0.05\n";
       y_min_set = false;
     }
     for (size_t i = 0; i < f.shaded.size(); ++i) {

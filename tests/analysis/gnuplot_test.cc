@@ -113,10 +113,14 @@ TEST_F(GnuplotTest, YAxisStartIsFixedForItsPanelOnly) {
   const size_t fixed = script.find("set yrange [0:*]");
   ASSERT_NE(fixed, std::string::npos);
   EXPECT_GT(fixed, script.find("set title 'magnitude'"));
+  // No headroom below the fixed end (gnuplot would extend it by the offset), restored after.
+  EXPECT_NE(script.find("set offsets graph 0, graph 0, graph 0.05, 0\n", fixed), std::string::npos);
   const size_t reset = script.find("set yrange [*:*]");
   ASSERT_NE(reset, std::string::npos);
   EXPECT_GT(reset, fixed);
   EXPECT_GT(reset, script.rfind("set title 'plain'"));
+  EXPECT_NE(script.find("set offsets graph 0, graph 0, graph 0.05, graph 0.05", reset),
+            std::string::npos);
   EXPECT_EQ(MakeGnuplotScript({plain, plain}, "d", "o", PngOptions{}, "png").find("yrange"),
             std::string::npos);
 }
