@@ -152,38 +152,118 @@ void PrintExtras(const Extras& e, double margin) {
   }
 }
 
-}  // namespace
+// The checked inputs of a run: the mass grid, the schedule, the certificate's options and,
+// with --out, the staged output that receives the JSON file.
+struct VerifyInputs {
+  std::vector<double> masses;
+  std::unique_ptr<GainSchedule> schedule;
+  CertificateOptions certificate_options;
+  std::unique_ptr<StagedOutput> output;
+  std::string out_name;
+};
 
-CommandRunner AddVerifyCommand(CLI::App& app) {
-  auto options = std::make_shared<VerifyOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "verify",
-      "Certify a gain schedule: at every payload mass of the range, evaluate the schedule, build "
-      "the linear closed loop A2 (eq. 70) and report its eigenvalues, spectral abscissa, the "
-      "Routh-Hurwitz conditions of its x-beta, y-alpha and z blocks with their values, and the "
-      "extreme eigenvalues of the Lyapunov solution P2 (eq. 81). A mass passes when every "
-      "Routh-Hurwitz condition is > 0 and max Re(lambda) <= -margin. Exit code 0 if every mass "
-      "passes, 4 if any fails, 2 for bad input.");
-  cmd->add_option("schedule", options->schedule,
-                  "Gain schedule YAML file (type: paper or type: knots; see examples/schedules/)")
-      ->required();
-  cmd->add_option("--masses,-m", options->masses,
-                  "Payload masses in kg: \"a:b:step\" (a, a+step, ..., b) or a single mass \"a\"")
-      ->capture_default_str();
-  cmd->add_option("--margin", options->margin,
-                  "Required stability margin sigma >= 0 (1/s): pass needs max Re(lambda) <= "
-                  "-sigma")
-      ->check(NotEmpty())
-      ->capture_default_str();
-  CLI::Option* out_option =
-      cmd->add_option("--out,-o", options->out,
-                      "Also write the certificate as JSON to this file (written atomically; "
-                      "nothing is written without --out)");
-  cmd->add_option("--max-masses", options->max_masses,
-                  "Refuse a --masses grid of more masses than this (each costs ~4 kB of JSON "
-                  "and ~20 kB of memory); raise it explicitly for a finer grid")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
+// The certificate's options of --margin, --controller, --rate and --leakage.
+CertificateOptions ValidateCertificateOptions(const VerifyOptions& o) {
+  if (!std::isfinite(o.margin) || o.margin < 0.0) {
+    throw BadInput{"--margin: expected a finite number >= 0 (1/s), got " +
+                   std::to_string(o.margin)};
+  }
+  CertificateOptions options;
+  options.margin = o.margin;
+  if (o.controller == "var_param") return options;
+  if (o.controller != "disturbance_adaptive") {
+    throw BadInput{"--controller: expected var_param or disturbance_adaptive, got '" +
+                   o.controller + "'"};
+  }
+  options.disturbance_adaptive = true;
+  for (int i = 0; i < 3; ++i) {
+    const double c = o.rate[i], sigma = o.leakage[i];
+    if (!(c >= 0.0 && c <= 100.0)) {
+      throw BadInput{"--rate: expected 3 numbers in [0, 100] (1/s), got " + std::to_string(c)};
+    }
+    if (!(sigma >= 0.0 && sigma <= 100.0)) {
+      throw BadInput{"--leakage: expected 3 numbers in [0, 100] (1/s), got " +
+                     std::to_string(sigma)};
+    }
+    options.disturbance.rate(i) = c;
+    options.disturbance.leakage(i) = sigma;
+  }
+  if (o.rate[2] > 0.0 && !(o.leakage[2] > 0.0)) {
+    throw BadInput{
+        "--leakage: expected sigma_z > 0 with c_z > 0 (a vertical force and a mass error are "
+        "not separable in hover)"};
+  }
+  return options;
+}
+
+// Checks every option and reads the schedule; `write`: --out was given.
+VerifyInputs ValidateVerifyOptions(const VerifyOptions& o, bool write) {
+  if (write && o.out.empty()) throw BadInput{"--out: the output path is empty"};
+  VerifyInputs in;
+  in.certificate_options = ValidateCertificateOptions(o);
+  try {
+    in.masses = ParseMassRange(o.masses);
+  } catch (const std::invalid_argument& e) {
+    throw BadInput{std::string("--masses: ") + e.what()};
+  }
+  if (in.masses.size() > static_cast<size_t>(o.max_masses)) {
+    throw BadInput{"--masses '" + o.masses + "': " + std::to_string(in.masses.size()) +
+                   " masses, more than --max-masses " + std::to_string(o.max_masses) +
+                   "; use a larger step or raise --max-masses (at most 100000)"};
+  }
+  if (!o.region.empty()) ParseRegionMass(o.region);
+  try {
+    in.schedule = LoadGainSchedule(o.schedule);
+  } catch (const ConfigError& e) {
+    throw BadInput{e.what()};
+  }
+  if (!write) return in;
+  const std::filesystem::path out(o.out);
+  if (std::filesystem::is_directory(out)) {
+    throw BadInput{"--out '" + o.out + "' is a directory; expected a JSON file name"};
+  }
+  in.out_name = out.filename().string();
+  const std::string parent = out.has_parent_path() ? out.parent_path().string() : ".";
+  if (!std::filesystem::is_directory(parent)) {
+    throw BadInput{"--out '" + o.out + "': the directory '" + parent + "' does not exist"};
+  }
+  in.output = std::make_unique<StagedOutput>(parent);
+  return in;
+}
+
+// The exit code, with the reason on stderr: 4 if a grid mass or a --continuum condition is
+// not certified or --moving-estimate finds no Lyapunov function.
+int Verdict(const StabilityCertificate& certificate, const Extras& extras,
+            const std::vector<double>& masses, bool quiet) {
+  const int continuum_failures = ReportContinuumFailure(extras.continuum);
+  int failed = 0;
+  double first_failure = 0.0;
+  for (const MassCertificate& m : certificate.masses) {
+    if (m.pass) continue;
+    if (failed == 0) first_failure = m.payload_mass;
+    ++failed;
+  }
+  if (failed > 0) {
+    std::fprintf(stderr,
+                 "slung: verification failed: %d of %zu masses not certified (first at m_p = "
+                 "%g kg)\n",
+                 failed, certificate.masses.size(), first_failure);
+    return static_cast<int>(kVerificationFailed);
+  }
+  if (continuum_failures > 0) return static_cast<int>(kVerificationFailed);
+  if (extras.moving && !extras.moving->common_pass && !(extras.moving->certified_rate > 0.0)) {
+    std::fprintf(stderr, "slung: moving-estimate certificate failed: no Lyapunov function found\n");
+    return static_cast<int>(kVerificationFailed);
+  }
+  if (quiet) {
+    std::printf("verified: %zu masses in [%g, %g] kg pass\n", certificate.masses.size(),
+                masses.front(), masses.back());
+  }
+  return static_cast<int>(kOk);
+}
+
+// The options of the analyses beyond the grid certificate and of the controller certified.
+void AddAnalysisOptions(CLI::App* cmd, VerifyOptions* options) {
   cmd->add_option("--continuum", options->continuum,
                   "Also prove the Routh-Hurwitz conditions (with the margin) positive at every "
                   "mass of the interval \"a:b\" kg, not only on the grid: each is a polynomial "
@@ -225,7 +305,6 @@ CommandRunner AddVerifyCommand(CLI::App& app) {
                   "does not depend on it)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cmd->add_flag("--quiet,-q", options->quiet, "Print nothing but errors and the final verdict");
   cmd->add_option("--controller", options->controller,
                   "var_param (A2) or disturbance_adaptive (A2 with the mass and disturbance "
                   "estimates as states, docs/disturbance.md)")
@@ -237,117 +316,66 @@ CommandRunner AddVerifyCommand(CLI::App& app) {
                   "disturbance_adaptive: leakage sigma_x sigma_y sigma_z (1/s, each in [0, 100]; "
                   "sigma_z > 0 when c_z > 0)")
       ->expected(3);
+}
+
+}  // namespace
+
+CommandRunner AddVerifyCommand(CLI::App& app) {
+  auto options = std::make_shared<VerifyOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "verify",
+      "Certify a gain schedule: at every payload mass of the range, evaluate the schedule, build "
+      "the linear closed loop A2 (eq. 70) and report its eigenvalues, spectral abscissa, the "
+      "Routh-Hurwitz conditions of its x-beta, y-alpha and z blocks with their values, and the "
+      "extreme eigenvalues of the Lyapunov solution P2 (eq. 81). A mass passes when every "
+      "Routh-Hurwitz condition is > 0 and max Re(lambda) <= -margin. Exit code 0 if every mass "
+      "passes, 4 if any fails, 2 for bad input.");
+  cmd->add_option("schedule", options->schedule,
+                  "Gain schedule YAML file (type: paper or type: knots; see examples/schedules/)")
+      ->required();
+  cmd->add_option("--masses,-m", options->masses,
+                  "Payload masses in kg: \"a:b:step\" (a, a+step, ..., b) or a single mass \"a\"")
+      ->capture_default_str();
+  cmd->add_option("--margin", options->margin,
+                  "Required stability margin sigma >= 0 (1/s): pass needs max Re(lambda) <= "
+                  "-sigma")
+      ->check(NotEmpty())
+      ->capture_default_str();
+  CLI::Option* out_option =
+      cmd->add_option("--out,-o", options->out,
+                      "Also write the certificate as JSON to this file (written atomically; "
+                      "nothing is written without --out)");
+  cmd->add_option("--max-masses", options->max_masses,
+                  "Refuse a --masses grid of more masses than this (each costs ~4 kB of JSON "
+                  "and ~20 kB of memory); raise it explicitly for a finer grid")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  AddAnalysisOptions(cmd, options.get());
+  cmd->add_flag("--quiet,-q", options->quiet, "Print nothing but errors and the final verdict");
   cmd->footer(
       "Exit codes: 0 every mass passes; 4 some mass is not certified (the message names the "
       "first), a --continuum condition fails, or --moving-estimate finds no Lyapunov function; "
       "2 bad input.\n\nExample:\n"
       "  slung verify examples/schedules/designed.yaml --masses 0:1.5:0.05");
   return [options, out_option]() {
-    // Validate every input before computing or writing anything.
-    const bool write = out_option->count() > 0;
-    if (write && options->out.empty()) throw BadInput{"--out: the output path is empty"};
-    std::unique_ptr<StagedOutput> output;
-    std::string out_name;
-    if (!std::isfinite(options->margin) || options->margin < 0.0) {
-      throw BadInput{"--margin: expected a finite number >= 0 (1/s), got " +
-                     std::to_string(options->margin)};
-    }
-    std::vector<double> masses;
-    try {
-      masses = ParseMassRange(options->masses);
-    } catch (const std::invalid_argument& e) {
-      throw BadInput{std::string("--masses: ") + e.what()};
-    }
-    if (masses.size() > static_cast<size_t>(options->max_masses)) {
-      throw BadInput{"--masses '" + options->masses + "': " + std::to_string(masses.size()) +
-                     " masses, more than --max-masses " + std::to_string(options->max_masses) +
-                     "; use a larger step or raise --max-masses (at most 100000)"};
-    }
-    std::unique_ptr<GainSchedule> schedule;
-    try {
-      schedule = LoadGainSchedule(options->schedule);
-    } catch (const ConfigError& e) {
-      throw BadInput{e.what()};
-    }
-    if (write) {
-      const std::filesystem::path out(options->out);
-      if (std::filesystem::is_directory(out)) {
-        throw BadInput{"--out '" + options->out + "' is a directory; expected a JSON file name"};
-      }
-      out_name = out.filename().string();
-      const std::string parent = out.has_parent_path() ? out.parent_path().string() : ".";
-      if (!std::filesystem::is_directory(parent)) {
-        throw BadInput{"--out '" + options->out + "': the directory '" + parent +
-                       "' does not exist"};
-      }
-      output = std::make_unique<StagedOutput>(parent);
-    }
-    const Extras extras = ComputeExtras(*options, *schedule, masses);
-    CertificateOptions certificate_options;
-    certificate_options.margin = options->margin;
-    if (options->controller == "disturbance_adaptive") {
-      certificate_options.disturbance_adaptive = true;
-      for (int i = 0; i < 3; ++i) {
-        const double c = options->rate[i], sigma = options->leakage[i];
-        if (!(c >= 0.0 && c <= 100.0)) {
-          throw BadInput{"--rate: expected 3 numbers in [0, 100] (1/s), got " + std::to_string(c)};
-        }
-        if (!(sigma >= 0.0 && sigma <= 100.0)) {
-          throw BadInput{"--leakage: expected 3 numbers in [0, 100] (1/s), got " +
-                         std::to_string(sigma)};
-        }
-        certificate_options.disturbance.rate(i) = c;
-        certificate_options.disturbance.leakage(i) = sigma;
-      }
-      if (options->rate[2] > 0.0 && !(options->leakage[2] > 0.0)) {
-        throw BadInput{
-            "--leakage: expected sigma_z > 0 with c_z > 0 (a vertical force and a "
-            "mass error are not separable in hover)"};
-      }
-    } else if (options->controller != "var_param") {
-      throw BadInput{"--controller: expected var_param or disturbance_adaptive, got '" +
-                     options->controller + "'"};
-    }
+    // Every input is checked before anything is computed or written.
+    VerifyInputs in = ValidateVerifyOptions(*options, out_option->count() > 0);
+    const Extras extras = ComputeExtras(*options, *in.schedule, in.masses);
     const StabilityCertificate certificate =
-        CertifyGainSchedule(*schedule, masses, certificate_options);
-    if (output) {
+        CertifyGainSchedule(*in.schedule, in.masses, in.certificate_options);
+    if (in.output) {
       nlohmann::json json = CertificateToJson(certificate);
       AddExtras(extras, options->margin, &json);
       json["schedule_file"] = options->schedule;
       json["slung"] = SlungBuildJson();
-      WriteJson(output->Staged(out_name), json);
-      output->Commit();
+      WriteJson(in.output->Staged(in.out_name), json);
+      in.output->Commit();
     }
     if (!options->quiet) {
       std::printf("%s", FormatCertificateText(certificate).c_str());
       PrintExtras(extras, options->margin);
     }
-    const int continuum_failures = ReportContinuumFailure(extras.continuum);
-    int failed = 0;
-    double first_failure = 0.0;
-    for (const MassCertificate& m : certificate.masses) {
-      if (m.pass) continue;
-      if (failed == 0) first_failure = m.payload_mass;
-      ++failed;
-    }
-    if (failed > 0) {
-      std::fprintf(stderr,
-                   "slung: verification failed: %d of %zu masses not certified (first at m_p = "
-                   "%g kg)\n",
-                   failed, certificate.masses.size(), first_failure);
-      return static_cast<int>(kVerificationFailed);
-    }
-    if (continuum_failures > 0) return static_cast<int>(kVerificationFailed);
-    if (extras.moving && !extras.moving->common_pass && !(extras.moving->certified_rate > 0.0)) {
-      std::fprintf(stderr,
-                   "slung: moving-estimate certificate failed: no Lyapunov function found\n");
-      return static_cast<int>(kVerificationFailed);
-    }
-    if (options->quiet) {
-      std::printf("verified: %zu masses in [%g, %g] kg pass\n", certificate.masses.size(),
-                  masses.front(), masses.back());
-    }
-    return static_cast<int>(kOk);
+    return Verdict(certificate, extras, in.masses, options->quiet);
   };
 }
 

@@ -524,14 +524,24 @@ void BindSimulator(py::module_& m) {
       .def_readonly("rhs_evaluations", &IntegratorStatistics::rhs_evaluations)
       .def_readonly("error_test_failures", &IntegratorStatistics::error_test_failures)
       .def_readonly("reinitializations", &IntegratorStatistics::reinitializations);
-  py::class_<Simulator>(m, "Simulator")
+  // The simulator keeps its system alive, and its context handle the simulator, through
+  // attributes the garbage collector sees (as Link): with keep_alive, a simulator stored on a
+  // Python leaf of its own diagram (self.sim = Simulator(diagram)) were freed only at exit.
+  const auto context_of = [](py::object self, bool mutable_context) {
+    Simulator& sim = self.cast<Simulator&>();
+    py::object context = py::cast(mutable_context ? &sim.get_mutable_context() : &sim.get_context(),
+                                  py::return_value_policy::reference);
+    context.attr("_slung_simulator") = self;
+    return context;
+  };
+  py::class_<Simulator> simulator(m, "Simulator", py::dynamic_attr());
+  simulator
       .def(py::init([](const System& system, const Config& config) {
              return std::make_unique<Simulator>(system, nullptr, config);
            }),
-           py::keep_alive<1, 2>(), py::arg("system"), py::arg("config") = Config{})
-      .def("get_context", &Simulator::get_context, py::return_value_policy::reference_internal)
-      .def("get_mutable_context", &Simulator::get_mutable_context,
-           py::return_value_policy::reference_internal)
+           py::arg("system"), py::arg("config") = Config{})
+      .def("get_context", [context_of](py::object self) { return context_of(self, false); })
+      .def("get_mutable_context", [context_of](py::object self) { return context_of(self, true); })
       .def("Initialize", &Simulator::Initialize, py::call_guard<py::gil_scoped_release>())
       .def("AdvanceTo", &Simulator::AdvanceTo, py::call_guard<py::gil_scoped_release>(),
            py::arg("t_final"))
@@ -545,6 +555,14 @@ void BindSimulator(py::module_& m) {
         }
         return events;
       });
+  py::object construct = simulator.attr("__init__");
+  simulator.attr("__init__") = py::cpp_function(
+      [construct](py::object self, py::object system, py::object config) {
+        construct(self, system, config);
+        self.attr("_slung_system") = system;
+      },
+      py::is_method(simulator), py::arg("system"), py::arg("config") = Config{},
+      "A simulator of `system` (kept alive by it) with the integrator options `config`.");
 }
 
 }  // namespace
