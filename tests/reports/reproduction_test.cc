@@ -17,8 +17,11 @@
 #include "analysis/metrics.h"
 #include "analysis/time_series_csv.h"
 #include "common/atomic_file.h"
+#include "config/config_error.h"
 #include "config/scenario.h"
+#include "reports/reproduction_job.h"
 #include "reports/reproduction_report.h"
+#include "slung_source_paths.h"
 #include "tests/common/scratch_directory.h"
 
 namespace slung {
@@ -55,6 +58,36 @@ TEST(ReproductionOptionsTest, UnknownCaseIsRejectedWithTheValidNames) {
     EXPECT_NE(what.find("p2p-2"), std::string::npos) << what;
     EXPECT_NE(what.find(PaperCaseNames()), std::string::npos) << what;
   }
+}
+
+// The job reads and checks every input in its constructor, before anything is flown.
+TEST(ReproductionJobTest, InputsAreCheckedBeforeAnyFlight) {
+  ReproductionJobOptions options;
+  options.cases = {"p2p-1", "circle"};
+  EXPECT_THROW(ReproductionJob{options}, std::invalid_argument);
+  options.cases = {};
+  options.design = false;
+  options.designed_schedule = "examples/schedules/designed.yaml";
+  EXPECT_THROW(ReproductionJob{options}, std::invalid_argument);
+  options = {};
+  options.conditions = false;
+  options.condition_files = {"examples/scenarios/gusty-wind.yaml"};
+  EXPECT_THROW(ReproductionJob{options}, std::invalid_argument);
+  options = {};
+  options.designed_schedule = "/nonexistent/schedule.yaml";
+  try {
+    ReproductionJob job(options);
+    ADD_FAILURE() << "a missing schedule was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/schedule.yaml"), std::string::npos);
+  }
+  // The default schedule is found under a search root, or the section will say it is missing.
+  options = {};
+  options.search_roots = {"/nonexistent", SLUNG_SOURCE_DIR};
+  EXPECT_EQ(ReproductionJob(options).designed_schedule_file(),
+            std::string(SLUNG_SOURCE_DIR) + "/examples/schedules/designed.yaml");
+  options.search_roots = {"/nonexistent"};
+  EXPECT_EQ(ReproductionJob(options).designed_schedule_file(), "");
 }
 
 TEST(Table3AgreementTest, CountsTheCellsOnThePapersSideOfOne) {
