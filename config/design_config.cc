@@ -140,6 +140,35 @@ void CheckStabilityStep(const ConfigReader& r, const std::string& leaf, const De
   }
 }
 
+void ReadReferenceSchedule(const ConfigReader& r, const std::string& base, DesignConfig* c) {
+  if (!r.Has("schedule")) r.Fail("schedule", "expected a gain-schedule file");
+  c->reference_file = Resolve(r.GetString("schedule", ""), base);
+  try {
+    c->reference_schedule = LoadGainSchedule(c->reference_file);
+  } catch (const std::exception& e) {  // ConfigError, FileError
+    r.Fail("schedule", std::string("the reference schedule cannot be used: ") + e.what());
+  }
+}
+
+void CheckCableMax(const ConfigReader& r, const std::string& leaf, const DesignConfig& c) {
+  if (c.uncertainty_cable_max < c.uncertainty_cable_min) {
+    r.Fail(leaf, "expected max >= min = " + Num(c.uncertainty_cable_min) + " m");
+  }
+}
+
+double NominalCableLength(const DesignConfig& c) {
+  return c.scenarios.empty() ? 1.0 : c.scenarios.front().vehicle.cable_length;
+}
+
+double NominalAttitudeFrequency(const DesignConfig& c) {
+  return c.scenarios.empty() ? 30.0 : c.scenarios.front().attitude_natural_frequency;
+}
+
+const std::vector<std::string>& CompareNames() {
+  static const std::vector<std::string> names = {"channel_total", "each_case"};
+  return names;
+}
+
 const std::vector<std::string>& InterpolationNames() {
   static const std::vector<std::string> names = {"linear", "monotone_cubic"};
   return names;
@@ -180,6 +209,8 @@ const KeyTable<DesignConfig>& DesignKeys() {
   constexpr auto* Flag = &key::Flag<C>;
   constexpr auto* Int = &key::Int<C>;
   constexpr auto* Custom = &key::Custom<C>;
+  using key::AtMost;
+  using key::Derived;
   static const KeyTable<C> keys = {
       Custom("name", "`design`", "", "names the run in the summaries", ReadName, nullptr),
       Custom("parametrisation.knots", "[0, 0.4, 0.8, 1.2]", "kg",
@@ -234,8 +265,64 @@ const KeyTable<DesignConfig>& DesignKeys() {
       Checked(Number("constraints.stability_masses.step", 1e-4, 10.0, "0.01", "kg", "kg",
                      [](C& c) -> double& { return c.stability_mass_step; }),
               CheckStabilityStep),
-      Positive("constraints.max_thrust", "30", "N", "N, over every simulated flight",
+      Positive("constraints.max_thrust", "30", "N",
+               "N, total thrust over every simulated flight (with `rotor_limits`, 4 × the rotor "
+               "limit is the physical cap)",
                [](C& c) -> double& { return c.max_thrust; }),
+      Flag("constraints.rotor_limits", "false",
+           "each flight's commanded thrust and torques through its scenario's rotor mixer stay "
+           "within `rotors.min_thrust`…`max_thrust` per rotor (a scenario without `rotors:` uses "
+           "that section's defaults: X frame, 0.17 m arms, 0–6 N)",
+           [](C& c) -> bool& { return c.rotor_limits; }),
+      key::Section<C>("constraints.reference", "absent: off",
+                      "present: no channel's IAE (x, y, z, α, β) worse than the reference "
+                      "schedule's on the objective's cases",
+                      [](C& c) -> bool& { return c.reference_enabled; }),
+      Custom("constraints.reference.schedule", "required", "",
+             "the reference gain-schedule file (e.g. Table 2's)", ReadReferenceSchedule, nullptr),
+      key::Choice<C>(
+          "constraints.reference.compare", "`each_case`",
+          "`each_case`: every (case, channel) pair; `channel_total`: each channel summed over the "
+          "cases",
+          CompareNames, [](const C& c) { return c.reference_each_case ? 1 : 0; },
+          [](C& c, int i) { c.reference_each_case = i == 1; }),
+      Number("constraints.reference.tolerance", 0.0, 10.0, "0", "",
+             "allowed relative excess: IAE ≤ (1 + tolerance) IAE_ref",
+             [](C& c) -> double& { return c.reference_tolerance; }),
+      Flag("constraints.continuum", "false",
+           "the continuum certificate of A2 (Routh–Hurwitz with margin σ, proven at every mass of "
+           "`stability_masses.min`…`max`, docs/stability.md §11); pass/fail",
+           [](C& c) -> bool& { return c.continuum; }),
+      key::Section<C>("constraints.model_uncertainty", "absent: off",
+                      "present: the full loop with attitude dynamics (docs/stability.md §13) "
+                      "keeps max Re λ ≤ −σ for every true cable length and bandwidth below",
+                      [](C& c) -> bool& { return c.uncertainty_enabled; }),
+      Derived(Positive("constraints.model_uncertainty.cable_length.min", "the scenario's L",
+                       "m", "m, shortest true cable length (the controller keeps its L)",
+                       [](C& c) -> double& { return c.uncertainty_cable_min; }),
+              NominalCableLength),
+      Checked(Derived(Positive("constraints.model_uncertainty.cable_length.max",
+                               "the scenario's L", "m", "m, longest true cable length",
+                               [](C& c) -> double& { return c.uncertainty_cable_max; }),
+                      NominalCableLength),
+              CheckCableMax),
+      Derived(AtMost(Positive("constraints.model_uncertainty.attitude_frequency",
+                              "the scenario's ω_att", "rad/s",
+                              "rad/s, the lowest attitude bandwidth tolerated (checked at 8 "
+                              "frequencies from it to 3000 rad/s)",
+                              [](C& c) -> double& { return c.uncertainty_attitude_frequency; }),
+                     3000.0),
+              NominalAttitudeFrequency),
+      Number("constraints.model_uncertainty.mass_step", 1e-3, 10.0, "0.1", "kg",
+             "kg, payload-mass grid over `stability_masses.min`…`max`",
+             [](C& c) -> double& { return c.uncertainty_mass_step; }),
+      key::Section<C>("constraints.moving_estimate", "absent: off",
+                      "present: a Lyapunov function of A2(m̂(t)) with decay σ over "
+                      "`stability_masses.min`…`max` (docs/stability.md §12), found by CSDP",
+                      [](C& c) -> bool& { return c.moving_enabled; }),
+      Positive("constraints.moving_estimate.max_rate", "∞: a common P", "kg/s",
+               "kg/s: P(m) certified for every |dm̂/dt| up to this",
+               [](C& c) -> double& { return c.moving_rate; }),
       Custom("start", "`smooth`", "",
              "`smooth` (the H2 stage), `initial` (the initial gains) or a schedule file", ReadStart,
              nullptr),

@@ -2,6 +2,8 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -56,7 +58,30 @@ struct DesignConfig {
   double stability_mass_min = 0.0;
   double stability_mass_max = 1.5;
   double stability_mass_step = 0.01;  ///< kg
-  double max_thrust = 30.0;           ///< N, over every simulated flight
+  double max_thrust = 30.0;           ///< N, total thrust over every simulated flight
+  /// Each flight's commanded thrust and torques through its scenario's rotor mixer (the
+  /// `rotors:` section, or its defaults for a scenario with ideal actuators) stay within
+  /// [min_thrust, max_thrust] per rotor.
+  bool rotor_limits = false;
+  /// No channel's IAE worse than a reference schedule's on the objective's cases.
+  bool reference_enabled = false;
+  std::string reference_file;                               ///< resolved path
+  std::shared_ptr<const GainSchedule> reference_schedule;  ///< loaded
+  bool reference_each_case = true;  ///< per (case, channel); false: per channel summed
+  double reference_tolerance = 0.0;  ///< allowed relative excess, ≥ 0
+  /// The continuum certificate of A2 over [stability_mass_min, max] with margin σ.
+  bool continuum = false;
+  /// The full loop with attitude dynamics keeps margin σ for every true cable length in
+  /// [cable_min, cable_max] and attitude bandwidth ≥ attitude_frequency.
+  bool uncertainty_enabled = false;
+  double uncertainty_cable_min = 1.0;          ///< m
+  double uncertainty_cable_max = 1.0;          ///< m
+  double uncertainty_attitude_frequency = 30;  ///< rad/s, the lowest bandwidth tolerated
+  double uncertainty_mass_step = 0.1;          ///< kg, grid over the stability interval
+  /// A Lyapunov function of A2(m̂(t)) over the stability interval with decay σ: a common P
+  /// (any rate) when moving_rate is infinite, else P(m) with |dm̂/dt| ≤ moving_rate.
+  bool moving_enabled = false;
+  double moving_rate = std::numeric_limits<double>::infinity();  ///< kg/s
 
   // Start point: "smooth" (the Ipopt H2 stage from `initial`), "initial" (the config's
   // initial gains), or a schedule file sampled at the knots.

@@ -9,6 +9,7 @@
 #include "common/parallel_for.h"
 #include "common/string_format.h"
 #include "config/gain_schedule_yaml.h"
+#include "design/design_constraints.h"
 #include "stability/closed_loop_matrix.h"
 #include "stability/lyapunov.h"
 #include "systems/simulation/simulation_error.h"
@@ -87,6 +88,9 @@ FlightCaseResult FlyOne(const GainSchedule& schedule, const Scenario& base, doub
     const RunMetrics m = ComputeRunMetrics(log);
     r.iae << m.x.iae, m.y.iae, m.z.iae, m.alpha.iae, m.beta.iae;
     r.max_thrust = log.Column("thrust").maxCoeff();
+    const Eigen::Vector2d rotor = RotorThrustRange(log, DesignRotors(s));
+    r.min_rotor_thrust = rotor[0];
+    r.max_rotor_thrust = rotor[1];
     if (!r.iae.allFinite() || !std::isfinite(r.max_thrust)) {
       r.failed = true;
       r.failure = "non-finite IAE or thrust";
@@ -214,8 +218,10 @@ std::vector<FlightCaseResult> FlyCases(const GainSchedule& schedule,
   return results;
 }
 
-ScheduleEvaluation EvaluateSchedule(const GainSchedule& schedule, const DesignConfig& config,
-                                    int jobs) {
+namespace {
+
+ScheduleEvaluation EvaluateFlights(const GainSchedule& schedule, const DesignConfig& config,
+                                   int jobs) {
   ScheduleEvaluation e;
   e.max_abscissa =
       MaxSpectralAbscissa(schedule, config.StabilityMasses(), CableLength(config), Gravity(config));
@@ -237,6 +243,19 @@ ScheduleEvaluation EvaluateSchedule(const GainSchedule& schedule, const DesignCo
   e.objective = objective;
   e.max_thrust = max_thrust;
   e.thrust_ok = max_thrust <= config.max_thrust;
+  return e;
+}
+
+}  // namespace
+
+ScheduleEvaluation EvaluateSchedule(const GainSchedule& schedule, const DesignConfig& config,
+                                    int jobs, const DesignConstraints* constraints) {
+  ScheduleEvaluation e = EvaluateFlights(schedule, config, jobs);
+  if (constraints != nullptr) {
+    e.constraints = constraints->Evaluate(schedule, e);
+  } else if (DesignConstraints::AnyEnabled(config)) {
+    e.constraints = DesignConstraints(config, jobs).Evaluate(schedule, e);
+  }
   return e;
 }
 

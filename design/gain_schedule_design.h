@@ -48,9 +48,23 @@ struct FlightCaseResult {
   double payload_mass = 0.0;                                              ///< kg
   Eigen::Matrix<double, 5, 1> iae = Eigen::Matrix<double, 5, 1>::Zero();  ///< x, y, z, α, β
   double max_thrust = 0.0;                                                ///< N, over the samples
+  /// Extremes over the samples of the four rotor thrusts the commanded thrust and torque ask of
+  /// the scenario's mixer, unclipped (RotorThrustRange, design/design_constraints.h), N.
+  double min_rotor_thrust = 0.0;
+  double max_rotor_thrust = 0.0;
   bool failed = false;  ///< SimulationError (the message is in `failure`)
   std::string failure;
 };
+
+/// One constraint of DESIGN.yaml beyond the stability grid and the total thrust
+/// (design/design_constraints.h): feasible when value ≤ 0.
+struct ConstraintValue {
+  std::string name;  ///< "rotor_limits", "reference", "continuum", "model_uncertainty", …
+  double value = std::numeric_limits<double>::infinity();
+  bool ok() const { return value <= 0.0; }
+};
+
+class DesignConstraints;
 
 /// One evaluation of a schedule: simulated IAE, thrust and the stability constraint.
 struct ScheduleEvaluation {
@@ -60,7 +74,17 @@ struct ScheduleEvaluation {
   bool simulation_failed = false;
   bool stability_ok = false;  ///< max_abscissa ≤ −σ
   bool thrust_ok = false;     ///< max_thrust ≤ f_max
-  bool feasible() const { return !simulation_failed && stability_ok && thrust_ok; }
+  /// The config's further constraints (DesignConstraints::names() order).
+  std::vector<ConstraintValue> constraints;
+  bool constraints_ok() const {
+    for (const ConstraintValue& c : constraints) {
+      if (!c.ok()) return false;
+    }
+    return true;
+  }
+  bool feasible() const {
+    return !simulation_failed && stability_ok && thrust_ok && constraints_ok();
+  }
   std::vector<FlightCaseResult> cases;
 };
 
@@ -76,8 +100,10 @@ std::vector<FlightCaseResult> FlyCases(const GainSchedule& schedule,
 /// Evaluates a schedule against a design's objective and constraints. The stability
 /// constraint is checked first; a schedule that violates it is not flown (its objective stays
 /// +inf), since an unstable linear loop makes a meaningless, and often failing, flight.
+/// `constraints` evaluates the config's further constraints (built here when null, which flies
+/// the reference schedule again: pass one to evaluate many schedules).
 ScheduleEvaluation EvaluateSchedule(const GainSchedule& schedule, const DesignConfig& config,
-                                    int jobs);
+                                    int jobs, const DesignConstraints* constraints = nullptr);
 
 /// Progress of a design run, reported after every evaluation.
 struct DesignProgress {

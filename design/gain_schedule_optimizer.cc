@@ -10,6 +10,7 @@
 
 #include "common/parallel_for.h"
 #include "config/gain_schedule_yaml.h"
+#include "design/design_constraints.h"
 
 namespace slung {
 namespace {
@@ -29,11 +30,15 @@ class Evaluator {
  public:
   Evaluator(const DesignConfig& config, const ScheduleParametrization& param, int jobs,
             const DesignOptions& options)
-      : config_(config), param_(param), jobs_(jobs), options_(options) {}
+      : config_(config),
+        param_(param),
+        jobs_(jobs),
+        options_(options),
+        constraints_(config, jobs) {}
 
   const ScheduleEvaluation& Evaluate(const Eigen::VectorXd& x) {
     if (have_last_ && x == last_x_) return last_;
-    last_ = EvaluateSchedule(param_.ToSchedule(x), config_, jobs_);
+    last_ = EvaluateSchedule(param_.ToSchedule(x), config_, jobs_, &constraints_);
     last_x_ = x;
     have_last_ = true;
     ++evaluations_;
@@ -73,6 +78,12 @@ class Evaluator {
     return e.max_thrust - config_.max_thrust;
   }
 
+  // The further constraint `index` (DesignConstraints::names() order), in its own units.
+  double FurtherConstraint(const Eigen::VectorXd& x, int index) {
+    return Evaluate(x).constraints.at(index).value;
+  }
+  int further_constraints() const { return static_cast<int>(constraints_.names().size()); }
+
   void set_stage(const std::string& stage) { stage_ = stage; }
   int evaluations() const { return evaluations_; }
   bool have_best() const { return have_best_; }
@@ -84,6 +95,7 @@ class Evaluator {
   const ScheduleParametrization& param_;
   int jobs_;
   const DesignOptions& options_;
+  DesignConstraints constraints_;
   std::string stage_ = "start";
   int evaluations_ = 0;
   bool have_last_ = false;
@@ -104,6 +116,16 @@ double NloptStability(unsigned n, const double* x, double*, void* data) {
 }
 double NloptThrust(unsigned n, const double* x, double*, void* data) {
   return static_cast<Evaluator*>(data)->ThrustConstraint(Eigen::Map<const Eigen::VectorXd>(x, n));
+}
+
+// NLopt's data pointer for one further constraint.
+struct FurtherConstraintData {
+  Evaluator* evaluator;
+  int index;
+};
+double NloptFurther(unsigned n, const double* x, double*, void* data) {
+  const auto* d = static_cast<const FurtherConstraintData*>(data);
+  return d->evaluator->FurtherConstraint(Eigen::Map<const Eigen::VectorXd>(x, n), d->index);
 }
 
 std::string NloptResultName(nlopt::result r) {
@@ -137,6 +159,9 @@ std::string RunNloptStage(nlopt::algorithm algorithm, int max_evaluations, doubl
   opt.set_min_objective(NloptObjective, evaluator);
   opt.add_inequality_constraint(NloptStability, evaluator, 0.0);
   opt.add_inequality_constraint(NloptThrust, evaluator, 0.0);
+  std::vector<FurtherConstraintData> further;
+  for (int i = 0; i < evaluator->further_constraints(); ++i) further.push_back({evaluator, i});
+  for (FurtherConstraintData& d : further) opt.add_inequality_constraint(NloptFurther, &d, 0.0);
   opt.set_maxeval(max_evaluations);
   if (xtol_rel > 0.0) opt.set_xtol_rel(xtol_rel);
   if (initial_step > 0.0) opt.set_initial_step(initial_step);

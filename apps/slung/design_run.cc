@@ -55,13 +55,17 @@ ScheduleReport Report(const GainSchedule& schedule, const DesignConfig& config, 
   return r;
 }
 
-nlohmann::json ReportJson(const ScheduleReport& r) {
+nlohmann::json ReportJson(const ScheduleReport& r, bool rotors) {
   nlohmann::json cases = nlohmann::json::array();
   for (const FlightCaseResult& c : r.cases) {
     nlohmann::json j{{"scenario", c.scenario}, {"payload_mass", c.payload_mass}};
     for (int i = 0; i < 5; ++i) j["iae"][kChannels[i]] = Number(c.iae[i]);
     j["iae_sum"] = Number(c.iae.sum());
     j["max_thrust"] = Number(c.max_thrust);
+    if (rotors) {
+      j["rotor_thrust"] = {{"min", Number(c.min_rotor_thrust)},
+                           {"max", Number(c.max_rotor_thrust)}};
+    }
     j["failed"] = c.failed;
     cases.push_back(j);
   }
@@ -88,6 +92,14 @@ std::string ReportMarkdown(const DesignConfig& config, const DesignResult& resul
      << StrFormat("%.4f", designed.max_abscissa)
      << " 1/s (required <= " << StrFormat("%g", -config.margin) << "), Table 2 "
      << StrFormat("%.4f", paper.max_abscissa) << " 1/s.\n\n";
+  if (!result.evaluation.constraints.empty()) {
+    md << "Further constraints of the design (value <= 0 is met):";
+    for (const ConstraintValue& c : result.evaluation.constraints) {
+      md << " " << c.name << " " << StrFormat("%.4g", c.value) << (c.ok() ? " (met)" : " (NOT met)")
+         << ";";
+    }
+    md << "\n\n";
+  }
   if (!designed.cases.empty()) {
     md << "| case | schedule | IAE x | IAE y | IAE z | IAE alpha | IAE beta | sum | max thrust "
           "[N] |\n|---|---|---|---|---|---|---|---|---|\n";
@@ -243,11 +255,15 @@ int RunDesignCommand(const DesignCommandOptions& options) {
   }
   const DesignResult result = DesignGainSchedule(config, design_options);
   if (!result.feasible) {
+    std::string further;
+    for (const ConstraintValue& c : result.start_evaluation.constraints) {
+      further += StrFormat("; %s %.4g (needs <= 0)", c.name.c_str(), c.value);
+    }
     std::fprintf(stderr,
                  "slung: design: no feasible schedule found in %d evaluations (start: max "
-                 "Re(eig A2) %.4g 1/s, required <= %.4g; max thrust %.4g N, limit %.4g N%s)\n",
+                 "Re(eig A2) %.4g 1/s, required <= %.4g; max thrust %.4g N, limit %.4g N%s%s)\n",
                  result.evaluations, result.start_evaluation.max_abscissa, -config.margin,
-                 result.start_evaluation.max_thrust, config.max_thrust,
+                 result.start_evaluation.max_thrust, config.max_thrust, further.c_str(),
                  result.start_evaluation.simulation_failed ? "; a simulation failed" : "");
     return kVerificationFailed;
   }
@@ -271,10 +287,22 @@ int RunDesignCommand(const DesignCommandOptions& options) {
   summary["constraints"] = {
       {"margin", config.margin},
       {"max_thrust", config.max_thrust},
+      {"rotor_limits", config.rotor_limits},
+      {"reference", config.reference_enabled ? nlohmann::json(config.reference_file) : nullptr},
+      {"continuum", config.continuum},
+      {"model_uncertainty", config.uncertainty_enabled},
+      {"moving_estimate", config.moving_enabled},
       {"stability_masses",
        {config.stability_mass_min, config.stability_mass_max, config.stability_mass_step}}};
-  summary["designed"] = ReportJson(designed);
-  summary["paper_table2"] = ReportJson(paper);
+  if (!result.evaluation.constraints.empty()) {
+    nlohmann::json further = nlohmann::json::array();
+    for (const ConstraintValue& c : result.evaluation.constraints) {
+      further.push_back({{"name", c.name}, {"value", Number(c.value)}, {"ok", c.ok()}});
+    }
+    summary["further_constraints"] = further;
+  }
+  summary["designed"] = ReportJson(designed, config.rotor_limits);
+  summary["paper_table2"] = ReportJson(paper, config.rotor_limits);
   if (!designed.cases.empty()) {
     summary["iae_reduction"] = Number(1.0 - designed.total_iae / paper.total_iae);
   }

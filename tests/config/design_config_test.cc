@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "config/config_error.h"
 #include "slung_source_paths.h"
 
@@ -110,6 +112,63 @@ TEST(DesignConfigTest, ErrorsNameFileKeyAndRange) {
 
   e = ErrorOf(kMinimal + "constraints: {stability_masses: {min: 1, max: 0.5}}\n");
   EXPECT_NE(e.find("constraints.stability_masses.max"), std::string::npos) << e;
+}
+
+TEST(DesignConfigTest, FurtherConstraintsAreOffByDefaultAndReadWithDerivedDefaults) {
+  const DesignConfig off = ParseDesignConfig(kMinimal, "min.yaml");
+  EXPECT_FALSE(off.rotor_limits || off.reference_enabled || off.continuum ||
+               off.uncertainty_enabled || off.moving_enabled);
+  const std::string table2 =
+      std::string(SLUNG_SOURCE_DIR) + "/examples/schedules/paper-table2.yaml";
+  const DesignConfig c = ParseDesignConfig(
+      kMinimal + "constraints:\n  rotor_limits: true\n  reference: {schedule: " + table2 +
+          ", compare: channel_total, tolerance: 0.05}\n  continuum: true\n"
+          "  model_uncertainty: {cable_length: {min: 0.8}}\n  moving_estimate: {max_rate: 3}\n",
+      "all.yaml");
+  EXPECT_TRUE(c.rotor_limits && c.reference_enabled && c.continuum && c.uncertainty_enabled &&
+              c.moving_enabled);
+  ASSERT_NE(c.reference_schedule, nullptr);
+  EXPECT_FALSE(c.reference_each_case);
+  EXPECT_EQ(c.reference_tolerance, 0.05);
+  EXPECT_EQ(c.uncertainty_cable_min, 0.8);
+  // Absent: the scenario's cable length and attitude bandwidth.
+  EXPECT_EQ(c.uncertainty_cable_max, c.scenarios.front().vehicle.cable_length);
+  EXPECT_EQ(c.uncertainty_attitude_frequency, c.scenarios.front().attitude_natural_frequency);
+  EXPECT_EQ(c.moving_rate, 3.0);
+  const DesignConfig common =
+      ParseDesignConfig(kMinimal + "constraints: {moving_estimate: {}}\n", "common.yaml");
+  EXPECT_TRUE(common.moving_enabled);
+  EXPECT_TRUE(std::isinf(common.moving_rate));
+}
+
+TEST(DesignConfigTest, BadFurtherConstraintKeysNameTheKeyAndRange) {
+  std::string e = ErrorOf(kMinimal + "constraints: {reference: {tolerance: 0.1}}\n");
+  EXPECT_NE(e.find("constraints.reference.schedule"), std::string::npos) << e;
+  e = ErrorOf(kMinimal + "constraints: {reference: {schedule: no-such.yaml}}\n");
+  EXPECT_NE(e.find("constraints.reference.schedule"), std::string::npos) << e;
+  EXPECT_NE(e.find("no-such.yaml"), std::string::npos) << e;
+  e = ErrorOf(kMinimal + "constraints: {reference: {schedule: " + std::string(SLUNG_SOURCE_DIR) +
+              "/examples/schedules/paper-table2.yaml, tolerance: -0.1}}\n");
+  EXPECT_NE(e.find("constraints.reference.tolerance"), std::string::npos) << e;
+  EXPECT_NE(e.find("[0, 10]"), std::string::npos) << e;
+  e = ErrorOf(kMinimal + "constraints: {reference: {schedule: " + std::string(SLUNG_SOURCE_DIR) +
+              "/examples/schedules/paper-table2.yaml, compare: worst}}\n");
+  EXPECT_NE(e.find("constraints.reference.compare"), std::string::npos) << e;
+  EXPECT_NE(e.find("each_case"), std::string::npos) << e;
+  e = ErrorOf(kMinimal +
+              "constraints: {model_uncertainty: {cable_length: {min: 1.2, max: 0.9}}}\n");
+  EXPECT_NE(e.find("constraints.model_uncertainty.cable_length.max"), std::string::npos) << e;
+  EXPECT_NE(e.find("min = 1.2"), std::string::npos) << e;
+  e = ErrorOf(kMinimal + "constraints: {model_uncertainty: {attitude_frequency: 5000}}\n");
+  EXPECT_NE(e.find("constraints.model_uncertainty.attitude_frequency"), std::string::npos) << e;
+  EXPECT_NE(e.find("3000"), std::string::npos) << e;
+  e = ErrorOf(kMinimal + "constraints: {moving_estimate: {max_rate: 0}}\n");
+  EXPECT_NE(e.find("constraints.moving_estimate.max_rate"), std::string::npos) << e;
+  e = ErrorOf(kMinimal + "constraints: {moving_estimate: {rate: 1}}\n");
+  EXPECT_NE(e.find("constraints.moving_estimate"), std::string::npos) << e;
+  EXPECT_NE(e.find("max_rate"), std::string::npos) << e;  // the nearest valid key
+  e = ErrorOf(kMinimal + "constraints: {rotor_limits: 6}\n");
+  EXPECT_NE(e.find("constraints.rotor_limits"), std::string::npos) << e;
 }
 
 }  // namespace

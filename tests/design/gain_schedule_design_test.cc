@@ -4,9 +4,11 @@
 
 #include "config/design_config.h"
 #include "config/gain_schedule_yaml.h"
+#include "design/design_constraints.h"
 #include "design/gain_schedule_optimizer.h"
 #include "slung_source_paths.h"
 #include "stability/closed_loop_matrix.h"
+#include "stability/full_loop_matrix.h"
 #include "stability/stability_certificate.h"
 #include "systems/controllers/paper_gain_schedule.h"
 
@@ -261,6 +263,183 @@ TEST(DesignGainScheduleTest, InfeasibleStartIsNeverReturnedAsFeasible) {
   const DesignResult none = DesignGainSchedule(impossible);
   EXPECT_FALSE(none.feasible);
   EXPECT_FALSE(none.evaluation.feasible());
+}
+
+
+// ---------------------------------------------------------------------------------------------
+// The further constraints (design/design_constraints.h).
+
+const std::string kSchedules = std::string(SLUNG_SOURCE_DIR) + "/examples/schedules/";
+
+// The four rotor thrusts of an X frame, derived by hand: rotor i at (±a, ±a), a = l/√2, so a
+// roll torque τ_x = Σ y_i t_i moves each rotor by ±τ_x/(4a), a yaw torque τ_z = Σ ±c t_i by
+// ±τ_z/(4c), and the thrust splits evenly.
+TEST(RotorThrustRangeTest, MatchesTheArmGeometry) {
+  const RotorConfiguration rotors;  // X, l = 0.17 m, c = 0.016 m
+  TimeSeries log(4, {"thrust", "tau_x", "tau_y", "tau_z"});
+  log.Append(0.0, Eigen::Vector4d(20.0, 0.0, 0.0, 0.0));
+  Eigen::Vector2d r = RotorThrustRange(log, rotors);
+  EXPECT_NEAR(r[0], 5.0, 1e-12);
+  EXPECT_NEAR(r[1], 5.0, 1e-12);
+  const double a = 0.17 / std::sqrt(2.0);
+  log.Append(0.01, Eigen::Vector4d(20.0, 0.3, 0.0, 0.0));
+  r = RotorThrustRange(log, rotors);
+  EXPECT_NEAR(r[0], 5.0 - 0.3 / (4 * a), 1e-12);
+  EXPECT_NEAR(r[1], 5.0 + 0.3 / (4 * a), 1e-12);
+  TimeSeries yaw(4, {"thrust", "tau_x", "tau_y", "tau_z"});
+  yaw.Append(0.0, Eigen::Vector4d(16.0, 0.0, 0.0, 0.02));
+  r = RotorThrustRange(yaw, rotors);
+  EXPECT_NEAR(r[0], 4.0 - 0.02 / (4 * 0.016), 1e-12);
+  EXPECT_NEAR(r[1], 4.0 + 0.02 / (4 * 0.016), 1e-12);
+}
+
+// A rotor limit between the peak rotor command of the default gains and that of softer gains:
+// the default start violates it, the soft point meets it exactly as computed from its flights,
+// and the design leaves the violating start for a schedule that meets it when re-evaluated.
+TEST(DesignConstraintsTest, RotorLimitRefusesTheStartAndTheDesignRepairsIt) {
+  DesignConfig c = TinyConfig(30, "constraints: {rotor_limits: true}\n");
+  DesignConfig soft = c;
+  soft.gains[static_cast<int>(KnotGain::kKpqXy)].initial = 0.4;
+  soft.gains[static_cast<int>(KnotGain::kKpqZ)].initial = 3.0;
+  const ScheduleParametrization pc(c), ps(soft);
+  const ScheduleEvaluation start = EvaluateSchedule(pc.ToSchedule(pc.Initial()), c, 2);
+  const ScheduleEvaluation known = EvaluateSchedule(ps.ToSchedule(ps.Initial()), soft, 2);
+  ASSERT_EQ(start.constraints.size(), 1u);
+  double peak_start = 0.0, peak_soft = 0.0;
+  for (const auto& k : start.cases) peak_start = std::max(peak_start, k.max_rotor_thrust);
+  for (const auto& k : known.cases) peak_soft = std::max(peak_soft, k.max_rotor_thrust);
+  // The default 0-6 N rotors: a scenario without `rotors:` is checked against them.
+  double excess = -1e300;
+  for (const auto& k : start.cases) {
+    excess = std::max({excess, k.max_rotor_thrust - 6.0, 0.0 - k.min_rotor_thrust});
+  }
+  EXPECT_EQ(start.constraints[0].value, excess);
+  ASSERT_LT(peak_soft, peak_start - 0.2);
+  // Hover of the 1-kg case alone asks (m_q + m_p) g / 4 of every rotor.
+  EXPECT_GT(peak_soft, (1.008 + 1.0) * 9.81 / 4.0);
+  const double limit = 0.75 * peak_start + 0.25 * peak_soft;
+  for (Scenario& s : c.scenarios) {
+    s.rotors.enabled = true;
+    s.rotors.configuration.max_thrust = limit;
+  }
+  soft.scenarios = c.scenarios;
+  const ScheduleEvaluation refused = EvaluateSchedule(pc.ToSchedule(pc.Initial()), c, 2);
+  EXPECT_GT(refused.constraints[0].value, 0.0);
+  EXPECT_FALSE(refused.feasible());
+  const ScheduleEvaluation met = EvaluateSchedule(ps.ToSchedule(ps.Initial()), soft, 2);
+  // The same flights (nothing is clipped) up to the integrator's steps around the mixer.
+  EXPECT_NEAR(met.constraints[0].value, peak_soft - limit, 1e-4);
+  EXPECT_TRUE(met.feasible());
+
+  const DesignResult r = DesignGainSchedule(c);
+  EXPECT_FALSE(r.start_evaluation.feasible());
+  ASSERT_TRUE(r.feasible) << "start peak " << peak_start << " N, limit " << limit << " N";
+  const ScheduleEvaluation again = EvaluateSchedule(*r.schedule, c, 1);
+  EXPECT_TRUE(again.feasible());
+  for (const auto& k : again.cases) EXPECT_LE(k.max_rotor_thrust, limit);
+}
+
+// Against itself a schedule meets the reference constraint with value −tolerance exactly; with
+// less swing damping the swing channels end worse and it is refused; and a design held to its
+// start's channels keeps every channel of every case at or below them.
+TEST(DesignConstraintsTest, ReferenceRefusesAWorseChannelAndHoldsTheDesign) {
+  DesignConfig c = TinyConfig(12);
+  const ScheduleParametrization p(c);
+  const KnotGainSchedule start = p.ToSchedule(p.Initial());
+  c.reference_enabled = true;
+  c.reference_schedule = std::make_shared<KnotGainSchedule>(start);
+  c.reference_tolerance = 0.02;
+  const DesignConstraints constraints(c, 2);
+  const ScheduleEvaluation self = EvaluateSchedule(start, c, 2, &constraints);
+  ASSERT_EQ(self.constraints.size(), 1u);
+  EXPECT_EQ(self.constraints[0].name, "reference");
+  EXPECT_NEAR(self.constraints[0].value, -0.02, 1e-15);
+  EXPECT_TRUE(self.feasible());
+
+  DesignConfig weak = c;
+  weak.gains[static_cast<int>(KnotGain::kKdl)].initial = 0.3;
+  const ScheduleParametrization pw(weak);
+  const ScheduleEvaluation e = EvaluateSchedule(pw.ToSchedule(pw.Initial()), c, 2, &constraints);
+  double worst = -1e300;
+  for (size_t i = 0; i < e.cases.size(); ++i) {
+    for (int k = 0; k < 5; ++k) {
+      worst = std::max(worst, e.cases[i].iae[k] / constraints.reference_cases()[i].iae[k] - 1.02);
+    }
+  }
+  EXPECT_NEAR(e.constraints[0].value, worst, 1e-12);
+  EXPECT_GT(worst, 0.0);
+  EXPECT_TRUE(e.stability_ok && e.thrust_ok);
+  EXPECT_FALSE(e.feasible());
+
+  c.reference_tolerance = 0.0;
+  const DesignResult held = DesignGainSchedule(c);
+  ASSERT_TRUE(held.feasible);
+  const ScheduleEvaluation again = EvaluateSchedule(*held.schedule, c, 1);
+  EXPECT_TRUE(again.feasible());
+  for (size_t i = 0; i < again.cases.size(); ++i) {
+    for (int k = 0; k < 5; ++k) {
+      EXPECT_LE(again.cases[i].iae[k], constraints.reference_cases()[i].iae[k]) << i << " " << k;
+    }
+  }
+  EXPECT_LE(held.evaluation.objective, held.start_evaluation.objective);
+}
+
+// The constraint values of the guarantees for a schedule whose grid check passes.
+std::vector<ConstraintValue> Guarantees(const GainSchedule& s, const DesignConfig& c) {
+  ScheduleEvaluation e;
+  e.max_abscissa = MaxSpectralAbscissa(s, c.StabilityMasses(), 1.0, 9.81);
+  EXPECT_LT(e.max_abscissa, 0.0);
+  return DesignConstraints(c, 1).Evaluate(s, e);
+}
+
+// The narrow-band schedule passes the grid (0.05 kg) but not the continuum certificate.
+TEST(DesignConstraintsTest, ContinuumRefusesTheBandBetweenGridPoints) {
+  DesignConfig c = TinyConfig(1, "constraints: {continuum: true, margin: 0, "
+                                 "stability_masses: {min: 0, max: 1.5, step: 0.05}}\n");
+  const auto band = LoadGainSchedule(kSchedules + "narrow-band-example.yaml");
+  const auto designed = LoadGainSchedule(kSchedules + "designed.yaml");
+  EXPECT_EQ(Guarantees(*band, c).at(0).value, 1.0);
+  EXPECT_EQ(Guarantees(*designed, c).at(0).value, -1.0);
+}
+
+// Bracketed by stability/'s own scans of the full loop (CableLengthRange,
+// MinimumAttitudeBandwidth) for designed.yaml at 1 kg with σ = 0.3.
+TEST(DesignConstraintsTest, ModelUncertaintyIsBracketedByTheToleratedRanges) {
+  DesignConfig c = TinyConfig(1, "constraints: {margin: 0.3, stability_masses: {min: 1, max: 1}}\n");
+  c.uncertainty_enabled = true;
+  const auto designed = LoadGainSchedule(kSchedules + "designed.yaml");
+  FullLoopParameters p = DesignFullLoop(c.scenarios.front());
+  p.payload_mass = 1.0;
+  p.attitude_frequency = 3000.0;
+  const ToleratedRange l = CableLengthRange(designed->Evaluate(1.0), p, 0.3);
+  ASSERT_FALSE(l.hi_open);
+  c.uncertainty_attitude_frequency = 3000.0;
+  c.uncertainty_cable_min = 1.0;
+  c.uncertainty_cable_max = 0.99 * l.hi;
+  EXPECT_LE(Guarantees(*designed, c).at(0).value, 0.0);
+  c.uncertainty_cable_max = 1.01 * l.hi;
+  EXPECT_GT(Guarantees(*designed, c).at(0).value, 0.0);
+
+  p.attitude_frequency = 30.0;
+  const double w = MinimumAttitudeBandwidth(designed->Evaluate(1.0), p, 0.3);
+  c.uncertainty_cable_max = 1.0;
+  c.uncertainty_attitude_frequency = 1.01 * w;
+  EXPECT_LE(Guarantees(*designed, c).at(0).value, 0.0);
+  c.uncertainty_attitude_frequency = 0.99 * w;
+  EXPECT_GT(Guarantees(*designed, c).at(0).value, 0.0);
+}
+
+// Table 2 over [0.05, 1.5] kg (σ = 0) has no common Lyapunov matrix, but P(m) is certified up
+// to 11.07 kg/s (docs/stability.md §12): refused for any rate and for 20 kg/s, met for 5 kg/s.
+TEST(DesignConstraintsTest, MovingEstimateNeedsTheRateTheCertificateCovers) {
+  DesignConfig c = TinyConfig(1, "constraints: {margin: 0, stability_masses: {min: 0.05, max: "
+                                 "1.5, step: 0.05}, moving_estimate: {}}\n");
+  const PaperGainSchedule paper;
+  EXPECT_GT(Guarantees(paper, c).at(0).value, 0.0);
+  c.moving_rate = 20.0;
+  EXPECT_GT(Guarantees(paper, c).at(0).value, 0.0);
+  c.moving_rate = 5.0;
+  EXPECT_LE(Guarantees(paper, c).at(0).value, 0.0);
 }
 
 }  // namespace
