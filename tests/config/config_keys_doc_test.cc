@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
@@ -113,6 +115,11 @@ int ExpectDocumentedDefaults(const KeyTable<Config>& table) {
       case Kind::kPositive:
         // A derived default is a formula in the docs (wind.turbulence.airspeed).
         if (k.fallback != nullptr) continue;
+        // An unbounded default (constraints.moving_estimate.max_rate) is shown as ∞.
+        if (std::isinf(k.number(s))) {
+          EXPECT_THAT(std::string(k.default_text), ::testing::StartsWith("∞")) << k.path;
+          break;
+        }
         EXPECT_THAT(Numbers(k.default_text), ::testing::ElementsAre(k.number(s))) << k.path;
         break;
       case Kind::kBool:
@@ -191,7 +198,15 @@ TEST(DesignKeysDocTest, EveryPlainKeyIsRead) {
       text = "objective: {" + scenarios + "}\n" + yaml;
     }
     if (path == "smooth_stage.enabled") text = "start: initial\n" + text;
-    DesignConfig c = ParseDesignConfig(text + leaf + ": " + value + close + "\n", "key.yaml");
+    // Keys beside the one under test that their section needs.
+    std::string beside;
+    if (path.rfind("constraints.reference.", 0) == 0) {
+      beside = "schedule: " + std::string(SLUNG_SOURCE_DIR) +
+               "/examples/schedules/paper-table2.yaml, ";
+    }
+    if (path == "constraints.model_uncertainty.cable_length.max") beside = "min: 0.001, ";
+    DesignConfig c =
+        ParseDesignConfig(text + beside + leaf + ": " + value + close + "\n", "key.yaml");
     DesignConfig defaults;
     switch (k.kind) {
       case Kind::kNumber:
