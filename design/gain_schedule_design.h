@@ -113,6 +113,9 @@ struct DesignProgress {
   bool feasible = false;
   double max_abscissa = 0.0;  ///< of this evaluation, 1/s
   double max_thrust = 0.0;    ///< of this evaluation, N (inf if not flown)
+  /// The further constraint of this evaluation with the largest value ("" if none).
+  std::string worst_constraint;
+  double worst_constraint_value = 0.0;
   double best_objective = std::numeric_limits<double>::infinity();  ///< best feasible so far
   bool have_feasible = false;
 };

@@ -55,6 +55,12 @@ class Evaluator {
       p.feasible = last_.feasible();
       p.max_abscissa = last_.max_abscissa;
       p.max_thrust = last_.max_thrust;
+      for (const ConstraintValue& c : last_.constraints) {
+        if (p.worst_constraint.empty() || c.value > p.worst_constraint_value) {
+          p.worst_constraint = c.name;
+          p.worst_constraint_value = c.value;
+        }
+      }
       p.best_objective = best_.objective;
       p.have_feasible = have_best_;
       options_.progress(p);
@@ -64,8 +70,17 @@ class Evaluator {
 
   double Objective(const Eigen::VectorXd& x) {
     const ScheduleEvaluation& e = Evaluate(x);
+    if (feasibility_) return Violation(x);
     return std::isfinite(e.objective) ? e.objective : kPenaltyObjective;
   }
+  // Σ of the positive parts of every constraint, in the constraints' own units: 0 exactly when
+  // x is feasible. The feasibility phase minimises it.
+  double Violation(const Eigen::VectorXd& x) {
+    double v = std::max(0.0, StabilityConstraint(x)) + std::max(0.0, ThrustConstraint(x));
+    for (int i = 0; i < further_constraints(); ++i) v += std::max(0.0, FurtherConstraint(x, i));
+    return v;
+  }
+  void set_feasibility(bool on) { feasibility_ = on; }
   double StabilityConstraint(const Eigen::VectorXd& x) {
     const ScheduleEvaluation& e = Evaluate(x);
     return std::isfinite(e.max_abscissa) ? e.max_abscissa + config_.margin : 1e3;
@@ -96,6 +111,7 @@ class Evaluator {
   int jobs_;
   const DesignOptions& options_;
   DesignConstraints constraints_;
+  bool feasibility_ = false;
   std::string stage_ = "start";
   int evaluations_ = 0;
   bool have_last_ = false;
@@ -149,19 +165,25 @@ std::string NloptResultName(nlopt::result r) {
 
 // Runs one NLopt stage from x (updated to NLopt's final point; the caller uses the evaluator's
 // best feasible point, not this one).
+// With `feasibility`, the objective is the evaluator's violation, unconstrained, and the stage
+// stops at the first feasible point (violation 0).
 std::string RunNloptStage(nlopt::algorithm algorithm, int max_evaluations, double initial_step,
                           double xtol_rel, const ScheduleParametrization& param,
-                          Evaluator* evaluator, Eigen::VectorXd* x) {
+                          Evaluator* evaluator, Eigen::VectorXd* x, bool feasibility = false) {
   const unsigned n = static_cast<unsigned>(param.size());
   nlopt::opt opt(algorithm, n);
   opt.set_lower_bounds(std::vector<double>(param.lower().data(), param.lower().data() + n));
   opt.set_upper_bounds(std::vector<double>(param.upper().data(), param.upper().data() + n));
   opt.set_min_objective(NloptObjective, evaluator);
-  opt.add_inequality_constraint(NloptStability, evaluator, 0.0);
-  opt.add_inequality_constraint(NloptThrust, evaluator, 0.0);
   std::vector<FurtherConstraintData> further;
-  for (int i = 0; i < evaluator->further_constraints(); ++i) further.push_back({evaluator, i});
-  for (FurtherConstraintData& d : further) opt.add_inequality_constraint(NloptFurther, &d, 0.0);
+  if (feasibility) {
+    opt.set_stopval(0.0);
+  } else {
+    opt.add_inequality_constraint(NloptStability, evaluator, 0.0);
+    opt.add_inequality_constraint(NloptThrust, evaluator, 0.0);
+    for (int i = 0; i < evaluator->further_constraints(); ++i) further.push_back({evaluator, i});
+    for (FurtherConstraintData& d : further) opt.add_inequality_constraint(NloptFurther, &d, 0.0);
+  }
   opt.set_maxeval(max_evaluations);
   if (xtol_rel > 0.0) opt.set_xtol_rel(xtol_rel);
   if (initial_step > 0.0) opt.set_initial_step(initial_step);
@@ -354,6 +376,21 @@ DesignResult DesignGainSchedule(const DesignConfig& config, const DesignOptions&
     const int budget_end = evaluator.evaluations() + config.local_max_evaluations;
     double step = config.local_initial_step;
     int rounds = 0;
+    // From an infeasible start COBYLA's merit function can trade a lower objective for a
+    // persistent violation (seen with the rotor and reference constraints), so a feasibility
+    // phase first minimises the violation alone, with up to half the budget, and stops at the
+    // first feasible point.
+    std::string feasibility;
+    if (!evaluator.have_best()) {
+      evaluator.set_stage("feasibility");
+      evaluator.set_feasibility(true);
+      RunNloptStage(nlopt::LN_COBYLA, std::max<int>(1, config.local_max_evaluations / 2), step,
+                    config.local_xtol_rel, param, &evaluator, &x, /*feasibility=*/true);
+      evaluator.set_feasibility(false);
+      evaluator.set_stage("local");
+      feasibility = evaluator.have_best() ? "feasibility phase reached a feasible point; "
+                                          : "feasibility phase found no feasible point; ";
+    }
     while (evaluator.evaluations() < budget_end) {
       const int remaining = budget_end - evaluator.evaluations();
       const int round_budget = std::min(remaining, std::max(remaining / 2, 40));
@@ -364,7 +401,8 @@ DesignResult DesignGainSchedule(const DesignConfig& config, const DesignOptions&
       step *= 0.5;
       if (step < 1e-3 * config.local_initial_step) break;
     }
-    result.local_status += " (" + std::to_string(rounds) + " COBYLA rounds)";
+    result.local_status =
+        feasibility + result.local_status + " (" + std::to_string(rounds) + " COBYLA rounds)";
   } else {
     result.local_status = "not run";
   }

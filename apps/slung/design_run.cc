@@ -244,10 +244,14 @@ int RunDesignCommand(const DesignCommandOptions& options) {
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::printf(
             "[%6.1f s] %-6s eval %4d  objective %9.4f  abscissa %8.4f  thrust %6.2f  %-10s "
-            "best feasible %s\n",
+            "best feasible %s%s\n",
             t, p.stage.c_str(), p.evaluations, p.objective, p.max_abscissa, p.max_thrust,
             p.feasible ? "feasible" : "infeasible",
-            p.have_feasible ? StrFormat("%.4f", p.best_objective).c_str() : "none");
+            p.have_feasible ? StrFormat("%.4f", p.best_objective).c_str() : "none",
+            p.worst_constraint.empty() ? ""
+                                       : StrFormat("  worst %s %.4g", p.worst_constraint.c_str(),
+                                                   p.worst_constraint_value)
+                                             .c_str());
         std::fflush(stdout);
       }
       if (p.have_feasible) last_best = p.best_objective;
