@@ -65,9 +65,9 @@ struct DesignConfig {
   bool rotor_limits = false;
   /// No channel's IAE worse than a reference schedule's on the objective's cases.
   bool reference_enabled = false;
-  std::string reference_file;                               ///< resolved path
+  std::string reference_file;                              ///< resolved path
   std::shared_ptr<const GainSchedule> reference_schedule;  ///< loaded
-  bool reference_each_case = true;  ///< per (case, channel); false: per channel summed
+  bool reference_each_case = true;   ///< per (case, channel); false: per channel summed
   double reference_tolerance = 0.0;  ///< allowed relative excess, ≥ 0
   /// The continuum certificate of A2 over [stability_mass_min, max] with margin σ.
   bool continuum = false;

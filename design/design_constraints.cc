@@ -155,8 +155,8 @@ double DesignConstraints::RotorValue(const ScheduleEvaluation& e) const {
     const RotorConfiguration rotors = DesignRotors(s);
     for (size_t k = 0; k < std::max<size_t>(1, config_.masses.size()); ++k, ++i) {
       const FlightCaseResult& c = e.cases.at(i);
-      worst = std::max({worst, c.max_rotor_thrust - rotors.max_thrust,
-                        rotors.min_thrust - c.min_rotor_thrust});
+      worst = std::max(
+          {worst, c.max_rotor_thrust - rotors.max_thrust, rotors.min_thrust - c.min_rotor_thrust});
     }
   }
   return worst;
@@ -207,9 +207,9 @@ double DesignConstraints::UncertaintyValue(const GainSchedule& schedule) const {
 
 double DesignConstraints::MovingEstimateValue(const GainSchedule& schedule) const {
   const Scenario& s = config_.scenarios.front();
-  const auto blocks = A2BlockPieces(schedule, config_.stability_mass_min,
-                                    config_.stability_mass_max, s.vehicle.cable_length,
-                                    s.vehicle.gravity);
+  const auto blocks =
+      A2BlockPieces(schedule, config_.stability_mass_min, config_.stability_mass_max,
+                    s.vehicle.cable_length, s.vehicle.gravity);
   double worst = kInf;  // smallest certified margin over the blocks
   for (const std::vector<MatrixPiece>& block : blocks) {
     ParameterLyapunovResult r = FindParameterLyapunov(block, {config_.margin, false, 0.0});

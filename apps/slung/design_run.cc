@@ -248,10 +248,10 @@ int RunDesignCommand(const DesignCommandOptions& options) {
             t, p.stage.c_str(), p.evaluations, p.objective, p.max_abscissa, p.max_thrust,
             p.feasible ? "feasible" : "infeasible",
             p.have_feasible ? StrFormat("%.4f", p.best_objective).c_str() : "none",
-            p.worst_constraint.empty() ? ""
-                                       : StrFormat("  worst %s %.4g", p.worst_constraint.c_str(),
-                                                   p.worst_constraint_value)
-                                             .c_str());
+            p.worst_constraint.empty()
+                ? ""
+                : StrFormat("  worst %s %.4g", p.worst_constraint.c_str(), p.worst_constraint_value)
+                      .c_str());
         std::fflush(stdout);
       }
       if (p.have_feasible) last_best = p.best_objective;

@@ -4,9 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <cmath>
-
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -201,8 +200,8 @@ TEST(DesignKeysDocTest, EveryPlainKeyIsRead) {
     // Keys beside the one under test that their section needs.
     std::string beside;
     if (path.rfind("constraints.reference.", 0) == 0) {
-      beside = "schedule: " + std::string(SLUNG_SOURCE_DIR) +
-               "/examples/schedules/paper-table2.yaml, ";
+      beside =
+          "schedule: " + std::string(SLUNG_SOURCE_DIR) + "/examples/schedules/paper-table2.yaml, ";
     }
     if (path == "constraints.model_uncertainty.cable_length.max") beside = "min: 0.001, ";
     DesignConfig c =

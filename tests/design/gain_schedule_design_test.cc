@@ -265,7 +265,6 @@ TEST(DesignGainScheduleTest, InfeasibleStartIsNeverReturnedAsFeasible) {
   EXPECT_FALSE(none.evaluation.feasible());
 }
 
-
 // ---------------------------------------------------------------------------------------------
 // The further constraints (design/design_constraints.h).
 
@@ -394,8 +393,9 @@ std::vector<ConstraintValue> Guarantees(const GainSchedule& s, const DesignConfi
 
 // The narrow-band schedule passes the grid (0.05 kg) but not the continuum certificate.
 TEST(DesignConstraintsTest, ContinuumRefusesTheBandBetweenGridPoints) {
-  DesignConfig c = TinyConfig(1, "constraints: {continuum: true, margin: 0, "
-                                 "stability_masses: {min: 0, max: 1.5, step: 0.05}}\n");
+  DesignConfig c = TinyConfig(1,
+                              "constraints: {continuum: true, margin: 0, "
+                              "stability_masses: {min: 0, max: 1.5, step: 0.05}}\n");
   const auto band = LoadGainSchedule(kSchedules + "narrow-band-example.yaml");
   const auto designed = LoadGainSchedule(kSchedules + "designed.yaml");
   EXPECT_EQ(Guarantees(*band, c).at(0).value, 1.0);
@@ -405,7 +405,8 @@ TEST(DesignConstraintsTest, ContinuumRefusesTheBandBetweenGridPoints) {
 // Bracketed by stability/'s own scans of the full loop (CableLengthRange,
 // MinimumAttitudeBandwidth) for designed.yaml at 1 kg with σ = 0.3.
 TEST(DesignConstraintsTest, ModelUncertaintyIsBracketedByTheToleratedRanges) {
-  DesignConfig c = TinyConfig(1, "constraints: {margin: 0.3, stability_masses: {min: 1, max: 1}}\n");
+  DesignConfig c =
+      TinyConfig(1, "constraints: {margin: 0.3, stability_masses: {min: 1, max: 1}}\n");
   c.uncertainty_enabled = true;
   const auto designed = LoadGainSchedule(kSchedules + "designed.yaml");
   FullLoopParameters p = DesignFullLoop(c.scenarios.front());
@@ -432,8 +433,9 @@ TEST(DesignConstraintsTest, ModelUncertaintyIsBracketedByTheToleratedRanges) {
 // Table 2 over [0.05, 1.5] kg (σ = 0) has no common Lyapunov matrix, but P(m) is certified up
 // to 11.07 kg/s (docs/stability.md §12): refused for any rate and for 20 kg/s, met for 5 kg/s.
 TEST(DesignConstraintsTest, MovingEstimateNeedsTheRateTheCertificateCovers) {
-  DesignConfig c = TinyConfig(1, "constraints: {margin: 0, stability_masses: {min: 0.05, max: "
-                                 "1.5, step: 0.05}, moving_estimate: {}}\n");
+  DesignConfig c = TinyConfig(1,
+                              "constraints: {margin: 0, stability_masses: {min: 0.05, max: "
+                              "1.5, step: 0.05}, moving_estimate: {}}\n");
   const PaperGainSchedule paper;
   EXPECT_GT(Guarantees(paper, c).at(0).value, 0.0);
   c.moving_rate = 20.0;
