@@ -378,13 +378,13 @@ DesignResult DesignGainSchedule(const DesignConfig& config, const DesignOptions&
     int rounds = 0;
     // From an infeasible start COBYLA's merit function can trade a lower objective for a
     // persistent violation (seen with the rotor and reference constraints), so a feasibility
-    // phase first minimises the violation alone, with up to half the budget, and stops at the
-    // first feasible point.
+    // phase first minimises the violation alone and stops at the first feasible point; it may
+    // use the whole budget, since COBYLA's first n + 1 evaluations only build its simplex.
     std::string feasibility;
     if (!evaluator.have_best()) {
       evaluator.set_stage("feasibility");
       evaluator.set_feasibility(true);
-      RunNloptStage(nlopt::LN_COBYLA, std::max<int>(1, config.local_max_evaluations / 2), step,
+      RunNloptStage(nlopt::LN_COBYLA, static_cast<int>(config.local_max_evaluations), step,
                     config.local_xtol_rel, param, &evaluator, &x, /*feasibility=*/true);
       evaluator.set_feasibility(false);
       evaluator.set_stage("local");
