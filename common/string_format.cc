@@ -4,9 +4,115 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 
 namespace slung {
+namespace {
+
+// Powers of ten that doubles hold exactly.
+constexpr double kExactPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                  1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                  1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+constexpr int kMaxExactPow10 = 22;
+// The fast path's widest precision: 10^digits stays far inside a double's 2^53.
+constexpr int kMaxFastDigits = 12;
+
+constexpr char kDigitPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+// The `digits` decimal digits of n (n < 10^digits, leading zeros kept) at `out`.
+void WriteDigits(uint64_t n, int digits, char* out) {
+  char* p = out + digits;
+  while (p - out >= 2) {
+    p -= 2;
+    std::memcpy(p, kDigitPairs + 2 * (n % 100), 2);
+    n /= 100;
+  }
+  if (p > out) *--p = static_cast<char>('0' + n);
+}
+
+// |x| * 10^k for |k| <= kMaxExactPow10, rounded once (the power itself is exact).
+double ScaleByPow10(double x, int k) {
+  return k >= 0 ? x * kExactPow10[k] : x / kExactPow10[-k];
+}
+
+// "%.<digits>g" of a finite x by integer arithmetic: |x| scaled by an exact power of ten into
+// [10^(digits-1), 10^digits) with one rounding (relative error at most 2^-53), then rounded to
+// an integer. That rounding is the exact one unless the scaled value lies within the error
+// bound of a half-integer; then, and outside the exponents the power table covers, nullptr
+// tells the caller to use std::to_chars, which is exact everywhere but several times slower.
+char* WriteSignificantFast(double x, int digits, char* out) {
+  if (digits > kMaxFastDigits) return nullptr;
+  if (x == 0.0) {
+    if (std::signbit(x)) *out++ = '-';
+    *out++ = '0';
+    return out;
+  }
+  const double a = std::fabs(x);
+  int binary_exponent = 0;
+  std::frexp(a, &binary_exponent);  // a in [2^(b-1), 2^b)
+  // floor(log10 a) is this or one more (78913 / 2^18 is log10 2, exact for |b| < 1100).
+  int exponent = ((binary_exponent - 1) * 78913) >> 18;
+  const double low = kExactPow10[digits - 1], high = kExactPow10[digits];
+  int k = digits - 1 - exponent;
+  if (k < -kMaxExactPow10 || k > kMaxExactPow10) return nullptr;
+  double y = ScaleByPow10(a, k);
+  if (y >= high) {
+    ++exponent;
+    if (--k < -kMaxExactPow10) return nullptr;
+    y = ScaleByPow10(a, k);
+  }
+  if (y < low || y >= high) return nullptr;
+  const double whole = std::floor(y);
+  const double fraction = y - whole;  // exact: y < 2^53
+  // Eight times the rounding error of y: ties and near-ties go to std::to_chars.
+  const double margin = high * 0x1p-50;
+  if (std::fabs(fraction - 0.5) <= margin) return nullptr;
+  uint64_t n = static_cast<uint64_t>(whole) + (fraction > 0.5 ? 1 : 0);
+  if (n == static_cast<uint64_t>(high)) {  // rounded up to the next power of ten
+    n = static_cast<uint64_t>(low);
+    ++exponent;
+  }
+  char mantissa[kMaxFastDigits];
+  WriteDigits(n, digits, mantissa);
+  int length = digits;  // %g drops trailing zeros
+  while (length > 1 && mantissa[length - 1] == '0') --length;
+  if (std::signbit(x)) *out++ = '-';
+  if (exponent >= -4 && exponent < digits) {  // fixed notation
+    if (exponent >= 0) {
+      std::memcpy(out, mantissa, exponent + 1);
+      out += exponent + 1;
+      if (length > exponent + 1) {
+        *out++ = '.';
+        std::memcpy(out, mantissa + exponent + 1, length - exponent - 1);
+        out += length - exponent - 1;
+      }
+    } else {
+      std::memcpy(out, "0.0000", 1 - exponent);
+      out += 1 - exponent;
+      std::memcpy(out, mantissa, length);
+      out += length;
+    }
+    return out;
+  }
+  *out++ = mantissa[0];
+  if (length > 1) {
+    *out++ = '.';
+    std::memcpy(out, mantissa + 1, length - 1);
+    out += length - 1;
+  }
+  *out++ = 'e';
+  *out++ = exponent < 0 ? '-' : '+';
+  const int e = exponent < 0 ? -exponent : exponent;
+  if (e >= 100) *out++ = static_cast<char>('0' + e / 100);
+  std::memcpy(out, kDigitPairs + 2 * (e % 100), 2);
+  return out + 2;
+}
+
+}  // namespace
 
 std::string StrFormat(const char* format, ...) {
   char buffer[256];
@@ -49,6 +155,7 @@ char* WriteSignificant(double x, int digits, char* out) {
     return x > 0 ? static_cast<char*>(std::memcpy(out, "inf", 3)) + 3
                  : static_cast<char*>(std::memcpy(out, "-inf", 4)) + 4;
   }
+  if (char* end = WriteSignificantFast(x, digits, out)) return end;
   // "%.17g" of any double fits: sign, 17 digits, point, "e-308".
   return std::to_chars(out, out + kMaxSignificantChars, x, std::chars_format::general, digits).ptr;
 }

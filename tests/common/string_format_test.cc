@@ -87,6 +87,15 @@ std::vector<double> HardValues() {
     values.push_back((static_cast<double>(rng() % 100000000000ull) * 10 + 5) *
                      std::pow(10.0, exponent(rng) - 11));
   }
+  // Exact binary ties of the 10-digit rounding (round half to even), both parities.
+  for (double tie : {1234567890.5, 1234567891.5, 999999999.5, 0.5, 2.5e-10 + 0.0}) {
+    values.insert(values.end(), {tie, -tie});
+  }
+  // Where the formatter's exact power-of-ten scaling stops (10^-13 and 10^31 at 10 digits).
+  for (int k = -40; k <= 40; ++k) {
+    const double p = std::pow(10.0, k);
+    values.insert(values.end(), {9.99999999949 * p, 9.9999999995 * p, 1.00000000049 * p});
+  }
   for (int k = -20; k <= 20; ++k) {
     const double p = std::pow(10.0, k);
     values.insert(values.end(), {p, std::nextafter(p, 0.0), std::nextafter(p, 1e300), -p});
