@@ -23,14 +23,16 @@ constexpr int kMaxDepth = 24;
 enum SlotState : int { kFree = 0, kFilling = 1, kActive = 2, kRemoving = 3 };
 
 // Fixed storage: the handler may read it at any time, so nothing here is ever reallocated.
+// Constant-initialised to zeros (kFree), so the 512 kB stay untouched until a slot is used:
+// a dynamic initialiser would fault in all 128 pages at the start of every command.
 struct Slot {
   std::atomic<int> state{kFree};
-  char path[PATH_MAX];
+  char path[PATH_MAX]{};
 };
-Slot g_slots[kSlots];
-std::atomic<int> g_deferrals{0};
-std::atomic<int> g_pending_signal{0};
-std::atomic<bool> g_installed{false};
+constinit Slot g_slots[kSlots];
+constinit std::atomic<int> g_deferrals{0};
+constinit std::atomic<int> g_pending_signal{0};
+constinit std::atomic<bool> g_installed{false};
 
 // Removes `name` relative to `dir_fd`: unlink, or empty the directory and rmdir it.
 bool RemoveAt(int dir_fd, const char* name, int depth) {
