@@ -12,7 +12,7 @@ namespace slung {
 FlightResult CollectFlightResult(const ClosedLoop& loop, const Simulator& simulator,
                                  std::chrono::steady_clock::time_point start) {
   FlightResult result;
-  result.log = loop.logger->FindLog(simulator.get_context());
+  result.log = loop.logger->TakeLog(simulator.get_context());  // the flight is over: no copy
   result.statistics = simulator.statistics();
   result.integrator = simulator.integrator().description();
   result.simulated_time = simulator.get_context().get_time();
@@ -25,6 +25,7 @@ FlightResult RunScenario(const Scenario& scenario) {
   const auto start = std::chrono::steady_clock::now();
   ClosedLoop loop = BuildClosedLoop(scenario, /*log=*/true);
   Simulator simulator(*loop.diagram, nullptr, scenario.integrator);
+  loop.logger->ReserveLog(simulator.get_context(), scenario.duration);
   CableEventLog cable(*loop.diagram, *loop.plant);
   simulator.set_monitor([&cable](const Context& root) { cable.Record(root); });
   nlohmann::json releases = nlohmann::json::array();
