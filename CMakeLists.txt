@@ -33,6 +33,12 @@ find_package(Threads REQUIRED)
 # CSDP (libsdp-dev) solves the Lyapunov LMIs of stability/; it ships no CMake or pkg-config file.
 find_library(CSDP_LIBRARY NAMES sdp REQUIRED)
 find_path(CSDP_INCLUDE_DIR csdp/declarations.h REQUIRED)
+# stability/lmi_solver.cc loads CSDP with dlopen("libsdp.so.0") on its first solve, so that
+# commands which certify nothing do not load it (nor LAPACK, BLAS, gfortran): check the soname.
+get_filename_component(CSDP_REAL_LIBRARY ${CSDP_LIBRARY} REALPATH)
+if(NOT CSDP_REAL_LIBRARY MATCHES "libsdp\\.so\\.0(\\.|$)")
+  message(FATAL_ERROR "CSDP: ${CSDP_REAL_LIBRARY} is not libsdp.so.0 (stability/lmi_solver.cc)")
+endif()
 
 # Warnings and sanitizers apply to project code only.
 add_library(slung_options INTERFACE)
@@ -136,7 +142,7 @@ slung_add_layer(systems LAYERS common
 slung_add_layer(analysis LAYERS systems common)
 slung_add_layer(config LAYERS systems common PRIVATE yaml-cpp HEADERS yaml-cpp)
 slung_add_layer(closed_loop LAYERS config analysis systems common)
-slung_add_layer(stability LAYERS systems common PRIVATE ${CSDP_LIBRARY} HEADERS csdp)
+slung_add_layer(stability LAYERS systems common PRIVATE ${CMAKE_DL_LIBS} HEADERS csdp)
 slung_add_layer(design LAYERS stability closed_loop config analysis systems common
   PRIVATE NLopt::nlopt PkgConfig::IPOPT HEADERS nlopt ipopt)
 slung_add_layer(campaigns LAYERS closed_loop config analysis systems common

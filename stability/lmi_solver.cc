@@ -1,6 +1,7 @@
 #include "stability/lmi_solver.h"
 
 #include <csdp/declarations.h>
+#include <dlfcn.h>
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -65,6 +66,45 @@ int Silently(F f) {
   return result;
 }
 
+// CSDP, with its LAPACK, BLAS and gfortran, is loaded on the first solve rather than linked:
+// only the commands that certify stability pay for loading and relocating those five
+// libraries, not every start of slung. The declarations still come from CSDP's header, so a
+// changed signature fails to compile. The soname is the one Debian's libsdp0 ships (the
+// top-level CMakeLists.txt checks it).
+constexpr const char* kCsdpLibrary = "libsdp.so.0";
+
+struct Csdp {
+  decltype(&::initsoln) initsoln = nullptr;
+  decltype(&::easy_sdp) easy_sdp = nullptr;
+  decltype(&::free_prob) free_prob = nullptr;
+};
+
+void* CsdpSymbol(void* library, const char* name) {
+  void* symbol = dlsym(library, name);
+  if (symbol == nullptr) {
+    throw std::runtime_error(std::string("SolveLmi: ") + kCsdpLibrary + " has no " + name);
+  }
+  return symbol;
+}
+
+const Csdp& LoadCsdp() {
+  static const Csdp csdp = [] {
+    // Never closed: the functions stay valid for the life of the process.
+    void* library = dlopen(kCsdpLibrary, RTLD_NOW | RTLD_LOCAL);
+    if (library == nullptr) {
+      const char* why = dlerror();
+      throw std::runtime_error(std::string("SolveLmi: cannot load CSDP (") + kCsdpLibrary +
+                               ", Debian package libsdp0): " + (why ? why : "unknown error"));
+    }
+    Csdp c;
+    c.initsoln = reinterpret_cast<decltype(c.initsoln)>(CsdpSymbol(library, "initsoln"));
+    c.easy_sdp = reinterpret_cast<decltype(c.easy_sdp)>(CsdpSymbol(library, "easy_sdp"));
+    c.free_prob = reinterpret_cast<decltype(c.free_prob)>(CsdpSymbol(library, "free_prob"));
+    return c;
+  }();
+  return csdp;
+}
+
 const char* Describe(int status) {
   switch (status) {
     case 0:
@@ -96,6 +136,7 @@ const char* Describe(int status) {
 
 LmiSolution SolveLmi(const LmiProblem& problem) {
   Validate(problem);
+  const Csdp& csdp = LoadCsdp();
   const int nblocks = static_cast<int>(problem.block_sizes.size());
   const int k = static_cast<int>(problem.cost.size());
   int n = 0;
@@ -158,14 +199,14 @@ LmiSolution SolveLmi(const LmiProblem& problem) {
   double pobj = 0.0, dobj = 0.0;
   LmiSolution out;
   out.status = Silently([&] {
-    initsoln(n, k, c, a, constraints, &x, &y, &z);
-    return easy_sdp(n, k, c, a, constraints, 0.0, &x, &y, &z, &pobj, &dobj);
+    csdp.initsoln(n, k, c, a, constraints, &x, &y, &z);
+    return csdp.easy_sdp(n, k, c, a, constraints, 0.0, &x, &y, &z, &pobj, &dobj);
   });
   out.message = Describe(out.status);
   out.y.resize(k);
   for (int i = 1; i <= k; ++i) out.y(i - 1) = y[i];
   out.objective = dobj;
-  free_prob(n, k, c, a, constraints, x, y, z);
+  csdp.free_prob(n, k, c, a, constraints, x, y, z);
   return out;
 }
 
