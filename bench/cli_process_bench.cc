@@ -4,12 +4,15 @@
 // on examples/sweeps/p2p-monte-carlo.yaml with one thread. Each simulate row also reports
 // `vs_integration`: its wall time over that of the same flight integrated in this process
 // without a log (the BM_HelixFlightDiagram work of helix_flight_bench), measured in the same
-// run, and the process's peak resident memory.
+// run, and the process's peak resident memory; `cpu_vs_integration` is the same ratio in CPU
+// time (user + system of the process, the flight's own CPU time), steadier on a busy machine.
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -34,8 +37,17 @@ const std::string kHelix = kSource + "/examples/scenarios/paper-helix-1kg.yaml";
 
 struct ProcessRun {
   double wall = 0.0;      // s
+  double cpu = 0.0;       // s, user + system: what the ratios use on a shared machine
   double peak_rss = 0.0;  // MB
 };
+
+double Seconds(const timeval& t) { return t.tv_sec + 1e-6 * t.tv_usec; }
+
+double ProcessCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
 
 // Runs `args` (args[0] the program) with stdout and stderr discarded; throws unless it exits 0.
 ProcessRun Run(const std::vector<std::string>& args) {
@@ -56,6 +68,7 @@ ProcessRun Run(const std::vector<std::string>& args) {
   wait4(pid, &status, 0, &usage);
   ProcessRun r;
   r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.cpu = Seconds(usage.ru_utime) + Seconds(usage.ru_stime);
   r.peak_rss = usage.ru_maxrss / 1024.0;
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw std::runtime_error(args[0] + " " + args[1] + " failed");
@@ -70,32 +83,42 @@ std::string ScratchDirectory(const std::string& name) {
   return dir.string();
 }
 
-// Seconds to integrate the helix for `duration` in this process, no log (median of 3).
-double IntegrationTime(double duration) {
-  static std::map<double, double> cache;
+struct Integration {
+  double wall = 0.0;  // s
+  double cpu = 0.0;   // s
+};
+
+// Time to integrate the helix for `duration` in this process, no log (median of 3).
+Integration IntegrationTime(double duration) {
+  static std::map<double, Integration> cache;
   if (auto it = cache.find(duration); it != cache.end()) return it->second;
   Scenario s = LoadScenario(kHelix);
   s.duration = duration;
   const ClosedLoop loop = BuildClosedLoop(s, /*log=*/false);
-  std::vector<double> walls;
+  std::vector<double> walls, cpus;
   for (int i = 0; i < 3; ++i) {
     const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = ProcessCpuSeconds();
     Simulator sim(*loop.diagram, nullptr, s.integrator);
     sim.AdvanceTo(s.duration);
+    cpus.push_back(ProcessCpuSeconds() - cpu_start);
     walls.push_back(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   std::sort(walls.begin(), walls.end());
-  return cache[duration] = walls[1];
+  std::sort(cpus.begin(), cpus.end());
+  return cache[duration] = {walls[1], cpus[1]};
 }
 
 void Report(benchmark::State& state, const std::vector<ProcessRun>& runs) {
-  double wall = 0.0, rss = 0.0;
+  double wall = 0.0, cpu = 0.0, rss = 0.0;
   for (const ProcessRun& r : runs) {
     wall += r.wall;
+    cpu += r.cpu;
     rss = std::max(rss, r.peak_rss);
   }
   state.counters["wall_ms"] = 1e3 * wall / runs.size();
+  state.counters["cpu_ms"] = 1e3 * cpu / runs.size();
   state.counters["peak_rss_MB"] = rss;
 }
 
@@ -109,7 +132,7 @@ void BM_SlungHelp(benchmark::State& state) {
 }
 
 void BM_SlungSimulateHelix(benchmark::State& state, double duration) {
-  const double integration = IntegrationTime(duration);
+  const Integration integration = IntegrationTime(duration);
   const std::string out = ScratchDirectory("simulate");
   std::vector<ProcessRun> runs;
   for (auto _ : state) {
@@ -119,8 +142,10 @@ void BM_SlungSimulateHelix(benchmark::State& state, double duration) {
     state.SetIterationTime(runs.back().wall);
   }
   Report(state, runs);
-  state.counters["integration_ms"] = 1e3 * integration;
-  state.counters["vs_integration"] = state.counters["wall_ms"] / (1e3 * integration);
+  state.counters["integration_ms"] = 1e3 * integration.wall;
+  state.counters["vs_integration"] = state.counters["wall_ms"] / (1e3 * integration.wall);
+  // The same ratio in CPU time, which other work on a shared machine does not inflate.
+  state.counters["cpu_vs_integration"] = state.counters["cpu_ms"] / (1e3 * integration.cpu);
   std::filesystem::remove_all(out);
 }
 

@@ -52,10 +52,12 @@ char* WriteSignificantFast(double x, int digits, char* out) {
     return out;
   }
   const double a = std::fabs(x);
-  int binary_exponent = 0;
-  std::frexp(a, &binary_exponent);  // a in [2^(b-1), 2^b)
+  uint64_t bits = 0;
+  std::memcpy(&bits, &a, sizeof(bits));
+  const int biased = static_cast<int>(bits >> 52);  // a in [2^(biased-1023), 2^(biased-1022))
+  if (biased == 0) return nullptr;                  // subnormal
   // floor(log10 a) is this or one more (78913 / 2^18 is log10 2, exact for |b| < 1100).
-  int exponent = ((binary_exponent - 1) * 78913) >> 18;
+  int exponent = ((biased - 1023) * 78913) >> 18;
   const double low = kExactPow10[digits - 1], high = kExactPow10[digits];
   int k = digits - 1 - exponent;
   if (k < -kMaxExactPow10 || k > kMaxExactPow10) return nullptr;
@@ -66,12 +68,12 @@ char* WriteSignificantFast(double x, int digits, char* out) {
     y = ScaleByPow10(a, k);
   }
   if (y < low || y >= high) return nullptr;
-  const double whole = std::floor(y);
-  const double fraction = y - whole;  // exact: y < 2^53
+  const uint64_t whole = static_cast<uint64_t>(y);              // floor: y > 0
+  const double fraction = y - static_cast<double>(whole);  // exact: y < 2^53
   // Eight times the rounding error of y: ties and near-ties go to std::to_chars.
   const double margin = high * 0x1p-50;
   if (std::fabs(fraction - 0.5) <= margin) return nullptr;
-  uint64_t n = static_cast<uint64_t>(whole) + (fraction > 0.5 ? 1 : 0);
+  uint64_t n = whole + (fraction > 0.5 ? 1 : 0);
   if (n == static_cast<uint64_t>(high)) {  // rounded up to the next power of ten
     n = static_cast<uint64_t>(low);
     ++exponent;
