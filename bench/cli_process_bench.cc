@@ -11,7 +11,6 @@
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
-
 #include <time.h>
 
 #include <algorithm>

@@ -3,8 +3,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstdarg>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 
 namespace slung {
@@ -35,9 +35,7 @@ void WriteDigits(uint64_t n, int digits, char* out) {
 }
 
 // |x| * 10^k for |k| <= kMaxExactPow10, rounded once (the power itself is exact).
-double ScaleByPow10(double x, int k) {
-  return k >= 0 ? x * kExactPow10[k] : x / kExactPow10[-k];
-}
+double ScaleByPow10(double x, int k) { return k >= 0 ? x * kExactPow10[k] : x / kExactPow10[-k]; }
 
 // "%.<digits>g" of a finite x by integer arithmetic: |x| scaled by an exact power of ten into
 // [10^(digits-1), 10^digits) with one rounding (relative error at most 2^-53), then rounded to
@@ -68,7 +66,7 @@ char* WriteSignificantFast(double x, int digits, char* out) {
     y = ScaleByPow10(a, k);
   }
   if (y < low || y >= high) return nullptr;
-  const uint64_t whole = static_cast<uint64_t>(y);              // floor: y > 0
+  const uint64_t whole = static_cast<uint64_t>(y);         // floor: y > 0
   const double fraction = y - static_cast<double>(whole);  // exact: y < 2^53
   // Eight times the rounding error of y: ties and near-ties go to std::to_chars.
   const double margin = high * 0x1p-50;
