@@ -117,6 +117,7 @@ void AddPositionController(Wiring* w) {
   } else if (s.controller == ControllerType::kDisturbanceAdaptive) {
     DisturbanceCompensation compensation;
     compensation.drag_compensation = s.drag_compensation;
+    compensation.swing_reference = s.swing_reference;
     compensation.drag.linear = s.drag_mu1;
     compensation.drag.quadratic = s.drag_mu2;
     w->position = w->builder.AddSystem<DisturbanceAdaptivePositionController>(

@@ -12,6 +12,7 @@
 #include "systems/actuators/rotor_mixer.h"
 #include "systems/baseline/sliding_mode_design.h"
 #include "systems/controllers/gain_schedule.h"
+#include "systems/controllers/swing_reference.h"
 #include "systems/disturbances/wind_model.h"
 #include "systems/estimators/disturbance_estimator.h"
 #include "systems/estimators/swing_kalman_filter.h"
@@ -139,6 +140,8 @@ struct Scenario {
   /// (docs/disturbance.md).
   DisturbanceEstimatorParameters disturbance_estimator;
   bool drag_compensation = false;  // feed the modelled drag (μ1, μ2) forward
+  /// The swing loop's desired swing (docs/disturbance.md §10).
+  SwingReference swing_reference = SwingReference::kAcceleration;
 
   // Disturbance (eq. 94).
   bool drag_enabled = true;

@@ -1,6 +1,7 @@
 #include "systems/controllers/disturbance_adaptive_control_law.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace slung {
 
@@ -27,11 +28,25 @@ void DisturbanceAdaptiveControlLaw::ComputeWithDisturbance(const StateVector& x,
                                                            const Eigen::Vector3d& d_hat,
                                                            PositionControlOutput* out) const {
   nominal_.Compute(x, ref, mass_estimate, out);
-  // F_d is linear in the bracket: subtracting δ̂ there is subtracting g_q⁻¹ δ̂ from F_d.
+  // F_d is linear in the bracket: a term added there adds g_q⁻¹ times it to F_d.
   const auto kinematics = Kinematics(x);
   const double m_hat = std::max(mass_estimate, 0.0);
-  Eigen::Vector3d force =
-      out->force - model_.quadrotor_mass * d_hat - m_hat * kinematics.n.dot(d_hat) * kinematics.n;
+  Eigen::Vector3d bracket = -d_hat;
+  if (compensation_.swing_reference == SwingReference::kAcceleration) {
+    // u_L = −K_pL(γ − γ_d) − K_dL γ̇ is the nominal u_L plus K_pL γ_d, which enters the bracket
+    // through L [cβ p2, p3] like the rest of u_L.
+    const Eigen::Vector2d du_l =
+        out->gains.kpl.cwiseProduct(EquilibriumSwing(ref.acceleration, model_.gravity));
+    const double alpha = out->swing(0), beta = out->swing(1);
+    const double ca = std::cos(alpha), sa = std::sin(alpha);
+    const double cb = std::cos(beta), sb = std::sin(beta);
+    const Eigen::Vector3d p2(0.0, ca, -sa);
+    const Eigen::Vector3d p3(-cb, -sb * sa, -sb * ca);
+    bracket += model_.cable_length * (cb * p2 * du_l(0) + p3 * du_l(1));
+    out->u_l += du_l;
+  }
+  Eigen::Vector3d force = out->force + model_.quadrotor_mass * bracket +
+                          m_hat * kinematics.n.dot(bracket) * kinematics.n;
   if (compensation_.drag_compensation) {
     force -= DragDisturbance::Force(compensation_.drag, kinematics.v);
   }

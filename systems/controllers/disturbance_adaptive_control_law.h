@@ -4,6 +4,7 @@
 
 #include "systems/controllers/parameter_adaptive_control_law.h"
 #include "systems/controllers/position_control_law.h"
+#include "systems/controllers/swing_reference.h"
 #include "systems/disturbances/drag_disturbance.h"
 
 namespace slung {
@@ -14,15 +15,22 @@ struct DisturbanceCompensation {
   /// DragDisturbance in still air (the wind is not known to the controller).
   bool drag_compensation = false;
   DragParameters drag;  // μ1, μ2 of the model
+  /// The desired swing γ_d of the swing loop, u_L = −K_pL(γ − γ_d) − K_dL γ̇ (eq. 68 with a
+  /// reference): zero as printed, or EquilibriumSwing(p̈_d) so that a turn's lean is not fought
+  /// (the scenario default, docs/disturbance.md §10). Off here like the drag feedforward, so
+  /// that the default options give the var-param law exactly.
+  SwingReference swing_reference = SwingReference::kZero;
 };
 
 /// The parameter-adaptive law (eq. 50–52, 67–68) with the estimated external disturbance
 /// cancelled in the position loop (docs/disturbance.md):
 ///
 ///   F_d = (m_q I + m̂ p1 p1ᵀ)(−ω_q + u_q − δ̂ + L [cβ p2, p3] u_L) − F̂_drag,
+///   u_L = −K_pL (γ − γ_d) − K_dL γ̇,
 ///
-/// where δ̂ ≈ g_q F_e (m/s²) comes from DisturbanceEstimator and F̂_drag = −μ1 ṗ_q − μ2 |ṗ_q| ṗ_q
-/// is present only with drag compensation. With δ̂ = 0 and no drag compensation this is
+/// where δ̂ ≈ g_q F_e (m/s²) comes from DisturbanceEstimator, F̂_drag = −μ1 ṗ_q − μ2 |ṗ_q| ṗ_q
+/// is present only with drag compensation and γ_d is the equilibrium swing under p̈_d
+/// (EquilibriumSwing) or zero. With δ̂ = 0, no drag compensation and γ_d = 0 this is
 /// ParameterAdaptiveControlLaw exactly. R_d and f follow from F_d by eq. (52) and (43).
 class DisturbanceAdaptiveControlLaw final : public PositionControlLaw {
  public:

@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "closed_loop/closed_loop.h"
@@ -14,6 +15,7 @@
 #include "stability/disturbance_closed_loop.h"
 #include "systems/controllers/disturbance_adaptive_control_law.h"
 #include "systems/controllers/paper_gain_schedule.h"
+#include "systems/controllers/swing_reference.h"
 #include "systems/estimators/disturbance_estimator.h"
 #include "systems/plant/slung_load_dynamics.h"
 #include "systems/simulation/simulator.h"
@@ -84,6 +86,7 @@ TEST(DisturbanceAdaptiveControlLawTest, IsVarParamMinusTheEstimatedForce) {
   const PaperGainSchedule schedule;
   const ParameterAdaptiveControlLaw nominal(model, schedule);
   DisturbanceCompensation compensation;
+  EXPECT_EQ(compensation.swing_reference, SwingReference::kZero);  // the options are off
   const DisturbanceAdaptiveControlLaw law(model, schedule, compensation);
   compensation.drag_compensation = true;
   const DisturbanceAdaptiveControlLaw with_drag(model, schedule, compensation);
@@ -114,6 +117,63 @@ TEST(DisturbanceAdaptiveControlLawTest, IsVarParamMinusTheEstimatedForce) {
   const Eigen::Vector3d v = x.segment<3>(SlungLoadState::kVelocity);
   const Eigen::Vector3d drag = -0.172 * v - 0.0025 * v.norm() * v;
   EXPECT_LT((c.force - (b.force - drag)).norm(), 1e-12);
+}
+
+TEST(DisturbanceAdaptiveControlLawTest, SwingReferenceHangsThePayloadStillUnderTheAcceleration) {
+  // Under a constant acceleration a payload hangs still below the vehicle when the cable lies
+  // along −(p̈_d + g e3). At that swing, with m̂ = m_p, e_p = 0, ė_p = 0 and R = R_d, the
+  // acceleration reference commands u_L = 0, and the plant's own equations (not the law's
+  // model) give p̈_q = p̈_d and n̈ = 0. The zero reference pulls the cable back instead.
+  const ControllerModel model;
+  const PaperGainSchedule schedule;
+  DisturbanceCompensation compensation;
+  const DisturbanceAdaptiveControlLaw vertical(model, schedule, compensation);
+  compensation.swing_reference = SwingReference::kAcceleration;
+  const DisturbanceAdaptiveControlLaw law(model, schedule, compensation);
+  SlungLoadParameters plant;
+  plant.payload_mass = 0.7;
+  const SlungLoadDynamics dynamics(plant);
+  for (const Eigen::Vector3d& a :
+       {Eigen::Vector3d(1.2, -0.7, 0.5), Eigen::Vector3d(-2.0, 0.3, -1.5),
+        Eigen::Vector3d(0.0, 3.0, 0.0), Eigen::Vector3d(0.4, 0.0, 2.0)}) {
+    const Eigen::Vector2d gamma_d = EquilibriumSwing(a, model.gravity);
+    SlungLoadDynamics::SwingVector swing;
+    swing << gamma_d, 0.0, 0.0;
+    Eigen::Vector3d n, n_dot;
+    SlungLoadDynamics::CableFromSwing(swing, &n, &n_dot);
+    EXPECT_LT((n + (a + model.gravity * Eigen::Vector3d::UnitZ()).normalized()).norm(), 1e-12);
+    ReferenceSample ref;
+    ref.position = Eigen::Vector3d(1, 2, 3);
+    ref.velocity = Eigen::Vector3d(0.5, -0.2, 0.1);
+    ref.acceleration = a;
+    auto x = SlungLoadDynamics::MakeState(ref.position, ref.velocity, swing);
+    PositionControlOutput out, zero;
+    law.Compute(x, ref, plant.payload_mass, &out);
+    vertical.Compute(x, ref, plant.payload_mass, &zero);
+    EXPECT_LT(out.u_l.norm(), 1e-12);
+    EXPECT_GT(zero.u_l.norm(), 0.5 * schedule.Evaluate(0.7).kpl(0) * gamma_d.norm());
+    for (const PositionControlOutput* o : {&out, &zero}) {
+      const Eigen::Quaterniond q(o->desired_attitude);
+      x.segment<4>(SlungLoadState::kQuaternion) << q.w(), q.x(), q.y(), q.z();
+      SlungLoadInput u;
+      u.thrust = o->thrust;
+      SlungLoadEvaluation e;
+      dynamics.Evaluate(x, u, &e);
+      const double error = (e.quadrotor_acceleration - a).norm();
+      const double n_ddot = e.derivative.segment<3>(SlungLoadState::kCableRate).norm();
+      if (o == &out) {
+        EXPECT_LT(error, 1e-12) << a.transpose();
+        EXPECT_LT(n_ddot, 1e-12) << a.transpose();
+      } else {
+        // The pull is L K_pL γ_d to first order.
+        EXPECT_GT(error, 0.5 * model.cable_length * schedule.Evaluate(0.7).kpl(0) *
+                             gamma_d.norm())
+            << a.transpose();
+      }
+    }
+  }
+  // No hanging equilibrium when the reference falls faster than g: the reference is vertical.
+  EXPECT_EQ(EquilibriumSwing(Eigen::Vector3d(1.0, 0.0, -10.0), 9.81), Eigen::Vector2d::Zero());
 }
 
 // A steady wind on a vehicle at rest is a constant force F = μ1 w + μ2 |w| w on the quadrotor
@@ -205,6 +265,76 @@ TEST(DisturbanceAdaptiveFlightTest, VerticalForceAndUnknownMassConvergeToThePred
   const Eigen::VectorXd leaky =
       VerticalDisturbanceCharacteristicPolynomial(schedule.Evaluate(0.5), 0.5, model, 2.0, 0.5);
   EXPECT_GT(leaky(4), 0.0);
+}
+
+// A level circle of radius r at rate ω in calm air, flown from the steady state: the payload
+// circles as a conical pendulum. Returns, over the last 2 s of `duration`, the largest position
+// error, the mean lean of the cable from the vertical and the least cosine between its
+// horizontal part and the outward radius.
+struct CircleFlight {
+  double max_error = 0.0, lean = 0.0, outward = 1.0;
+};
+
+CircleFlight FlyCircle(SwingReference reference, double lean0, double duration) {
+  Scenario s = ParseScenario(R"(
+payload: {mass: 1.0}
+initial_state: {position: [1, 0, 0], velocity: [0, 0.3, 0]}
+trajectory: {type: helix, radius: 1.0, angular_rate: 0.3, climb_rate: 0.0}
+controller: {type: disturbance_adaptive, initial_mass_estimate: 1.0}
+disturbance: {drag: {enabled: false}}
+)",
+                             "circle.yaml");
+  s.swing_reference = reference;
+  s.duration = duration;
+  // At t = 0 the radius is +x: the cable leans along +x (β = θ) and turns about z at ω.
+  s.initial_swing = Eigen::Vector2d(0.0, lean0);
+  s.initial_swing_rate = Eigen::Vector2d(-0.3 * std::tan(lean0), 0.0);
+  ClosedLoop loop = BuildClosedLoop(s, false);
+  Simulator simulator(*loop.diagram, nullptr, s.integrator);
+  simulator.Initialize();
+  CircleFlight f;
+  const int samples = 40;
+  for (int i = 0; i <= samples; ++i) {
+    const double t = duration - 2.0 + 2.0 * i / samples;
+    simulator.AdvanceTo(t);
+    const Eigen::VectorXd x =
+        loop.diagram->GetSubsystemContext(*loop.plant, simulator.get_context())
+            .get_continuous_state();
+    const Eigen::Vector3d p = x.segment<3>(SlungLoadState::kPosition);
+    const Eigen::Vector3d n = x.segment<3>(SlungLoadState::kCableDirection).normalized();
+    const Eigen::Vector3d radius(std::cos(0.3 * t), std::sin(0.3 * t), 0.0);
+    f.max_error = std::max(f.max_error, (p - radius).norm());
+    f.lean += std::acos(-n.z()) / (samples + 1);
+    f.outward = std::min(f.outward, n.head<2>().normalized().dot(radius.head<2>()));
+  }
+  return f;
+}
+
+TEST(DisturbanceAdaptiveFlightTest, SwingReferenceLeansIntoTheTurn) {
+  // The payload of a vehicle circling at radius r and rate ω leans outwards by θ with
+  // tan θ = (r + L sin θ) ω²/g (the payload circles at r + L sin θ; independent of any
+  // controller). The acceleration reference asks for tan θ_d = r ω²/g, the hanging
+  // equilibrium under p̈_d, which is θ to within the factor 1 − Lω²/g.
+  const double r = 1.0, w = 0.3, length = 1.0, g = 9.81;
+  double theta = 0.0;
+  for (int i = 0; i < 50; ++i) theta = std::atan((r + length * std::sin(theta)) * w * w / g);
+  const double theta_d = -EquilibriumSwing(Eigen::Vector3d(-r * w * w, 0, 0), g)(1);
+  EXPECT_NEAR(theta_d, std::atan(r * w * w / g), 1e-15);
+  const CircleFlight leaning = FlyCircle(SwingReference::kAcceleration, theta, 30.0);
+  const CircleFlight vertical = FlyCircle(SwingReference::kZero, theta, 30.0);
+  for (const CircleFlight& f : {leaning, vertical}) {
+    EXPECT_NEAR(f.lean, theta, 0.25 * (theta - theta_d));
+    EXPECT_GT(f.outward, 0.999);
+  }
+  // Tracking: the zero reference's swing loop pushes with K_pL θ + K_dL γ̇ (|γ̇| = ωθ, in
+  // quadrature); leaning into the turn leaves K_pL (θ − θ_d) + K_dL γ̇. The loop is linear and
+  // isotropic in the horizontal plane, so the errors scale by the ratio of these amplitudes.
+  const PositionGains k = PaperGainSchedule().Evaluate(1.0);
+  const double push_zero = std::hypot(k.kpl(0) * theta, k.kdl(0) * w * theta);
+  const double push_lean = std::hypot(k.kpl(0) * (theta - theta_d), k.kdl(0) * w * theta);
+  EXPECT_LT(leaning.max_error, 5e-3);
+  EXPECT_NEAR(leaning.max_error / vertical.max_error, push_lean / push_zero,
+              0.2 * push_lean / push_zero);
 }
 
 TEST(DisturbanceAdaptiveFlightTest, EstimatesHeldWhileRotorsSaturate) {
@@ -342,8 +472,15 @@ TEST(DisturbanceAdaptiveKeysTest, BadGainsNameTheKey) {
               ThrowsMessage<ConfigError>(HasSubstr("controller.disturbance.max_acceleration")));
   EXPECT_THAT([] { ParseScenario("controller: {drag_compensation: true}\n", "vp.yaml"); },
               ThrowsMessage<ConfigError>(HasSubstr("controller.drag_compensation")));
-  const Scenario s = parse("drag_compensation: true, disturbance: {rate: [2, 2, 1]}");
+  EXPECT_THAT([&] { parse("swing_reference: sideways"); },
+              ThrowsMessage<ConfigError>(HasSubstr("key 'controller.swing_reference'")));
+  EXPECT_THAT([] { ParseScenario("controller: {swing_reference: zero}\n", "vp.yaml"); },
+              ThrowsMessage<ConfigError>(HasSubstr("controller.swing_reference")));
+  EXPECT_EQ(parse("drag_compensation: false").swing_reference, SwingReference::kAcceleration);
+  const Scenario s =
+      parse("drag_compensation: true, swing_reference: zero, disturbance: {rate: [2, 2, 1]}");
   EXPECT_TRUE(s.drag_compensation);
+  EXPECT_EQ(s.swing_reference, SwingReference::kZero);
   EXPECT_EQ(s.disturbance_estimator.rate, Eigen::Vector3d(2, 2, 1));
   nlohmann::json resolved = ScenarioToJson(s);
   EXPECT_EQ(resolved["controller"]["disturbance"]["rate"], nlohmann::json::array({2.0, 2.0, 1.0}));
