@@ -268,12 +268,13 @@ std::vector<ScenarioKey> VehicleAndControllerKeys() {
                   "feed the modelled drag (`disturbance.drag.mu1`, `mu2`, in still air) forward",
                   [](Scenario& s) -> bool& { return s.drag_compensation; }),
              UsesDisturbanceEstimate, "used with `controller.type: disturbance_adaptive`"),
-      UsedIf(Choice("controller.swing_reference", "`acceleration`",
-                    "desired swing of the swing loop: `acceleration`, the payload's equilibrium "
-                    "under $\\ddot p_d$ (leans into a turn), or `zero` (vertical, as printed)",
-                    SwingReferenceNames,
-                    [](const Scenario& s) { return static_cast<int>(s.swing_reference); },
-                    [](Scenario& s, int i) { s.swing_reference = static_cast<SwingReference>(i); }),
+      UsedIf(Choice(
+                 "controller.swing_reference", "`acceleration`",
+                 "desired swing of the swing loop: `acceleration`, the payload's equilibrium "
+                 "under $\\ddot p_d$ (leans into a turn), or `zero` (vertical, as printed)",
+                 SwingReferenceNames,
+                 [](const Scenario& s) { return static_cast<int>(s.swing_reference); },
+                 [](Scenario& s, int i) { s.swing_reference = static_cast<SwingReference>(i); }),
              UsesDisturbanceEstimate, "used with `controller.type: disturbance_adaptive`"),
       Custom("controller.smc", "`tuning: match_var_param`", "",
              "the sliding-mode baseline's keys (used with `type: smc`), listed in "

@@ -166,8 +166,7 @@ TEST(DisturbanceAdaptiveControlLawTest, SwingReferenceHangsThePayloadStillUnderT
         EXPECT_LT(n_ddot, 1e-12) << a.transpose();
       } else {
         // The pull is L K_pL γ_d to first order.
-        EXPECT_GT(error, 0.5 * model.cable_length * schedule.Evaluate(0.7).kpl(0) *
-                             gamma_d.norm())
+        EXPECT_GT(error, 0.5 * model.cable_length * schedule.Evaluate(0.7).kpl(0) * gamma_d.norm())
             << a.transpose();
       }
     }
@@ -275,7 +274,8 @@ struct CircleFlight {
   double max_error = 0.0, lean = 0.0, outward = 1.0;
 };
 
-CircleFlight FlyCircle(SwingReference reference, double lean0, double duration) {
+CircleFlight FlyCircle(SwingReference reference, double lean0, double duration,
+                       double attitude_frequency = 30.0) {
   Scenario s = ParseScenario(R"(
 payload: {mass: 1.0}
 initial_state: {position: [1, 0, 0], velocity: [0, 0.3, 0]}
@@ -286,6 +286,7 @@ disturbance: {drag: {enabled: false}}
                              "circle.yaml");
   s.swing_reference = reference;
   s.duration = duration;
+  s.attitude_natural_frequency = attitude_frequency;
   // At t = 0 the radius is +x: the cable leans along +x (β = θ) and turns about z at ω.
   s.initial_swing = Eigen::Vector2d(0.0, lean0);
   s.initial_swing_rate = Eigen::Vector2d(-0.3 * std::tan(lean0), 0.0);
@@ -318,23 +319,36 @@ TEST(DisturbanceAdaptiveFlightTest, SwingReferenceLeansIntoTheTurn) {
   const double r = 1.0, w = 0.3, length = 1.0, g = 9.81;
   double theta = 0.0;
   for (int i = 0; i < 50; ++i) theta = std::atan((r + length * std::sin(theta)) * w * w / g);
-  const double theta_d = -EquilibriumSwing(Eigen::Vector3d(-r * w * w, 0, 0), g)(1);
+  const double theta_d = EquilibriumSwing(Eigen::Vector3d(-r * w * w, 0, 0), g)(1);
   EXPECT_NEAR(theta_d, std::atan(r * w * w / g), 1e-15);
   const CircleFlight leaning = FlyCircle(SwingReference::kAcceleration, theta, 30.0);
   const CircleFlight vertical = FlyCircle(SwingReference::kZero, theta, 30.0);
-  for (const CircleFlight& f : {leaning, vertical}) {
-    EXPECT_NEAR(f.lean, theta, 0.25 * (theta - theta_d));
-    EXPECT_GT(f.outward, 0.999);
-  }
-  // Tracking: the zero reference's swing loop pushes with K_pL θ + K_dL γ̇ (|γ̇| = ωθ, in
-  // quadrature); leaning into the turn leaves K_pL (θ − θ_d) + K_dL γ̇. The loop is linear and
-  // isotropic in the horizontal plane, so the errors scale by the ratio of these amplitudes.
+  EXPECT_NEAR(leaning.lean, theta, 0.25 * (theta - theta_d));  // θ, not θ_d
+  EXPECT_NEAR(vertical.lean, theta, 0.01 * theta);             // on its own, 7 mm wider circle
+  EXPECT_GT(leaning.outward, 0.999);
+  EXPECT_GT(vertical.outward, 0.999);
+  EXPECT_LT(leaning.max_error, 5e-3);
+  // Tracking: the zero reference's swing loop pushes with K_pL θ and K_dL γ̇ (|γ̇| = ωθ, in
+  // quadrature); leaning into the turn leaves K_pL (θ − θ_d) and K_dL γ̇. With R = R_d (the
+  // cascade assumption of the law) the loop is linear and the same on both horizontal axes,
+  // so the errors scale by the ratio of these pushes. The attitude loop's lag adds an error
+  // that falls as 1/ω_att: the measured ratio tends to the predicted one, its excess halving
+  // as the attitude bandwidth doubles.
   const PositionGains k = PaperGainSchedule().Evaluate(1.0);
   const double push_zero = std::hypot(k.kpl(0) * theta, k.kdl(0) * w * theta);
   const double push_lean = std::hypot(k.kpl(0) * (theta - theta_d), k.kdl(0) * w * theta);
-  EXPECT_LT(leaning.max_error, 5e-3);
-  EXPECT_NEAR(leaning.max_error / vertical.max_error, push_lean / push_zero,
-              0.2 * push_lean / push_zero);
+  const double predicted = push_lean / push_zero;
+  double excess[2];
+  for (int i = 0; i < 2; ++i) {
+    const double attitude_frequency = 120.0 * (i + 1);
+    excess[i] =
+        FlyCircle(SwingReference::kAcceleration, theta, 30.0, attitude_frequency).max_error /
+            FlyCircle(SwingReference::kZero, theta, 30.0, attitude_frequency).max_error -
+        predicted;
+  }
+  EXPECT_GT(leaning.max_error / vertical.max_error - predicted, excess[0]);
+  EXPECT_NEAR(excess[0] / excess[1], 2.0, 0.4);
+  EXPECT_LT(excess[1], 0.1 * predicted);
 }
 
 TEST(DisturbanceAdaptiveFlightTest, EstimatesHeldWhileRotorsSaturate) {
