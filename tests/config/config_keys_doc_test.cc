@@ -244,7 +244,9 @@ TEST(ScenarioKeysDocTest, EveryPlainKeyIsReadAndWritten) {
     if (path.rfind("controller.disturbance.", 0) == 0) {
       yaml = "controller: {type: disturbance_adaptive, disturbance: {";
     }
-    if (path == "controller.drag_compensation") yaml = "controller: {type: disturbance_adaptive, ";
+    if (path == "controller.drag_compensation" || path == "controller.swing_reference") {
+      yaml = "controller: {type: disturbance_adaptive, ";
+    }
     const Scenario s = ParseScenario(yaml + leaf + ": " + value + extra + close + "\n", "key.yaml");
     std::string pointer = "/" + path;
     std::replace(pointer.begin(), pointer.end(), '.', '/');
