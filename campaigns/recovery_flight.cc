@@ -31,7 +31,7 @@ bool RecoversFrom(const Scenario& base, const Eigen::VectorXd& z,
   if (!(std::abs(s.initial_swing.y()) < 1.5) || !z.allFinite()) return false;
   FlightResult result;
   try {
-    result = RunScenario(s);
+    result = RunScenario(s, FlightLog::kMetrics);
   } catch (const SimulationError&) {
     return false;
   }

@@ -192,7 +192,7 @@ SweepFlight SweepCampaign::Fly(int flight) const {
     return row;
   }
   try {
-    const FlightResult result = RunScenario(scenario);
+    const FlightResult result = RunScenario(scenario, FlightLog::kMetrics);
     MetricsOptions options;
     options.payload_mass = scenario.final_payload_mass();
     const RunMetrics m = ComputeRunMetrics(result.log, options);

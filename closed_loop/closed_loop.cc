@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "closed_loop/flight_log_channels.h"
+#include "closed_loop/metric_log_channels.h"
 #include "config/smc_setup.h"
 #include "systems/actuators/rotor_mixer.h"
 #include "systems/baseline/input_shaper.h"
@@ -364,9 +365,30 @@ const VectorLogSink* AddLogging(Wiring* w) {
   return logger;
 }
 
+// The channels ComputeRunMetrics reads, recorded every scenario.log_period seconds.
+const VectorLogSink* AddMetricLogging(Wiring* w) {
+  DiagramBuilder& builder = w->builder;
+  auto* channels = builder.AddSystem<MetricLogChannels>();
+  builder.Connect(w->plant->state_output(), channels->GetInputPort("state"));
+  builder.Connect(w->plant->swing_output(), channels->GetInputPort("swing"));
+  builder.Connect(*w->commanded_thrust, channels->GetInputPort("thrust"));
+  builder.Connect(w->estimator->GetOutputPort("mass_estimate"),
+                  channels->GetInputPort("mass_estimate"));
+  builder.Connect(w->trajectory->get_output_port(), channels->GetInputPort("reference"));
+  const auto& labels = MetricLogChannels::ChannelLabels();
+  auto* logger = builder.AddSystem<VectorLogSink>(static_cast<int>(labels.size()), w->s.log_period,
+                                                  labels, "logger");
+  builder.Connect(channels->get_output_port(), logger->get_input_port());
+  return logger;
+}
+
 }  // namespace
 
 ClosedLoop BuildClosedLoop(const Scenario& s, bool log) {
+  return BuildClosedLoop(s, log ? FlightLog::kFull : FlightLog::kNone);
+}
+
+ClosedLoop BuildClosedLoop(const Scenario& s, FlightLog log) {
   if (!s.gain_schedule) throw std::invalid_argument("BuildClosedLoop: scenario has no schedule");
   Wiring w(s);
   AddPlantAndReference(&w);
@@ -378,7 +400,8 @@ ClosedLoop BuildClosedLoop(const Scenario& s, bool log) {
   ConnectEstimatorFreeze(&w);
   ConnectControllersAndPlant(&w);
   ClosedLoop loop;
-  if (log) loop.logger = AddLogging(&w);
+  if (log == FlightLog::kFull) loop.logger = AddLogging(&w);
+  if (log == FlightLog::kMetrics) loop.logger = AddMetricLogging(&w);
   loop.plant = w.plant;
   loop.position_controller = w.position;
   loop.mass_estimator = w.estimator;

@@ -21,12 +21,21 @@ struct ClosedLoop {
   const VectorLogSink* logger = nullptr;              // null when built without logging
 };
 
+/// What a flight's logger records every scenario.log_period seconds.
+enum class FlightLog {
+  kNone,     ///< no logger
+  kMetrics,  ///< the channels ComputeRunMetrics reads (MetricLogChannels): sweeps, design
+  kFull,     ///< every trajectory.csv channel (FlightLogChannels)
+};
+
 /// Assembles trajectory → position controller (+ mass estimator) → attitude controller →
 /// [rotors] → plant, with the drag disturbance on the quadrotor [relative to the wind, and on
 /// the payload], as described by `scenario`
 /// (docs/architecture.md has the block diagram). With `log`, a VectorLogSink records the
 /// trajectory.csv channels every scenario.log_period seconds.
 ClosedLoop BuildClosedLoop(const Scenario& scenario, bool log = true);
+/// The same with the logger `log` asks for.
+ClosedLoop BuildClosedLoop(const Scenario& scenario, FlightLog log);
 
 /// The plant's initial 19-vector for `scenario`.
 Eigen::VectorXd InitialPlantState(const Scenario& scenario);

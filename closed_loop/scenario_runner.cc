@@ -1,6 +1,7 @@
 #include "closed_loop/scenario_runner.h"
 
 #include <chrono>
+#include <stdexcept>
 
 #include "analysis/metrics.h"
 #include "closed_loop/cable_event_log.h"
@@ -21,9 +22,10 @@ FlightResult CollectFlightResult(const ClosedLoop& loop, const Simulator& simula
   return result;
 }
 
-FlightResult RunScenario(const Scenario& scenario) {
+FlightResult RunScenario(const Scenario& scenario, FlightLog log) {
+  if (log == FlightLog::kNone) throw std::invalid_argument("RunScenario: a flight needs a log");
   const auto start = std::chrono::steady_clock::now();
-  ClosedLoop loop = BuildClosedLoop(scenario, /*log=*/true);
+  ClosedLoop loop = BuildClosedLoop(scenario, log);
   Simulator simulator(*loop.diagram, nullptr, scenario.integrator);
   CableEventLog cable(*loop.diagram, *loop.plant);
   simulator.set_monitor([&cable](const Context& root) { cable.Record(root); });

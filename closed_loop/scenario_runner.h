@@ -27,8 +27,10 @@ FlightResult CollectFlightResult(const ClosedLoop& loop, const Simulator& simula
                                  std::chrono::steady_clock::time_point start);
 
 /// Builds the scenario's closed loop and flies it for scenario.duration. Throws
-/// SimulationError (with the simulated time) on a numerical or physical failure.
-FlightResult RunScenario(const Scenario& scenario);
+/// SimulationError (with the simulated time) on a numerical or physical failure. With
+/// FlightLog::kMetrics the log holds only the channels ComputeRunMetrics reads (same values,
+/// same instants, so the same metrics); the solver takes the same steps either way.
+FlightResult RunScenario(const Scenario& scenario, FlightLog log = FlightLog::kFull);
 
 /// summary.json: IAE per channel, final position error, settling time, peak swing, final mass
 /// estimate, solver statistics, simulated and wall time, the cable's events (mode changes,

@@ -4,6 +4,7 @@
 
 #include "common/string_format.h"
 #include "config/config_reader.h"
+#include "config/internal/scenario_reader.h"
 #include "config/scenario_keys.h"
 #include "config/smc_setup.h"
 #include "systems/controllers/paper_gain_schedule.h"
@@ -94,6 +95,10 @@ Scenario Read(const ConfigReader& root, const std::string& base) {
 }
 
 }  // namespace
+
+Scenario ReadScenario(const ConfigReader& root, const std::string& base_directory) {
+  return Read(root, base_directory);
+}
 
 Scenario LoadScenario(const std::string& path) {
   const ConfigReader root = ConfigReader::Load(path);

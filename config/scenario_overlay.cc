@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "config/config_error.h"
+#include "config/internal/scenario_reader.h"
 #include "config/internal/yaml_node.h"
 
 namespace slung {
@@ -92,6 +93,7 @@ ScenarioOverlay::ScenarioOverlay(const std::string& scenario_text, const std::st
   }
   SetAll(root, overrides, overrides_source);
   base_text_ = EmitYaml(root);
+  base_tree_ = std::make_shared<const ConfigReader::Node>(ConfigReader::Node{YAML::Load(base_text_)});
 }
 
 std::string ScenarioOverlay::Text(const Values& values, std::uint64_t seed,
@@ -106,6 +108,25 @@ std::string ScenarioOverlay::Text(const Values& values, std::uint64_t seed,
 Scenario ScenarioOverlay::Parse(const Values& values, std::uint64_t seed,
                                 const std::string& values_source,
                                 const std::string& scenario_source) const {
+  // A sweep reads a thousand flights: set the values on a copy of the parsed tree and read
+  // that, rather than writing the merged text and parsing it again. The tree holds the same
+  // scalars as the merged text, so a flight that reads reads the same scenario; one that does
+  // not goes the way of the text, whose messages name the merged text's lines.
+  bool valid_utf8 = InvalidUtf8(values_source) == std::string::npos;
+  for (const auto& [key, text] : values) {
+    valid_utf8 = valid_utf8 && InvalidUtf8(key) == std::string::npos &&
+                 InvalidUtf8(text) == std::string::npos;
+  }
+  if (valid_utf8 && base_tree_->yaml.IsMap()) {
+    try {
+      YAML::Node root = YAML::Clone(base_tree_->yaml);
+      SetAll(root, values, values_source);
+      root["seed"] = std::to_string(seed);
+      return ReadScenario(MakeConfigReader(root, scenario_source, ""), base_directory_);
+    } catch (const ConfigError&) {
+    } catch (const YAML::Exception&) {
+    }
+  }
   return ParseScenario(Text(values, seed, values_source), scenario_source, base_directory_);
 }
 

@@ -1,10 +1,12 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "config/config_reader.h"
 #include "config/scenario.h"
 
 namespace slung {
@@ -36,6 +38,7 @@ class ScenarioOverlay {
  private:
   std::string base_text_;  // the scenario with the overrides, as YAML
   std::string base_directory_;
+  std::shared_ptr<const ConfigReader::Node> base_tree_;  // base_text_ parsed, once
 };
 
 /// Splits each `--set` argument "key=value" into a dotted key and the value as YAML text

@@ -80,7 +80,7 @@ FlightCaseResult FlyOne(const GainSchedule& schedule, const Scenario& base, doub
   r.scenario = base.name;
   r.payload_mass = mass;
   try {
-    ClosedLoop loop = BuildClosedLoop(s, /*log=*/true);
+    ClosedLoop loop = BuildClosedLoop(s, FlightLog::kMetrics);
     Simulator simulator(*loop.diagram, nullptr, s.integrator);
     simulator.AdvanceTo(s.duration);
     const TimeSeries& log = loop.logger->FindLog(simulator.get_context());

@@ -2,7 +2,13 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <utility>
 
 #include "config/gain_schedule_yaml.h"
 #include "config/smc_setup.h"
@@ -21,6 +27,31 @@ double GetAutoDouble(const ConfigReader& r, const std::string& key, double fallb
                      double max, const std::string& unit) {
   if (r.ScalarText(key) == "auto") return std::numeric_limits<double>::quiet_NaN();
   return r.GetDouble(key, fallback, min, max, unit);
+}
+
+// The schedule in the file at `path`, parsed once per distinct file text: a sweep's thousand
+// flights name the same one or two files. A read that fails leaves the message to
+// LoadGainSchedule; schedules are immutable, so flights on other threads share one.
+std::shared_ptr<const GainSchedule> LoadGainScheduleOnce(const std::string& path) {
+  std::string text;
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (in) text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (!in && !in.eof()) text.clear();
+  }
+  static std::mutex mutex;
+  static std::map<std::string, std::pair<std::string, std::shared_ptr<const GainSchedule>>> cache;
+  if (!text.empty()) {
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto it = cache.find(path);
+    if (it != cache.end() && it->second.first == text) return it->second.second;
+  }
+  std::shared_ptr<const GainSchedule> schedule = LoadGainSchedule(path);
+  if (!text.empty()) {
+    std::lock_guard<std::mutex> lock(mutex);
+    cache[path] = {std::move(text), schedule};
+  }
+  return schedule;
 }
 
 uint64_t SeedOf(const ConfigReader& root) {
@@ -118,7 +149,7 @@ void ReadGainSchedule(const ConfigReader& r, const std::string& base, Scenario* 
   if (path.is_relative()) path = std::filesystem::path(base) / path;
   s->gain_schedule_file = path.lexically_normal().string();
   try {
-    s->gain_schedule = LoadGainSchedule(s->gain_schedule_file);
+    s->gain_schedule = LoadGainScheduleOnce(s->gain_schedule_file);
   } catch (const ConfigError& e) {
     r.Fail("gain_schedule", std::string("cannot load the schedule: ") + e.what());
   }

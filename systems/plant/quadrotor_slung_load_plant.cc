@@ -486,7 +486,21 @@ void QuadrotorSlungLoadPlant::CalcCableTaut(const Context& context, VectorXd* va
 
 void QuadrotorSlungLoadPlant::CalcTension(const Context& context, VectorXd* value) const {
   SlungLoadEvaluation result;
-  Evaluate(context, &result);
+  if (IsGrounded(context) || IsSlack(context)) {
+    Evaluate(context, &result);
+    (*value)[0] = result.tension;
+    return;
+  }
+  // Taut and airborne, the torque only turns the vehicle: the tension does not depend on it, so the monitor, the invariant check and the slackening guard, which sample the tension
+  // at every step and log instant, do not evaluate the attitude controller there.
+  SlungLoadInput u;
+  u.thrust = thrust_input().Eval(context)[0];
+  u.torque.setZero();
+  u.force_quadrotor = force_quadrotor_input().Eval(context);
+  u.force_payload = force_payload_input().Eval(context);
+  const SlungLoadParameters p = FromVector(context.get_numeric_parameters());
+  const StateVector x = context.get_continuous_state();
+  SlungLoadDynamics::Evaluate(p, x, u, &result);
   (*value)[0] = result.tension;
 }
 
