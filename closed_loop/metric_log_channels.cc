@@ -5,7 +5,7 @@
 namespace slung {
 
 const std::vector<std::string>& MetricLogChannels::ChannelLabels() {
-  static const std::vector<std::string> labels = {"x",     "y",     "z",   "alpha", "beta",
+  static const std::vector<std::string> labels = {"x",      "y",     "z",   "alpha", "beta",
                                                   "thrust", "m_hat", "x_d", "y_d",   "z_d"};
   return labels;
 }

@@ -93,7 +93,8 @@ ScenarioOverlay::ScenarioOverlay(const std::string& scenario_text, const std::st
   }
   SetAll(root, overrides, overrides_source);
   base_text_ = EmitYaml(root);
-  base_tree_ = std::make_shared<const ConfigReader::Node>(ConfigReader::Node{YAML::Load(base_text_)});
+  base_tree_ =
+      std::make_shared<const ConfigReader::Node>(ConfigReader::Node{YAML::Load(base_text_)});
 }
 
 std::string ScenarioOverlay::Text(const Values& values, std::uint64_t seed,

@@ -491,8 +491,9 @@ void QuadrotorSlungLoadPlant::CalcTension(const Context& context, VectorXd* valu
     (*value)[0] = result.tension;
     return;
   }
-  // Taut and airborne, the torque only turns the vehicle: the tension does not depend on it, so the monitor, the invariant check and the slackening guard, which sample the tension
-  // at every step and log instant, do not evaluate the attitude controller there.
+  // Taut and airborne, the torque only turns the vehicle: the tension does not depend on it, so the
+  // monitor, the invariant check and the slackening guard, which sample the tension at every step
+  // and log instant, do not evaluate the attitude controller there.
   SlungLoadInput u;
   u.thrust = thrust_input().Eval(context)[0];
   u.torque.setZero();

@@ -9,6 +9,8 @@
 #include <memory>
 #include <utility>
 
+#include "closed_loop/metric_log_channels.h"
+#include "closed_loop/scenario_runner.h"
 #include "config/smc_setup.h"
 #include "systems/controllers/paper_gain_schedule.h"
 #include "systems/simulation/simulator.h"
@@ -106,6 +108,30 @@ TEST(BuildClosedLoopTest, SmcShaperOnTheClosedLoopSwingModeRemovesTheRingingAfte
   EXPECT_EQ(shaped.sign_changes, 0);
   EXPECT_GE(unshaped.sign_changes, 2);
   EXPECT_LT(shaped.residual, 0.4 * unshaped.residual);
+}
+
+// A flight with the metrics-only log takes the same steps as with the full log and its log
+// holds the full log's columns of the same names, bit for bit, so its metrics are the same.
+TEST(BuildClosedLoopTest, MetricsLogHoldsTheFullLogsColumnsAndTheSameSteps) {
+  Scenario s;
+  s.gain_schedule = std::make_shared<PaperGainSchedule>();
+  s.vehicle.payload_mass = 0.7;
+  s.initial_mass_estimate = 0.2;
+  s.trajectory.set_point = Eigen::Vector3d(0.5, -0.5, 0.5);
+  s.duration = 3.0;
+  const FlightResult full = RunScenario(s, FlightLog::kFull);
+  const FlightResult lean = RunScenario(s, FlightLog::kMetrics);
+  EXPECT_EQ(lean.statistics.steps, full.statistics.steps);
+  EXPECT_EQ(lean.statistics.rhs_evaluations, full.statistics.rhs_evaluations);
+  EXPECT_EQ(lean.cable.at("peak_tension"), full.cable.at("peak_tension"));
+  ASSERT_EQ(lean.log.size(), full.log.size());
+  EXPECT_EQ(lean.log.labels(), MetricLogChannels::ChannelLabels());
+  EXPECT_EQ(lean.log.times(), full.log.times());
+  for (const std::string& label : lean.log.labels()) {
+    SCOPED_TRACE(label);
+    EXPECT_EQ(lean.log.Column(label), full.log.Column(label));
+  }
+  EXPECT_THROW(RunScenario(s, FlightLog::kNone), std::invalid_argument);
 }
 
 }  // namespace

@@ -37,6 +37,33 @@ TEST(ScenarioOverlayTest, SetsNestedKeysOverTheScenario) {
   EXPECT_NE(overlay.Text({}, 1, "sweep"), overlay.Text({}, 2, "sweep"));
 }
 
+// Parse reads the flight from the parsed tree; reading its merged text gives the same scenario,
+// and a rejected value the same message (naming the merged text's line).
+TEST(ScenarioOverlayTest, ParseReadsWhatTheMergedTextSays) {
+  const ScenarioOverlay overlay(kScenario, "dir/s.yaml", {{"payload.mass", "0.8"}}, "sweep");
+  const ScenarioOverlay::Values values = {{"controller.initial_mass_estimate", "0.25"},
+                                          {"vehicle.cable_length", "1.2000000000000002"},
+                                          {"wind.mean", "[1, 0.5, 0]"}};
+  const Scenario parsed = overlay.Parse(values, 7, "sweep", "flight");
+  const Scenario read = ParseScenario(overlay.Text(values, 7, "sweep"), "flight", "dir");
+  EXPECT_EQ(ScenarioToJson(parsed).dump(), ScenarioToJson(read).dump());
+  EXPECT_EQ(parsed.vehicle.cable_length, 1.2000000000000002);
+  const ScenarioOverlay::Values bad = {{"payload.mass", "-1"}};
+  std::string from_tree, from_text;
+  try {
+    overlay.Parse(bad, 7, "sweep", "flight");
+  } catch (const ConfigError& e) {
+    from_tree = e.what();
+  }
+  try {
+    ParseScenario(overlay.Text(bad, 7, "sweep"), "flight", "dir");
+  } catch (const ConfigError& e) {
+    from_text = e.what();
+  }
+  EXPECT_THAT(from_text, HasSubstr("payload.mass"));
+  EXPECT_EQ(from_tree, from_text);
+}
+
 TEST(ScenarioOverlayTest, RejectsKeysThroughValuesAndWholeSections) {
   EXPECT_THAT(ErrorOf({{"payload.mass.x", "1"}}),
               HasSubstr("sweep.yaml (overrides): key 'payload.mass.x': 'payload.mass' is a value"));

@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "config/config_reader.h"
+#include "tests/common/scratch_directory.h"
 
 namespace slung {
 namespace {
@@ -215,6 +217,28 @@ TEST(ScenarioTest, TimesAreCheckedAgainstTheFilesDuration) {
   EXPECT_EQ(ErrorOf("payload: {changes: [{time: 30, mass: 1}]}\nsimulation: {duration: 40}\n"), "");
   EXPECT_THAT(ErrorOf("payload: {changes: [{time: 15, mass: 1}]}\nsimulation: {duration: 10}\n"),
               ::testing::HasSubstr("key 'payload.changes'"));
+}
+
+class ScenarioScheduleFileTest : public test::ScratchDirectoryTest {};
+
+// A schedule file is parsed once per distinct text: scenarios naming the same file share the
+// schedule, and a changed file is read again.
+TEST_F(ScenarioScheduleFileTest, ScheduleFileIsReadOncePerText) {
+  const auto write = [&](double km) {
+    const std::string gains = "kpq: [1, 1, 6], kdq: [3, 3, 7], kpl: [0, 0], kdl: [0, 0], km: ";
+    std::ofstream(Path("k.yaml")) << "type: knots\nknots:\n  - {mass: 0.0, " << gains << km
+                                  << "}\n  - {mass: 2.0, " << gains << km << "}\n";
+  };
+  write(0.25);
+  const std::string text = "controller: {gain_schedule: k.yaml}\n";
+  const Scenario a = ParseScenario(text, "a.yaml", Path(""));
+  const Scenario b = ParseScenario(text, "b.yaml", Path(""));
+  EXPECT_EQ(a.gain_schedule.get(), b.gain_schedule.get());
+  EXPECT_EQ(a.gain_schedule->Evaluate(1.0).km, 0.25);
+  write(0.5);
+  const Scenario c = ParseScenario(text, "c.yaml", Path(""));
+  EXPECT_EQ(c.gain_schedule->Evaluate(1.0).km, 0.5);
+  EXPECT_EQ(a.gain_schedule->Evaluate(1.0).km, 0.25);
 }
 
 TEST(ConfigReaderTest, NearestMatch) {

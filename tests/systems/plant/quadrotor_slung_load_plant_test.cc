@@ -335,6 +335,35 @@ TEST(QuadrotorSlungLoadPlantTest, HoverHasZeroDerivativesAndTensionEqualsPayload
   EXPECT_EQ(plant.payload_mass(*context), 1.0);
 }
 
+// The tension output does not read the torque (the torque only turns the vehicle), and equals
+// the tension of a full evaluation of the equations of motion.
+TEST(QuadrotorSlungLoadPlantTest, TensionDoesNotDependOnTheTorque) {
+  const SlungLoadParameters p;
+  const VectorXd x = QuadrotorSlungLoadPlant::MakeState(
+      Vector3d(1, 2, 3), Vector3d(0.3, -0.1, 0.2),
+      SlungLoadDynamics::SwingVector(0.2, -0.1, 0.5, 0.3), Eigen::Vector4d(0.9, 0.1, -0.2, 0.3),
+      Vector3d(0.4, -0.5, 0.6));
+  const QuadrotorSlungLoadPlant plant(p, x);
+  auto context = plant.CreateDefaultContext();
+  plant.thrust_input().FixValue(context.get(), 25.0);
+  plant.force_quadrotor_input().FixValue(context.get(), Vector3d(0.5, -1.0, 0.2));
+  plant.force_payload_input().FixValue(context.get(), Vector3d(-0.3, 0.4, 0.1));
+  SlungLoadInput u;
+  u.thrust = 25.0;
+  u.force_quadrotor = Vector3d(0.5, -1.0, 0.2);
+  u.force_payload = Vector3d(-0.3, 0.4, 0.1);
+  // Without a torque input the tension is still defined (it is not read).
+  const double tension = plant.tension_output().Eval(*context)[0];
+  for (const Vector3d& torque : {Vector3d(0, 0, 0), Vector3d(3, -2, 1)}) {
+    plant.torque_input().FixValue(context.get(), torque);
+    u.torque = torque;
+    SlungLoadEvaluation full;
+    SlungLoadDynamics::Evaluate(p, x, u, &full);
+    EXPECT_EQ(plant.tension_output().Eval(*context)[0], tension);
+    EXPECT_EQ(full.tension, tension);
+  }
+}
+
 TEST(QuadrotorSlungLoadPlantTest, PortsHaveDeclaredNamesSizesAndFeedthrough) {
   const QuadrotorSlungLoadPlant plant;
   EXPECT_EQ(plant.name(), "plant");
