@@ -96,7 +96,7 @@ DesignConstraints::DesignConstraints(const DesignConfig& config, int jobs) : con
   if (config.reference_enabled) {
     names_.push_back("reference");
     reference_cases_ = FlyCases(*config.reference_schedule, config.scenarios, config.masses,
-                                config.log_period, jobs);
+                                config.log_period, jobs, config.rotor_limits);
     for (const FlightCaseResult& c : reference_cases_) {
       if (c.failed) {
         throw std::invalid_argument("design: the reference schedule's flight " + c.scenario +

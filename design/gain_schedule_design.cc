@@ -71,7 +71,7 @@ double MaxRealEigenvalue(const Eigen::Matrix<double, N, N>& a) {
 }
 
 FlightCaseResult FlyOne(const GainSchedule& schedule, const Scenario& base, double mass,
-                        double log_period) {
+                        double log_period, bool rotor_thrust) {
   Scenario s = base;
   s.vehicle.payload_mass = mass;
   s.gain_schedule = std::shared_ptr<const GainSchedule>(schedule.Clone());
@@ -81,16 +81,19 @@ FlightCaseResult FlyOne(const GainSchedule& schedule, const Scenario& base, doub
   r.scenario = base.name;
   r.payload_mass = mass;
   try {
-    ClosedLoop loop = BuildClosedLoop(s, FlightLog::kMetrics);
+    // The rotor commands need the torques, which only the full log records.
+    ClosedLoop loop = BuildClosedLoop(s, rotor_thrust ? FlightLog::kFull : FlightLog::kMetrics);
     Simulator simulator(*loop.diagram, nullptr, s.integrator);
     simulator.AdvanceTo(s.duration);
     const TimeSeries& log = loop.logger->FindLog(simulator.get_context());
     const RunMetrics m = ComputeRunMetrics(log);
     r.iae << m.x.iae, m.y.iae, m.z.iae, m.alpha.iae, m.beta.iae;
     r.max_thrust = log.Column("thrust").maxCoeff();
-    const Eigen::Vector2d rotor = RotorThrustRange(log, DesignRotors(s));
-    r.min_rotor_thrust = rotor[0];
-    r.max_rotor_thrust = rotor[1];
+    if (rotor_thrust) {
+      const Eigen::Vector2d rotor = RotorThrustRange(log, DesignRotors(s));
+      r.min_rotor_thrust = rotor[0];
+      r.max_rotor_thrust = rotor[1];
+    }
     if (!r.iae.allFinite() || !std::isfinite(r.max_thrust)) {
       r.failed = true;
       r.failure = "non-finite IAE or thrust";
@@ -198,7 +201,7 @@ double MaxSpectralAbscissa(const GainSchedule& schedule, const std::vector<doubl
 std::vector<FlightCaseResult> FlyCases(const GainSchedule& schedule,
                                        const std::vector<Scenario>& scenarios,
                                        const std::vector<double>& masses, double log_period,
-                                       int jobs) {
+                                       int jobs, bool rotor_thrust) {
   struct Case {
     const Scenario* scenario;
     double mass;
@@ -213,7 +216,7 @@ std::vector<FlightCaseResult> FlyCases(const GainSchedule& schedule,
   }
   std::vector<FlightCaseResult> results(cases.size());
   ParallelFor(static_cast<int>(cases.size()), jobs, [&](int i) {
-    results[i] = FlyOne(schedule, *cases[i].scenario, cases[i].mass, log_period);
+    results[i] = FlyOne(schedule, *cases[i].scenario, cases[i].mass, log_period, rotor_thrust);
   });
   return results;
 }
@@ -227,7 +230,8 @@ ScheduleEvaluation EvaluateFlights(const GainSchedule& schedule, const DesignCon
       MaxSpectralAbscissa(schedule, config.StabilityMasses(), CableLength(config), Gravity(config));
   e.stability_ok = e.max_abscissa <= -config.margin;
   if (!(e.max_abscissa < 0.0)) return e;  // unstable linear loop: not flown, infeasible
-  e.cases = FlyCases(schedule, config.scenarios, config.masses, config.log_period, jobs);
+  e.cases = FlyCases(schedule, config.scenarios, config.masses, config.log_period, jobs,
+                     config.rotor_limits);
   // Summed in the fixed (scenario, mass) order, so the value is independent of `jobs`.
   double objective = 0.0;
   double max_thrust = 0.0;

@@ -50,8 +50,8 @@ struct FlightCaseResult {
   double max_thrust = 0.0;                                                ///< N, over the samples
   /// Extremes over the samples of the four rotor thrusts the commanded thrust and torque ask of
   /// the scenario's mixer, unclipped (RotorThrustRange, design/design_constraints.h), N.
-  double min_rotor_thrust = 0.0;
-  double max_rotor_thrust = 0.0;
+  double min_rotor_thrust = std::numeric_limits<double>::quiet_NaN();
+  double max_rotor_thrust = std::numeric_limits<double>::quiet_NaN();
   bool failed = false;  ///< SimulationError (the message is in `failure`)
   std::string failure;
 };
@@ -91,11 +91,13 @@ struct ScheduleEvaluation {
 /// Flies `scenarios` with the schedule (each scenario's own payload mass when `masses` is
 /// empty, else every scenario at every mass), on up to `jobs` threads. Results are in
 /// (scenario, mass) order and do not depend on `jobs`. The mass estimate starts from each
-/// scenario's initial_mass_estimate (the paper's m̂(0) = 0).
+/// scenario's initial_mass_estimate (the paper's m̂(0) = 0). With `rotor_thrust` the flights
+/// also record the torques and give the rotor range (slower: the full log); without it
+/// min_rotor_thrust and max_rotor_thrust are NaN.
 std::vector<FlightCaseResult> FlyCases(const GainSchedule& schedule,
                                        const std::vector<Scenario>& scenarios,
                                        const std::vector<double>& masses, double log_period,
-                                       int jobs);
+                                       int jobs, bool rotor_thrust = false);
 
 /// Evaluates a schedule against a design's objective and constraints. The stability
 /// constraint is checked first; a schedule that violates it is not flown (its objective stays

@@ -46,7 +46,8 @@ ScheduleReport Report(const GainSchedule& schedule, const DesignConfig& config, 
   const double gravity = config.scenarios.front().vehicle.gravity;
   r.max_abscissa = MaxSpectralAbscissa(schedule, config.StabilityMasses(), length, gravity);
   if (!config.report_scenarios.empty()) {
-    r.cases = FlyCases(schedule, config.report_scenarios, {}, config.log_period, jobs);
+    r.cases = FlyCases(schedule, config.report_scenarios, {}, config.log_period, jobs,
+                       config.rotor_limits);
   }
   for (const FlightCaseResult& c : r.cases) {
     r.total_iae += c.failed ? std::numeric_limits<double>::quiet_NaN() : c.iae.sum();
