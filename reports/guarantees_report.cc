@@ -363,6 +363,14 @@ EstimateRate MaxEstimateRate(const TimeSeries& log, double inner_min) {
 Guarantees ComputeGuarantees(const std::vector<ReproductionCase>& flown,
                              std::shared_ptr<const GainSchedule> designed,
                              const std::string& designed_name, const GuaranteesOptions& options) {
+  std::vector<NamedSchedule> schedules;
+  if (designed) schedules.push_back({designed_name, std::move(designed)});
+  return ComputeGuarantees(flown, schedules, options);
+}
+
+Guarantees ComputeGuarantees(const std::vector<ReproductionCase>& flown,
+                             const std::vector<NamedSchedule>& designed,
+                             const GuaranteesOptions& options) {
   if (flown.empty()) throw std::invalid_argument("ComputeGuarantees: no cases");
   const GuaranteesOptions& o = options;
   if (!(o.mass_min >= 0.0 && o.inner_min >= o.mass_min && o.mass_max > o.inner_min &&
@@ -378,7 +386,10 @@ Guarantees ComputeGuarantees(const std::vector<ReproductionCase>& flown,
   g.initial_estimate = first.initial_mass_estimate;
   if (!first.gain_schedule) throw std::invalid_argument("ComputeGuarantees: no schedule flown");
   g.schedules.push_back(Certify("Table 2", first.gain_schedule, g.nominal, o));
-  if (designed) g.schedules.push_back(Certify(designed_name, designed, g.nominal, o));
+  for (const NamedSchedule& d : designed) {
+    if (!d.schedule) throw std::invalid_argument("ComputeGuarantees: no schedule for " + d.name);
+    g.schedules.push_back(Certify(d.name, d.schedule, g.nominal, o));
+  }
   for (const ReproductionCase& rc : flown) {
     EstimateRate r = MaxEstimateRate(rc.var_param.result.log, o.inner_min);
     r.title = rc.paper.title;

@@ -68,6 +68,17 @@ Guarantees ComputeGuarantees(const std::vector<ReproductionCase>& flown,
                              const std::string& designed_name,
                              const GuaranteesOptions& options = {});
 
+/// A schedule and the name its column carries.
+struct NamedSchedule {
+  std::string name;
+  std::shared_ptr<const GainSchedule> schedule;
+};
+
+/// The same with any number of designed schedules, one column each after Table 2's.
+Guarantees ComputeGuarantees(const std::vector<ReproductionCase>& flown,
+                             const std::vector<NamedSchedule>& designed,
+                             const GuaranteesOptions& options = {});
+
 /// The largest |dm̂/dt| of `log` (channels t, m_hat) and when m̂ first reaches `inner_min`.
 EstimateRate MaxEstimateRate(const TimeSeries& log, double inner_min);
 

@@ -18,6 +18,7 @@ namespace slung {
 namespace {
 
 constexpr const char* kDefaultDesignedSchedule = "examples/schedules/designed.yaml";
+constexpr const char* kDefaultConstrainedSchedule = "examples/schedules/designed-constrained.yaml";
 
 // The first root under which every one of `relatives` is a regular file: those files, else
 // none.
@@ -82,6 +83,18 @@ ReproductionJob::ReproductionJob(ReproductionJobOptions options) : options_(std:
         designed_ = LoadGainSchedule(schedule_file_);
       } catch (const ConfigError& e) {
         throw ConfigError(std::string("designed schedule: ") + e.what());
+      }
+    }
+  }
+  if (options_.guarantees && options_.design && options_.designed_schedule.empty()) {
+    const std::vector<std::string> found =
+        FindUnderRoots(options_.search_roots, {kDefaultConstrainedSchedule});
+    if (!found.empty()) {
+      constrained_file_ = found.front();
+      try {
+        constrained_ = LoadGainSchedule(constrained_file_);
+      } catch (const ConfigError& e) {
+        throw ConfigError(std::string("constrained schedule: ") + e.what());
       }
     }
   }
@@ -151,10 +164,16 @@ void ReproductionJob::AddBeyondPaperSections(const std::vector<ReproductionCase>
                                              const std::string& directory,
                                              ReportOptions* report) const {
   if (options_.guarantees) {
-    Progress("guarantees section: certifying " +
-             std::string(designed_ ? "Table 2 and " + schedule_file_ : "Table 2"));
-    const Guarantees guarantees = ComputeGuarantees(
-        cases, designed_, std::filesystem::path(schedule_file_).filename().string());
+    std::vector<NamedSchedule> designed;
+    std::string names = "Table 2";
+    for (const auto& [file, schedule] :
+         {std::pair(schedule_file_, designed_), std::pair(constrained_file_, constrained_)}) {
+      if (!schedule) continue;
+      designed.push_back({std::filesystem::path(file).filename().string(), schedule});
+      names += ", " + file;
+    }
+    Progress("guarantees section: certifying " + names);
+    const Guarantees guarantees = ComputeGuarantees(cases, designed);
     report->sections.push_back(GuaranteesSection(guarantees, directory, options_.figures));
   }
   if (!condition_files_.empty()) {

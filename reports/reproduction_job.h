@@ -25,7 +25,10 @@ struct ReproductionJobOptions {
   /// there is none).
   bool design = true;
   std::string designed_schedule;
-  bool guarantees = true;  ///< the guarantees section (what slung verify proves)
+  /// The guarantees section (what slung verify proves): Table 2, the design section's schedule
+  /// and, when that is the default one, also examples/schedules/designed-constrained.yaml under
+  /// a search root if there is one.
+  bool guarantees = true;
   /// The real-conditions section: `condition_files`, or when empty the example scenarios
   /// (RealConditionsExampleNames()) under a search root.
   bool conditions = true;
@@ -64,6 +67,8 @@ class ReproductionJob {
 
   /// The designed schedule's file ("" if none is flown).
   const std::string& designed_schedule_file() const { return schedule_file_; }
+  /// The further schedule of the guarantees section ("" if none).
+  const std::string& constrained_schedule_file() const { return constrained_file_; }
 
  private:
   void AddDesignSection(const std::vector<ReproductionCase>& cases, const std::string& directory,
@@ -76,6 +81,8 @@ class ReproductionJob {
   std::string schedule_file_;
   std::string design_skipped_;  ///< why the design section is skipped ("" if it is not)
   std::shared_ptr<const GainSchedule> designed_;
+  std::string constrained_file_;  ///< the guarantees section's further schedule ("" if none)
+  std::shared_ptr<const GainSchedule> constrained_;
   std::vector<std::string> condition_files_;
   std::vector<std::string> wind_files_;
 };

@@ -133,8 +133,27 @@ TEST_F(GuaranteesTest, FigureIsWrittenUnderTheReportDirectory) {
   EXPECT_GT(fs::file_size(dir_ / section.figures[0].path), 1000u);
 }
 
+// Any number of designed schedules, one column each after Table 2's, in the order given.
+TEST_F(GuaranteesTest, OneColumnPerDesignedSchedule) {
+  const Guarantees two = ComputeGuarantees(
+      *flown_, {{"first.yaml", designed_},
+                {"second.yaml", flown_->front().var_param.scenario.gain_schedule}});
+  ASSERT_EQ(two.schedules.size(), 3u);
+  EXPECT_EQ(two.schedules[1].name, "first.yaml");
+  EXPECT_EQ(two.schedules[1].grid.pass, guarantees_->schedules[1].grid.pass);
+  EXPECT_EQ(two.schedules[1].grid.masses.back().spectral_abscissa,
+            guarantees_->schedules[1].grid.masses.back().spectral_abscissa);
+  // The second is Table 2 again: the same verdicts as Table 2's own column.
+  EXPECT_EQ(two.schedules[2].grid.masses.back().spectral_abscissa,
+            two.schedules[0].grid.masses.back().spectral_abscissa);
+  EXPECT_EQ(two.schedules[2].continuum.pass, two.schedules[0].continuum.pass);
+  const std::string md = GuaranteesSection(two, dir_.string(), false).markdown;
+  EXPECT_NE(md.find("| guarantee | Table 2 | first.yaml | second.yaml |"), std::string::npos) << md;
+}
+
 TEST(GuaranteesInputTest, BadOptionsAreRefused) {
   EXPECT_THROW(ComputeGuarantees({}, nullptr, ""), std::invalid_argument);
+  EXPECT_THROW(ComputeGuarantees({}, std::vector<NamedSchedule>{}), std::invalid_argument);
 }
 
 }  // namespace

@@ -86,8 +86,19 @@ TEST(ReproductionJobTest, InputsAreCheckedBeforeAnyFlight) {
   options.search_roots = {"/nonexistent", SLUNG_SOURCE_DIR};
   EXPECT_EQ(ReproductionJob(options).designed_schedule_file(),
             std::string(SLUNG_SOURCE_DIR) + "/examples/schedules/designed.yaml");
+  // The guarantees section also certifies the constrained design next to the default one,
+  // unless the design section is off or names its own schedule.
+  EXPECT_EQ(ReproductionJob(options).constrained_schedule_file(),
+            std::string(SLUNG_SOURCE_DIR) + "/examples/schedules/designed-constrained.yaml");
+  options.design = false;
+  EXPECT_EQ(ReproductionJob(options).constrained_schedule_file(), "");
+  options.design = true;
+  options.designed_schedule = std::string(SLUNG_SOURCE_DIR) + "/examples/schedules/designed.yaml";
+  EXPECT_EQ(ReproductionJob(options).constrained_schedule_file(), "");
+  options = {};
   options.search_roots = {"/nonexistent"};
   EXPECT_EQ(ReproductionJob(options).designed_schedule_file(), "");
+  EXPECT_EQ(ReproductionJob(options).constrained_schedule_file(), "");
 }
 
 TEST(Table3AgreementTest, CountsTheCellsOnThePapersSideOfOne) {
