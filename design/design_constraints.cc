@@ -59,7 +59,7 @@ Eigen::Vector2d RotorThrustRange(const TimeSeries& log, const RotorConfiguration
   return range;
 }
 
-FullLoopParameters DesignFullLoop(const Scenario& s) {
+FullLoopParameters NominalFullLoop(const Scenario& s) {
   FullLoopParameters p;
   p.quadrotor_mass = p.assumed_quadrotor_mass = s.vehicle.quadrotor_mass;
   p.cable_length = p.assumed_cable_length = s.vehicle.cable_length;
@@ -201,7 +201,7 @@ double DesignConstraints::ContinuumValue(const GainSchedule& schedule) const {
 
 double DesignConstraints::UncertaintyValue(const GainSchedule& schedule) const {
   return MaxFullLoopAbscissa(schedule, uncertainty_masses_, cable_lengths_, attitude_frequencies_,
-                             DesignFullLoop(config_.scenarios.front())) +
+                             NominalFullLoop(config_.scenarios.front())) +
          config_.margin;
 }
 

@@ -22,8 +22,9 @@ RotorConfiguration DesignRotors(const Scenario& scenario);
 /// mixer, before clipping, N. Commands inside [min_thrust, max_thrust] are produced exactly.
 Eigen::Vector2d RotorThrustRange(const TimeSeries& log, const RotorConfiguration& rotors);
 
-/// The hover full loop of a scenario's vehicle and attitude loop (docs/stability.md §13).
-FullLoopParameters DesignFullLoop(const Scenario& scenario);
+/// The nominal model of `scenario` for the full-loop checks (vehicle, attitude loop;
+/// docs/stability.md §13), the controller assuming the true cable length and vehicle mass.
+FullLoopParameters NominalFullLoop(const Scenario& scenario);
 
 /// max Re λ of the full loop with attitude dynamics (FullHoverLoopMatrix) of `schedule` over
 /// the payload masses × true cable lengths × attitude natural frequencies given (the

@@ -417,15 +417,4 @@ ReportSection GuaranteesSection(const Guarantees& g, const std::string& report_d
   return section;
 }
 
-FullLoopParameters NominalFullLoop(const Scenario& s) {
-  FullLoopParameters p;
-  p.quadrotor_mass = p.assumed_quadrotor_mass = s.vehicle.quadrotor_mass;
-  p.cable_length = p.assumed_cable_length = s.vehicle.cable_length;
-  p.gravity = s.vehicle.gravity;
-  p.inertia_diagonal = s.vehicle.inertia_diagonal;
-  p.attitude_frequency = s.attitude_natural_frequency;
-  p.attitude_damping = s.attitude_damping_ratio;
-  return p;
-}
-
 }  // namespace slung

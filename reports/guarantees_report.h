@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "config/scenario.h"
+#include "design/design_constraints.h"  // NominalFullLoop
 #include "reports/report_builder.h"
 #include "reports/reproduction.h"
 #include "stability/continuum_certificate.h"
@@ -54,10 +55,6 @@ struct Guarantees {
   std::vector<ScheduleGuarantees> schedules;
   std::vector<EstimateRate> rates;  ///< one per flown case
 };
-
-/// The nominal model of `scenario` for the full-loop checks (vehicle, attitude loop), the
-/// controller assuming the true cable length and vehicle mass.
-FullLoopParameters NominalFullLoop(const Scenario& scenario);
 
 /// The guarantees of the schedule the var-param flights of `flown` used (Table 2 in `slung
 /// reproduce`) and, when `designed` is not null, of `designed`; plus the estimate rates of

@@ -409,7 +409,7 @@ TEST(DesignConstraintsTest, ModelUncertaintyIsBracketedByTheToleratedRanges) {
       TinyConfig(1, "constraints: {margin: 0.3, stability_masses: {min: 1, max: 1}}\n");
   c.uncertainty_enabled = true;
   const auto designed = LoadGainSchedule(kSchedules + "designed.yaml");
-  FullLoopParameters p = DesignFullLoop(c.scenarios.front());
+  FullLoopParameters p = NominalFullLoop(c.scenarios.front());
   p.payload_mass = 1.0;
   p.attitude_frequency = 3000.0;
   const ToleratedRange l = CableLengthRange(designed->Evaluate(1.0), p, 0.3);
