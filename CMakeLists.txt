@@ -139,7 +139,7 @@ message(STATUS "slung ${PROJECT_VERSION}, source ${slung_commit}")
 slung_add_layer(systems LAYERS common
   PUBLIC Eigen3::Eigen SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
          SUNDIALS::sunlinsoldense SUNDIALS::sunnonlinsolfixedpoint)
-slung_add_layer(analysis LAYERS systems common)
+slung_add_layer(analysis LAYERS systems common PRIVATE Threads::Threads)
 slung_add_layer(config LAYERS systems common PRIVATE yaml-cpp HEADERS yaml-cpp)
 slung_add_layer(closed_loop LAYERS config analysis systems common)
 slung_add_layer(stability LAYERS systems common PRIVATE ${CMAKE_DL_LIBS} HEADERS csdp)

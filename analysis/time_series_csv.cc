@@ -18,20 +18,6 @@ void CheckDigits(int significant_digits) {
   }
 }
 
-void AppendHeader(const TimeSeries& series, std::string* out) {
-  *out += 't';
-  for (int c = 0; c < series.width(); ++c) {
-    *out += ',';
-    if (series.labels().empty()) {
-      *out += 'c';
-      *out += std::to_string(c);
-    } else {
-      *out += series.labels()[c];
-    }
-  }
-  *out += '\n';
-}
-
 // Sample k as one line, written into `row` (room for width + 1 numbers); returns its end.
 char* WriteRow(const TimeSeries& series, int k, int digits, char* row) {
   char* p = WriteSignificant(series.time(k), digits, row);
@@ -43,8 +29,8 @@ char* WriteRow(const TimeSeries& series, int k, int digits, char* row) {
   return p;
 }
 
-size_t RowCapacity(const TimeSeries& series) {
-  return static_cast<size_t>(series.width() + 1) * (kMaxSignificantChars + 1) + 1;
+size_t RowCapacity(int width) {
+  return static_cast<size_t>(width + 1) * (kMaxSignificantChars + 1) + 1;
 }
 
 std::vector<std::string> SplitCommas(const std::string& line) {
@@ -75,11 +61,43 @@ double ParseNumber(const std::string& field, const std::string& source, int line
 
 }  // namespace
 
+std::string CsvHeader(int width, const std::vector<std::string>& labels) {
+  std::string out = "t";
+  for (int c = 0; c < width; ++c) {
+    out += ',';
+    if (labels.empty()) {
+      out += 'c';
+      out += std::to_string(c);
+    } else {
+      out += labels[c];
+    }
+  }
+  out += '\n';
+  return out;
+}
+
+void AppendCsvRows(const TimeSeries& series, int significant_digits, std::string* buffer,
+                   AtomicFileWriter* writer) {
+  CheckDigits(significant_digits);
+  const size_t capacity = RowCapacity(series.width());
+  if (buffer->capacity() < kCsvChunkBytes + capacity) buffer->reserve(kCsvChunkBytes + capacity);
+  for (int k = 0; k < series.size(); ++k) {
+    // Straight into the buffer's reserved room: no intermediate row.
+    const size_t used = buffer->size();
+    buffer->resize(used + capacity);
+    char* end = WriteRow(series, k, significant_digits, buffer->data() + used);
+    buffer->resize(static_cast<size_t>(end - buffer->data()));
+    if (buffer->size() >= kCsvChunkBytes) {
+      writer->Write(*buffer);
+      buffer->clear();
+    }
+  }
+}
+
 std::string FormatCsv(const TimeSeries& series, int significant_digits) {
   CheckDigits(significant_digits);
-  std::string out;
-  AppendHeader(series, &out);
-  std::vector<char> row(RowCapacity(series));
+  std::string out = CsvHeader(series.width(), series.labels());
+  std::vector<char> row(RowCapacity(series.width()));
   for (int k = 0; k < series.size(); ++k) {
     out.append(row.data(), WriteRow(series, k, significant_digits, row.data()));
   }
@@ -90,19 +108,9 @@ void WriteCsv(const std::string& path, const TimeSeries& series, int significant
               const AtomicWriteOptions& options) {
   CheckDigits(significant_digits);
   // Streamed through one buffer: memory stays the log's own, whatever the flight's length.
-  constexpr size_t kChunk = 1 << 16;
-  std::string chunk;
-  chunk.reserve(kChunk + RowCapacity(series));
-  AppendHeader(series, &chunk);
-  std::vector<char> row(RowCapacity(series));
+  std::string chunk = CsvHeader(series.width(), series.labels());
   AtomicFileWriter writer(path, options);
-  for (int k = 0; k < series.size(); ++k) {
-    chunk.append(row.data(), WriteRow(series, k, significant_digits, row.data()));
-    if (chunk.size() >= kChunk) {
-      writer.Write(chunk);
-      chunk.clear();
-    }
-  }
+  AppendCsvRows(series, significant_digits, &chunk, &writer);
   writer.Write(chunk);
   writer.Commit();
 }

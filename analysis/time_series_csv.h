@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "common/atomic_file.h"
 #include "systems/framework/time_series.h"
@@ -12,6 +13,15 @@ namespace slung {
 /// C locale (AppendSignificant), so the same inputs always give the same bytes. NaN and infinities
 /// print as nan, inf, -inf. Lines end in '\n'.
 std::string FormatCsv(const TimeSeries& series, int significant_digits = 10);
+
+/// FormatCsv's header row ("t,<labels...>\n") of a series of `width` columns labelled `labels`.
+std::string CsvHeader(int width, const std::vector<std::string>& labels);
+
+/// Formats the rows of `series` (FormatCsv's bytes, without the header) into `buffer` and hands
+/// it to `writer` whenever it holds kCsvChunkBytes or more; what is left stays in `buffer`.
+inline constexpr size_t kCsvChunkBytes = 1 << 16;
+void AppendCsvRows(const TimeSeries& series, int significant_digits, std::string* buffer,
+                   AtomicFileWriter* writer);
 
 /// FormatCsv's bytes written atomically to `path`, streamed through one reused buffer (no
 /// whole-file string: memory beyond the series itself stays constant).

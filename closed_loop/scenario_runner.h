@@ -1,6 +1,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "closed_loop/closed_loop.h"
@@ -31,6 +32,21 @@ FlightResult CollectFlightResult(const ClosedLoop& loop, const Simulator& simula
 /// FlightLog::kMetrics the log holds only the channels ComputeRunMetrics reads (same values,
 /// same instants, so the same metrics); the solver takes the same steps either way.
 FlightResult RunScenario(const Scenario& scenario, FlightLog log = FlightLog::kFull);
+
+/// Receives a streamed flight's log while it flies: consecutive pieces of whole samples, in
+/// time order, every trajectory.csv channel (FlightLogChannels).
+using LogPieceSink = std::function<void(TimeSeries piece)>;
+
+/// RunScenario with the full log handed to `sink` in pieces of `piece_samples` samples while it
+/// flies (the last piece may be shorter), so that trajectory.csv is written during the flight
+/// and the full log is never held. The result's log keeps only the columns MakeSummary and
+/// FlightWarnings read (MetricStreamLabels()), with the same values: the same summary. The
+/// flight itself (steps, events, values) is RunScenario's with FlightLog::kFull.
+FlightResult RunScenarioStreamed(const Scenario& scenario, const LogPieceSink& sink,
+                                 int piece_samples = 256);
+
+/// The columns of a streamed flight's result log: MetricLogChannels' and the torques.
+const std::vector<std::string>& MetricStreamLabels();
 
 /// summary.json: IAE per channel, final position error, settling time, peak swing, final mass
 /// estimate, solver statistics, simulated and wall time, the cable's events (mode changes,

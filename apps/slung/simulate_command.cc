@@ -3,7 +3,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 
+#include "analysis/csv_stream_writer.h"
 #include "analysis/flight_figures.h"
 #include "analysis/gnuplot.h"
 #include "analysis/time_series_csv.h"
@@ -36,6 +39,22 @@ std::vector<std::string> WritePlots(const Scenario& scenario, const FlightResult
     mass.emplace_back(change.time, change.mass);
   }
   return WriteFlightFigures(result.log, mass, scenario.name, dir);
+}
+
+// The flight, with trajectory.csv written into `output` while it flies (by a second thread, so
+// that formatting overlaps the integration); the result's log then holds only the channels the
+// summary reads. The figures need the whole log: with `keep_log` it is kept and nothing written.
+FlightResult Fly(const Scenario& scenario, bool keep_log, const StagedOutput& output) {
+  if (keep_log) return RunScenario(scenario);
+  std::optional<CsvStreamWriter> csv;  // opened on the first piece, which names the channels
+  FlightResult result = RunScenarioStreamed(scenario, [&](TimeSeries piece) {
+    if (!csv) csv.emplace(output.Staged("trajectory.csv"), piece.width(), piece.labels());
+    csv->Append(std::move(piece));
+  });
+  // Every flight records t = 0, so the file exists; the check guards that invariant.
+  if (!csv) throw std::logic_error("simulate: the flight recorded no sample");
+  csv->Commit();
+  return result;
 }
 
 }  // namespace
@@ -79,13 +98,13 @@ CommandRunner AddSimulateCommand(CLI::App& app) {
     const Scenario scenario = LoadScenarioWithSets(options->scenario, options->sets);
     // Nothing reaches --out unless every file was written (docs/outputs.md).
     StagedOutput output(options->out);
-    const FlightResult result = RunScenario(scenario);
+    const FlightResult result = Fly(scenario, options->plots, output);
     nlohmann::json summary = MakeSummary(scenario, result);
     if (options->no_timing) summary.erase("wall_time");
     summary["slung"] = SlungBuildJson();
     const std::vector<std::string> warnings = FlightWarnings(result.log);
     summary["warnings"] = warnings;
-    WriteCsv(output.Staged("trajectory.csv"), result.log);
+    if (options->plots) WriteCsv(output.Staged("trajectory.csv"), result.log);
     WriteJson(output.Staged("summary.json"), summary);
     std::vector<std::string> figures;
     if (options->plots) figures = WritePlots(scenario, result, output.staging());
