@@ -9,8 +9,11 @@ namespace slung {
 
 CsvStreamWriter::CsvStreamWriter(std::string path, int width,
                                  const std::vector<std::string>& labels, int significant_digits,
-                                 AtomicWriteOptions options)
-    : width_(width), digits_(significant_digits), file_(std::move(path), options) {
+                                 AtomicWriteOptions options, PieceObserver observer)
+    : width_(width),
+      digits_(significant_digits),
+      observer_(std::move(observer)),
+      file_(std::move(path), options) {
   if (significant_digits < 1 || significant_digits > 17) {
     throw std::invalid_argument("CsvStreamWriter: significant digits must be in [1, 17]");
   }
@@ -58,6 +61,7 @@ void CsvStreamWriter::Run() {
     lock.unlock();  // format without holding the lock: the producer goes on meanwhile
     try {
       AppendCsvRows(piece, digits_, &buffer_, &file_);
+      if (observer_) observer_(piece);
     } catch (...) {
       lock.lock();
       error_ = std::current_exception();

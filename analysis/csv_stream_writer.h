@@ -3,6 +3,7 @@
 #include <condition_variable>
 #include <deque>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -22,15 +23,20 @@ namespace slung {
 /// At most kMaxPending pieces wait at a time (Append blocks while they do), so memory stays
 /// bounded by the pieces' size. Destroying an uncommitted writer stops its thread and removes
 /// the temporary file: an output set stays all-or-nothing. An error of the writing thread
-/// (FileError: disk full, ...) is thrown by the next Append or by Commit.
+/// (FileError: disk full, ...) or of the observer is thrown by the next Append or by Commit.
 class CsvStreamWriter {
  public:
   static constexpr int kMaxPending = 8;
 
+  /// Also called, on the writing thread, with every piece in order once it is written (work on
+  /// the rows that should not hold up their producer either).
+  using PieceObserver = std::function<void(const TimeSeries& piece)>;
+
   /// The header row ("t,<labels...>") for rows of `width` values; `significant_digits` in
   /// [1, 17] as for WriteCsv.
   CsvStreamWriter(std::string path, int width, const std::vector<std::string>& labels,
-                  int significant_digits = 10, AtomicWriteOptions options = {});
+                  int significant_digits = 10, AtomicWriteOptions options = {},
+                  PieceObserver observer = nullptr);
   ~CsvStreamWriter();
   CsvStreamWriter(const CsvStreamWriter&) = delete;
   CsvStreamWriter& operator=(const CsvStreamWriter&) = delete;
@@ -48,6 +54,7 @@ class CsvStreamWriter {
 
   int width_;
   int digits_;
+  PieceObserver observer_;
   AtomicFileWriter file_;
   std::string buffer_;
   std::mutex mutex_;

@@ -1,16 +1,11 @@
 #include "closed_loop/scenario_runner.h"
 
-#include <algorithm>
 #include <chrono>
-#include <cmath>
-#include <limits>
-#include <optional>
 #include <stdexcept>
 
 #include "analysis/metrics.h"
 #include "closed_loop/cable_event_log.h"
 #include "closed_loop/closed_loop.h"
-#include "closed_loop/metric_log_channels.h"
 #include "systems/simulation/simulator.h"
 
 namespace slung {
@@ -28,29 +23,6 @@ FlightResult CollectFlightResult(const ClosedLoop& loop, const Simulator& simula
 }
 
 namespace {
-
-// Copies the columns `labels` of every sample of `piece` into `out`.
-class ColumnSelection {
- public:
-  ColumnSelection(const std::vector<std::string>& from, const std::vector<std::string>& labels) {
-    for (const std::string& label : labels) {
-      const auto it = std::find(from.begin(), from.end(), label);
-      if (it == from.end()) throw std::logic_error("RunScenarioStreamed: no column " + label);
-      columns_.push_back(static_cast<int>(it - from.begin()));
-    }
-    row_.resize(static_cast<Eigen::Index>(columns_.size()));
-  }
-  void AppendTo(const TimeSeries& piece, TimeSeries* out) {
-    for (int k = 0; k < piece.size(); ++k) {
-      for (size_t c = 0; c < columns_.size(); ++c) row_[c] = piece.value(k, columns_[c]);
-      out->Append(piece.time(k), row_);
-    }
-  }
-
- private:
-  std::vector<int> columns_;
-  Eigen::VectorXd row_;
-};
 
 // Flies `loop` through the scenario's payload changes to its end; `monitor` sees the root
 // context after every step and event (CableEventLog's records come first).
@@ -104,15 +76,6 @@ FlightResult RunScenario(const Scenario& scenario, FlightLog log) {
   return Fly(scenario, loop, reserve, nullptr, start);
 }
 
-const std::vector<std::string>& MetricStreamLabels() {
-  static const std::vector<std::string> labels = [] {
-    std::vector<std::string> l = MetricLogChannels::ChannelLabels();
-    for (const char* torque : {"tau_x", "tau_y", "tau_z"}) l.push_back(torque);
-    return l;
-  }();
-  return labels;
-}
-
 FlightResult RunScenarioStreamed(const Scenario& scenario, const LogPieceSink& sink,
                                  int piece_samples) {
   if (piece_samples < 1) throw std::invalid_argument("RunScenarioStreamed: empty pieces");
@@ -120,33 +83,24 @@ FlightResult RunScenarioStreamed(const Scenario& scenario, const LogPieceSink& s
   ClosedLoop loop = BuildClosedLoop(scenario, FlightLog::kFull);
   const VectorLogSink& logger = *loop.logger;
   const double piece_time = piece_samples * logger.period();
-  TimeSeries metrics(static_cast<int>(MetricStreamLabels().size()), MetricStreamLabels());
-  std::optional<ColumnSelection> selection;
   // Hands the samples recorded so far on, leaving the logger an empty log with room for a piece.
   const auto hand_on = [&](const Context& root) {
     TimeSeries piece = logger.TakeLog(root);
     logger.ReserveLog(root, piece_time);
-    if (piece.empty()) return;
-    if (!selection) selection.emplace(piece.labels(), MetricStreamLabels());
-    selection->AppendTo(piece, &metrics);
-    sink(std::move(piece));
+    if (!piece.empty()) sink(std::move(piece));
   };
+  const Context* log_context = nullptr;  // the logger's, found once: not on every step
   const auto reserve = [&](const Simulator& simulator) {
+    log_context = &loop.diagram->GetSubsystemContext(logger, simulator.get_context());
     logger.ReserveLog(simulator.get_context(), piece_time);
-    const double samples = std::floor(scenario.duration / logger.period()) + 2.0;
-    if (samples <= std::numeric_limits<int>::max()) metrics.Reserve(static_cast<int>(samples));
   };
   const auto monitor = [&](const Context& root) {
-    if (logger.FindLog(root).size() >= piece_samples) hand_on(root);
+    if (logger.GetLog(*log_context).size() >= piece_samples) hand_on(root);
   };
   FlightResult result = Fly(scenario, loop, reserve, monitor, start);
   // CollectFlightResult took what the last piece had left.
-  if (!result.log.empty()) {
-    if (!selection) selection.emplace(result.log.labels(), MetricStreamLabels());
-    selection->AppendTo(result.log, &metrics);
-    sink(std::move(result.log));
-  }
-  result.log = std::move(metrics);
+  if (!result.log.empty()) sink(std::move(result.log));
+  result.log = TimeSeries();
   return result;
 }
 

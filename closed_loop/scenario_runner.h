@@ -38,15 +38,12 @@ FlightResult RunScenario(const Scenario& scenario, FlightLog log = FlightLog::kF
 using LogPieceSink = std::function<void(TimeSeries piece)>;
 
 /// RunScenario with the full log handed to `sink` in pieces of `piece_samples` samples while it
-/// flies (the last piece may be shorter), so that trajectory.csv is written during the flight
-/// and the full log is never held. The result's log keeps only the columns MakeSummary and
-/// FlightWarnings read (MetricStreamLabels()), with the same values: the same summary. The
-/// flight itself (steps, events, values) is RunScenario's with FlightLog::kFull.
+/// flies (the last piece may be shorter), so that trajectory.csv can be written during the
+/// flight and the full log is never held: the result's log is empty (a FlightLogSelection of
+/// the pieces gives MakeSummary and FlightWarnings what they read). The flight itself (steps,
+/// events, values) is RunScenario's with FlightLog::kFull.
 FlightResult RunScenarioStreamed(const Scenario& scenario, const LogPieceSink& sink,
                                  int piece_samples = 256);
-
-/// The columns of a streamed flight's result log: MetricLogChannels' and the torques.
-const std::vector<std::string>& MetricStreamLabels();
 
 /// summary.json: IAE per channel, final position error, settling time, peak swing, final mass
 /// estimate, solver statistics, simulated and wall time, the cable's events (mode changes,

@@ -12,6 +12,7 @@
 #include "analysis/time_series_csv.h"
 #include "apps/slung/cli_common.h"
 #include "apps/slung/commands.h"
+#include "closed_loop/flight_log_selection.h"
 #include "closed_loop/flight_warnings.h"
 #include "closed_loop/scenario_runner.h"
 #include "common/atomic_file.h"
@@ -41,19 +42,25 @@ std::vector<std::string> WritePlots(const Scenario& scenario, const FlightResult
   return WriteFlightFigures(result.log, mass, scenario.name, dir);
 }
 
-// The flight, with trajectory.csv written into `output` while it flies (by a second thread, so
-// that formatting overlaps the integration); the result's log then holds only the channels the
-// summary reads. The figures need the whole log: with `keep_log` it is kept and nothing written.
+// The flight, with trajectory.csv written into `output` while it flies by a second thread,
+// which also keeps the channels the summary reads (FlightLogSelection), so that formatting
+// overlaps the integration and the full log is never held. The figures need the whole log:
+// with `keep_log` it is kept and the caller writes the file.
 FlightResult Fly(const Scenario& scenario, bool keep_log, const StagedOutput& output) {
   if (keep_log) return RunScenario(scenario);
+  FlightLogSelection selection(scenario.duration, scenario.log_period);
   std::optional<CsvStreamWriter> csv;  // opened on the first piece, which names the channels
   FlightResult result = RunScenarioStreamed(scenario, [&](TimeSeries piece) {
-    if (!csv) csv.emplace(output.Staged("trajectory.csv"), piece.width(), piece.labels());
+    if (!csv) {
+      csv.emplace(output.Staged("trajectory.csv"), piece.width(), piece.labels(), 10,
+                  AtomicWriteOptions{}, [&selection](const TimeSeries& p) { selection.Add(p); });
+    }
     csv->Append(std::move(piece));
   });
   // Every flight records t = 0, so the file exists; the check guards that invariant.
   if (!csv) throw std::logic_error("simulate: the flight recorded no sample");
   csv->Commit();
+  result.log = selection.Take();
   return result;
 }
 
