@@ -100,6 +100,20 @@ TEST_F(SlungSimulateTest, NumericalFailureExitsWith3AndTheTime) {
   EXPECT_EQ(Listing(), std::set<std::string>{"scenario.yaml"});
 }
 
+// trajectory.csv is written while the flight runs: a failure after several pieces of it have
+// gone to the file still leaves nothing (no --out, no temporary file).
+TEST_F(SlungSimulateTest, AFailureLateInTheFlightLeavesNoPartialTrajectory) {
+  const CommandResult run =
+      Slung("simulate " +
+            Scenario("payload: {mass: 0.5, changes: [{time: 8, mass: 1.0e40}]}\n"
+                     "simulation: {duration: 20}\n") +
+            " --out " + Out());
+  EXPECT_EQ(run.exit_code, 3) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("simulation failed at t = 8 s"));
+  EXPECT_FALSE(fs::exists(Out()));
+  EXPECT_EQ(Listing(), std::set<std::string>{"scenario.yaml"});
+}
+
 TEST_F(SlungSimulateTest, ChatteringEventsExitWith3NamingTheEvent) {
   // A snatch with restitution 0.5 rebounds, and the cable tightens again ever sooner until a
   // rebound is captured: with a minimum event interval of 1 s that is chattering.

@@ -9,6 +9,8 @@
 #include <memory>
 #include <utility>
 
+#include "closed_loop/flight_log_selection.h"
+#include "closed_loop/flight_warnings.h"
 #include "closed_loop/metric_log_channels.h"
 #include "closed_loop/scenario_runner.h"
 #include "config/smc_setup.h"
@@ -132,6 +134,60 @@ TEST(BuildClosedLoopTest, MetricsLogHoldsTheFullLogsColumnsAndTheSameSteps) {
     EXPECT_EQ(lean.log.Column(label), full.log.Column(label));
   }
   EXPECT_THROW(RunScenario(s, FlightLog::kNone), std::invalid_argument);
+}
+
+// A streamed flight hands on, in pieces, exactly the full log of the same flight kept whole (a
+// payload change in the middle included), and the pieces' summary columns give the same
+// summary and warnings.
+TEST(BuildClosedLoopTest, StreamedFlightHandsOnTheFullLogInPieces) {
+  Scenario s;
+  s.gain_schedule = std::make_shared<PaperGainSchedule>();
+  s.vehicle.payload_mass = 0.7;
+  s.initial_mass_estimate = 0.2;
+  s.trajectory.set_point = Eigen::Vector3d(0.5, -0.5, 0.5);
+  s.duration = 3.0;
+  s.payload_changes.push_back({1.234, 0.4, false});
+  const FlightResult whole = RunScenario(s);
+  std::vector<int> sizes;
+  TimeSeries joined(whole.log.width(), whole.log.labels());
+  FlightLogSelection selection(s.duration, s.log_period);
+  FlightResult streamed = RunScenarioStreamed(
+      s,
+      [&](TimeSeries piece) {
+        sizes.push_back(piece.size());
+        EXPECT_EQ(piece.labels(), whole.log.labels());
+        for (int k = 0; k < piece.size(); ++k) joined.Append(piece.time(k), piece.row(k));
+        selection.Add(piece);
+      },
+      /*piece_samples=*/64);
+  EXPECT_TRUE(streamed.log.empty());
+  EXPECT_EQ(streamed.statistics.steps, whole.statistics.steps);
+  EXPECT_EQ(streamed.cable, whole.cable);
+  ASSERT_EQ(joined.size(), whole.log.size());
+  EXPECT_EQ(joined.times(), whole.log.times());
+  EXPECT_EQ(joined.values(), whole.log.values());
+  ASSERT_GE(sizes.size(), 4u);
+  for (size_t i = 0; i + 1 < sizes.size(); ++i) EXPECT_EQ(sizes[i], 64);
+  EXPECT_GE(sizes.back(), 1);
+  EXPECT_LE(sizes.back(), 64);
+
+  streamed.log = selection.Take();
+  EXPECT_EQ(streamed.log.labels(), FlightLogSelection::Labels());
+  for (const std::string& label : streamed.log.labels()) {
+    SCOPED_TRACE(label);
+    EXPECT_EQ(streamed.log.Column(label), whole.log.Column(label));
+  }
+  nlohmann::json a = MakeSummary(s, whole), b = MakeSummary(s, streamed);
+  a.erase("wall_time");
+  b.erase("wall_time");
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(FlightWarnings(streamed.log), FlightWarnings(whole.log));
+  EXPECT_THROW(RunScenarioStreamed(
+                   s, [](TimeSeries) {}, 0),
+               std::invalid_argument);
+  EXPECT_THROW(FlightLogSelection(1.0, 0.0), std::invalid_argument);
+  FlightLogSelection lean(1.0, 0.1);
+  EXPECT_THROW(lean.Add(TimeSeries(1, {"x"})), std::invalid_argument);
 }
 
 }  // namespace
