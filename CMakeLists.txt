@@ -177,7 +177,26 @@ if(SLUNG_APP_SOURCES)
   add_executable(slung_cli $<TARGET_OBJECTS:slung_cli_objects> ${SLUNG_APP_SWEEP}
                  ${PROJECT_SOURCE_DIR}/apps/slung/handoff/light.cc)
   set_target_properties(slung_cli PROPERTIES OUTPUT_NAME slung)
-  target_link_libraries(slung_cli PRIVATE slung CLI11::CLI11 slung_options)
+  # Start-up (docs/architecture.md): `slung` carries libstdc++, libgcc, yaml-cpp and SUNDIALS
+  # inside (Debian ships their .a) and is not position-independent, so that it loads only libc
+  # and libm and relocates almost nothing. The archives follow the layers on the link line (named
+  # here, not through `slung`, which CMake expands last), so they resolve the layers'
+  # references before the shared libraries behind them.
+  set(SLUNG_CLI_STATIC)
+  if(NOT SLUNG_SANITIZE AND NOT SLUNG_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    foreach(lib yaml-cpp sundials_cvode sundials_nvecserial sundials_sunlinsoldense
+            sundials_sunmatrixdense sundials_sunnonlinsolfixedpoint)
+      find_library(SLUNG_STATIC_${lib} NAMES lib${lib}.a)
+      if(SLUNG_STATIC_${lib})
+        list(APPEND SLUNG_CLI_STATIC ${SLUNG_STATIC_${lib}})
+      endif()
+    endforeach()
+    target_link_options(slung_cli PRIVATE -static-libstdc++ -static-libgcc -no-pie LINKER:-O1)
+  endif()
+  set(SLUNG_LAYERS_TOP_DOWN ${SLUNG_LAYER_TARGETS})
+  list(REVERSE SLUNG_LAYERS_TOP_DOWN)  # a static library before the ones it uses
+  target_link_libraries(slung_cli PRIVATE ${SLUNG_LAYERS_TOP_DOWN} ${SLUNG_CLI_STATIC}
+                        CLI11::CLI11 slung_options)
   # Only the libraries `slung` calls become its DT_NEEDED entries (not the optimisers that
   # the design layer declares for slung-full).
   target_link_options(slung_cli PRIVATE LINKER:--as-needed)
