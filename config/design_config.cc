@@ -25,8 +25,21 @@ std::string Resolve(const std::string& file, const std::string& base) {
   return path.lexically_normal().string();
 }
 
+// A disturbance-adaptive design flies var_param scenarios (and its own) with its controller,
+// the estimator starting at the design's initial gains.
+void UseDesignController(const DesignConfig& c, Scenario* s) {
+  if (c.controller != ControllerType::kDisturbanceAdaptive) return;
+  s->controller = ControllerType::kDisturbanceAdaptive;
+  const auto value = [&](DisturbanceGain g) { return c.disturbance[static_cast<int>(g)].initial; };
+  s->disturbance_estimator.rate << value(DisturbanceGain::kRateXy), value(DisturbanceGain::kRateXy),
+      value(DisturbanceGain::kRateZ);
+  s->disturbance_estimator.leakage << value(DisturbanceGain::kLeakageXy),
+      value(DisturbanceGain::kLeakageXy), value(DisturbanceGain::kLeakageZ);
+}
+
 std::vector<Scenario> LoadScenarios(const ConfigReader& r, const std::string& key,
-                                    std::vector<std::string>* files, const std::string& base) {
+                                    std::vector<std::string>* files, const std::string& base,
+                                    const DesignConfig& c) {
   std::vector<Scenario> scenarios;
   for (std::string& file : *files) {
     file = Resolve(file, base);
@@ -35,15 +48,22 @@ std::vector<Scenario> LoadScenarios(const ConfigReader& r, const std::string& ke
     } catch (const ConfigError& e) {
       r.Fail(key, std::string("cannot load scenario: ") + e.what());
     }
-    if (scenarios.back().controller != ControllerType::kVarParam) {
-      r.Fail(key, "scenario " + file + " must use controller.type: var_param");
+    const ControllerType type = scenarios.back().controller;
+    if (type != ControllerType::kVarParam && type != c.controller) {
+      r.Fail(key, "scenario " + file + " must use controller.type: var_param" +
+                      (c.controller == ControllerType::kVarParam
+                           ? std::string()
+                           : std::string(" or ") + ControllerTypeName(c.controller)));
     }
+    UseDesignController(c, &scenarios.back());
   }
   return scenarios;
 }
 
 // {min, max, initial} or {fixed: value}; all positive (the optimiser works on log gains).
-GainRange ReadRange(const ConfigReader& parent, const std::string& key, const GainRange& fallback) {
+// A disturbance gain may be fixed at zero (`zero_fixed`): only designed gains need a log.
+GainRange ReadRange(const ConfigReader& parent, const std::string& key, const GainRange& fallback,
+                    bool zero_fixed = false) {
   if (!parent.Has(key)) return fallback;
   const ConfigReader r = parent.Child(key);
   r.ExpectKeys({"min", "max", "initial", "fixed"});
@@ -53,7 +73,8 @@ GainRange ReadRange(const ConfigReader& parent, const std::string& key, const Ga
       r.Fail("fixed", "a fixed gain takes no min, max or initial");
     }
     g.fixed = true;
-    g.initial = r.GetPositive("fixed", 1.0);
+    g.initial = zero_fixed ? r.GetDouble("fixed", 0.0, 0.0, kInf, "(>= 0)")
+                           : r.GetPositive("fixed", 1.0);
     g.min = g.max = g.initial;
     return g;
   }
@@ -109,10 +130,31 @@ void ReadGains(const ConfigReader& g, const std::string&, DesignConfig* c) {
   c->km = ReadRange(g, "km", c->km);
 }
 
+void ReadDisturbanceGains(const ConfigReader& d, const std::string&, DesignConfig* c) {
+  if (c->controller != ControllerType::kDisturbanceAdaptive) {
+    for (const char* name : kDisturbanceGainNames) {
+      if (d.Has(name)) {
+        d.Fail(name, "used with parametrisation.controller: disturbance_adaptive");
+      }
+    }
+    return;
+  }
+  for (int i = 0; i < kNumDisturbanceGains; ++i) {
+    c->disturbance[i] = ReadRange(d, kDisturbanceGainNames[i], c->disturbance[i], true);
+  }
+  const GainRange& rate_z = c->disturbance[static_cast<int>(DisturbanceGain::kRateZ)];
+  const GainRange& leak_z = c->disturbance[static_cast<int>(DisturbanceGain::kLeakageZ)];
+  if ((rate_z.max > 0.0 || rate_z.initial > 0.0) && !(leak_z.min > 0.0)) {
+    d.Fail("rate_z",
+           "a vertical rate needs a vertical leakage > 0 (leakage_z; a vertical force and a mass "
+           "error are not separable in hover, docs/disturbance.md §3)");
+  }
+}
+
 void ReadObjectiveScenarios(const ConfigReader& o, const std::string& base, DesignConfig* c) {
   c->scenario_files = o.GetStringList("scenarios", "file names");
   if (c->scenario_files.empty()) o.Fail("scenarios", "expected at least one scenario file");
-  c->scenarios = LoadScenarios(o, "scenarios", &c->scenario_files, base);
+  c->scenarios = LoadScenarios(o, "scenarios", &c->scenario_files, base, *c);
 }
 
 void ReadMasses(const ConfigReader& o, const std::string&, DesignConfig* c) {
@@ -121,7 +163,7 @@ void ReadMasses(const ConfigReader& o, const std::string&, DesignConfig* c) {
 
 void ReadReportScenarios(const ConfigReader& r, const std::string& base, DesignConfig* c) {
   c->report_files = r.GetStringList("scenarios", "file names");
-  c->report_scenarios = LoadScenarios(r, "scenarios", &c->report_files, base);
+  c->report_scenarios = LoadScenarios(r, "scenarios", &c->report_files, base, *c);
 }
 
 void CheckWeights(const ConfigReader& w, const std::string& leaf, const DesignConfig& c) {
@@ -169,6 +211,11 @@ const std::vector<std::string>& CompareNames() {
   return names;
 }
 
+const std::vector<std::string>& DesignControllerNames() {
+  static const std::vector<std::string> names = {"var_param", "disturbance_adaptive"};
+  return names;
+}
+
 const std::vector<std::string>& InterpolationNames() {
   static const std::vector<std::string> names = {"linear", "monotone_cubic"};
   return names;
@@ -183,6 +230,7 @@ DesignConfig Read(const ConfigReader& root, const std::string& base) {
   const ConfigReader p = root.Child("parametrisation");
   ReadSection(keys, p, "parametrisation", base, &c);
   ReadSection(keys, p.Child("gains"), "parametrisation.gains", base, &c);
+  ReadSection(keys, p.Child("disturbance"), "parametrisation.disturbance", base, &c);
   const ConfigReader o = root.Child("objective");
   ReadSection(keys, o, "objective", base, &c);
   ReadSection(keys, o.Child("weights"), "objective.weights", base, &c);
@@ -235,8 +283,30 @@ const KeyTable<DesignConfig>& DesignKeys() {
              nullptr, nullptr),
       Custom("parametrisation.gains.km", "fixed 1/3", "kg s/m", "k_m, kg s/m, one for all masses",
              nullptr, nullptr),
+      key::Choice<C>(
+          "parametrisation.controller", "`var_param`",
+          "the controller designed, flown and certified: `var_param` (A2) or "
+          "`disturbance_adaptive` (the 14-state loop with m̂ and δ̂, "
+          "[disturbance.md](disturbance.md) §7; its gains below join the design)",
+          DesignControllerNames,
+          [](const C& c) { return c.controller == ControllerType::kDisturbanceAdaptive ? 1 : 0; },
+          [](C& c, int i) {
+            c.controller = i == 1 ? ControllerType::kDisturbanceAdaptive : ControllerType::kVarParam;
+          }),
+      Custom("parametrisation.disturbance.rate_xy", "min 0.05, max 5, initial 1", "1/s",
+             "disturbance_adaptive: adaptation rate c_x = c_y of δ̂, 1/s, one for all masses; "
+             "`{min, max, initial}` or `{fixed: value}` (≥ 0)",
+             ReadDisturbanceGains, nullptr),
+      Custom("parametrisation.disturbance.rate_z", "fixed 0", "1/s",
+             "vertical rate c_z, 1/s (needs `leakage_z` > 0)", nullptr, nullptr),
+      Custom("parametrisation.disturbance.leakage_xy", "fixed 0", "1/s",
+             "horizontal leakage σ_x = σ_y, 1/s (> 0 leaves a steady offset)", nullptr, nullptr),
+      Custom("parametrisation.disturbance.leakage_z", "fixed 1", "1/s", "vertical leakage σ_z, 1/s",
+             nullptr, nullptr),
       Custom("objective.scenarios", "required", "",
-             "scenario files flown per evaluation (var_param)", ReadObjectiveScenarios, nullptr),
+             "scenario files flown per evaluation (var_param, or the design's controller; each is "
+             "flown with the design's controller)",
+             ReadObjectiveScenarios, nullptr),
       Custom("objective.masses", "[0.1, 0.4, 0.7, 1.0, 1.2]", "kg", "true payload masses, kg",
              ReadMasses, nullptr),
       Checked(Number("objective.weights.x", 0.0, kInf, "1", "",

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "config/controller_type.h"
 #include "config/key_table.h"
 #include "config/scenario.h"
 #include "systems/controllers/knot_gain_schedule.h"
@@ -19,6 +20,16 @@ inline constexpr int kNumKnotGains = 6;
 /// YAML names of the knot gains, in KnotGain order.
 inline constexpr std::array<const char*, kNumKnotGains> kKnotGainNames = {
     "kpq_xy", "kpq_z", "kdq_xy", "kdq_z", "kpl", "kdl"};
+
+/// The disturbance-adaptive controller's gains a design can set (one value for all masses; x
+/// and y share theirs): the adaptation rates c and leakages σ of the force estimate
+/// (docs/disturbance.md §2–§3).
+enum class DisturbanceGain : int { kRateXy = 0, kRateZ, kLeakageXy, kLeakageZ };
+inline constexpr int kNumDisturbanceGains = 4;
+/// YAML names of the disturbance gains (`parametrisation.disturbance.*`), in DisturbanceGain
+/// order.
+inline constexpr std::array<const char*, kNumDisturbanceGains> kDisturbanceGainNames = {
+    "rate_xy", "rate_z", "leakage_xy", "leakage_z"};
 
 /// Range and start value of one designed gain (the same range at every knot). A fixed gain is
 /// held at `initial` and is not a decision variable. Units: 1/s² (kpq, kpl), 1/s (kdq, kdl),
@@ -45,6 +56,15 @@ struct DesignConfig {
       GainRange{1.0, 20.0, 7.0}, GainRange{0.1, 20.0, 2.0}, GainRange{0.1, 15.0, 1.5}};
   /// The estimator gain (one for all masses), fixed at Table 2's 1/3 by default.
   GainRange km = {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0, true};
+  /// The controller the design flies and certifies: var_param (A2) or disturbance_adaptive
+  /// (the 14-state loop with m̂ and δ̂; its disturbance gains below join the decision vector).
+  ControllerType controller = ControllerType::kVarParam;
+  /// disturbance_adaptive: c_xy, c_z, σ_xy, σ_z in DisturbanceGain order, 1/s. By default only
+  /// the horizontal rate is designed: a horizontal leakage leaves a steady offset, and a
+  /// vertical rate only acts on transients (σ_z > 0 is required with it).
+  std::array<GainRange, kNumDisturbanceGains> disturbance = {
+      GainRange{0.05, 5.0, 1.0}, GainRange{0.0, 0.0, 0.0, true}, GainRange{0.0, 0.0, 0.0, true},
+      GainRange{1.0, 1.0, 1.0, true}};
 
   // Objective: Σ over scenarios × masses of Σ_channel weight · IAE (x, y, z, α, β).
   std::vector<std::string> scenario_files;

@@ -1,6 +1,7 @@
 #include "design/gain_schedule_design.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -11,6 +12,7 @@
 #include "config/gain_schedule_yaml.h"
 #include "design/design_constraints.h"
 #include "stability/closed_loop_matrix.h"
+#include "stability/disturbance_closed_loop.h"
 #include "stability/lyapunov.h"
 #include "systems/simulation/simulation_error.h"
 #include "systems/simulation/simulator.h"
@@ -61,6 +63,15 @@ double GetKnotGain(const PositionGains& g, int which) {
       return 0.5 * (g.kdl.x() + g.kdl.y());
   }
   return 0.0;
+}
+
+// The estimator of `values` (DisturbanceGain order; x and y share their gains).
+DisturbanceEstimatorParameters DisturbanceFromValues(
+    const std::array<double, kNumDisturbanceGains>& v) {
+  DisturbanceEstimatorParameters p;
+  p.rate << v[0], v[0], v[1];
+  p.leakage << v[2], v[2], v[3];
+  return p;
 }
 
 template <int N>
@@ -115,7 +126,13 @@ ScheduleParametrization::ScheduleParametrization(const DesignConfig& config) : c
     if (!config.gains[g].fixed) free_gains_.push_back(g);
   }
   km_free_ = !config.km.fixed;
-  const int n = static_cast<int>(free_gains_.size() * config.knots.size()) + (km_free_ ? 1 : 0);
+  if (config.controller == ControllerType::kDisturbanceAdaptive) {
+    for (int g = 0; g < kNumDisturbanceGains; ++g) {
+      if (!config.disturbance[g].fixed) free_disturbance_.push_back(g);
+    }
+  }
+  const int n = static_cast<int>(free_gains_.size() * config.knots.size()) + (km_free_ ? 1 : 0) +
+                static_cast<int>(free_disturbance_.size());
   lower_.resize(n);
   upper_.resize(n);
   int i = 0;
@@ -129,6 +146,12 @@ ScheduleParametrization::ScheduleParametrization(const DesignConfig& config) : c
   if (km_free_) {
     lower_[i] = std::log(config.km.min);
     upper_[i] = std::log(config.km.max);
+    ++i;
+  }
+  for (int g : free_disturbance_) {
+    lower_[i] = std::log(config.disturbance[g].min);
+    upper_[i] = std::log(config.disturbance[g].max);
+    ++i;
   }
 }
 
@@ -138,14 +161,15 @@ Eigen::VectorXd ScheduleParametrization::Initial() const {
   for (size_t k = 0; k < config_.knots.size(); ++k) {
     for (int g : free_gains_) x[i++] = std::log(config_.gains[g].initial);
   }
-  if (km_free_) x[i] = std::log(config_.km.initial);
+  if (km_free_) x[i++] = std::log(config_.km.initial);
+  for (int g : free_disturbance_) x[i++] = std::log(config_.disturbance[g].initial);
   return x;
 }
 
 KnotGainSchedule ScheduleParametrization::ToSchedule(const Eigen::VectorXd& x) const {
   if (x.size() != size()) throw std::invalid_argument("design: decision vector has wrong size");
   std::vector<GainKnot> knots(config_.knots.size());
-  const double km = km_free_ ? std::exp(x[size() - 1]) : config_.km.initial;
+  const double km = km_free_ ? std::exp(x[DisturbanceOffset() - 1]) : config_.km.initial;
   int i = 0;
   for (size_t k = 0; k < knots.size(); ++k) {
     knots[k].mass = config_.knots[k];
@@ -172,8 +196,20 @@ Eigen::VectorXd ScheduleParametrization::FromSchedule(const GainSchedule& schedu
   if (km_free_) {
     x[i] = std::clamp(std::log(std::max(schedule.Evaluate(config_.knots.front()).km, 1e-300)),
                       lower_[i], upper_[i]);
+    ++i;
   }
+  for (int g : free_disturbance_) x[i++] = std::log(config_.disturbance[g].initial);
   return x;
+}
+
+DisturbanceEstimatorParameters ScheduleParametrization::ToDisturbance(
+    const Eigen::VectorXd& x) const {
+  if (x.size() != size()) throw std::invalid_argument("design: decision vector has wrong size");
+  std::array<double, kNumDisturbanceGains> v;
+  for (int g = 0; g < kNumDisturbanceGains; ++g) v[g] = config_.disturbance[g].initial;
+  int i = DisturbanceOffset();
+  for (int g : free_disturbance_) v[g] = std::exp(x[i++]);
+  return DisturbanceFromValues(v);
 }
 
 std::vector<std::string> ScheduleParametrization::Names() const {
@@ -183,6 +219,7 @@ std::vector<std::string> ScheduleParametrization::Names() const {
     for (int g : free_gains_) names.push_back(kKnotGainNames[g] + at);
   }
   if (km_free_) names.push_back("km");
+  for (int g : free_disturbance_) names.push_back(kDisturbanceGainNames[g]);
   return names;
 }
 
@@ -196,6 +233,47 @@ double MaxSpectralAbscissa(const GainSchedule& schedule, const std::vector<doubl
     worst = std::max(worst, MaxRealEigenvalue<2>(VerticalBlock(g)));
   }
   return worst;
+}
+
+double MaxDisturbanceAdaptiveAbscissa(const GainSchedule& schedule,
+                                      const std::vector<double>& masses, const Scenario& nominal,
+                                      const DisturbanceEstimatorParameters& disturbance) {
+  LinearModelParameters model;
+  model.quadrotor_mass = nominal.vehicle.quadrotor_mass;
+  model.cable_length = nominal.vehicle.cable_length;
+  model.gravity = nominal.vehicle.gravity;
+  double worst = -std::numeric_limits<double>::infinity();
+  for (double m : masses) {
+    worst = std::max(worst, MaxRealEigenvalue<DisturbanceLoopState::kSize>(
+                                DisturbanceAdaptiveClosedLoopMatrix(schedule.Evaluate(m), m,
+                                                                    model, disturbance)));
+  }
+  return worst;
+}
+
+DisturbanceEstimatorParameters InitialDisturbanceGains(const DesignConfig& c) {
+  std::array<double, kNumDisturbanceGains> v;
+  for (int g = 0; g < kNumDisturbanceGains; ++g) v[g] = c.disturbance[g].initial;
+  return DisturbanceFromValues(v);
+}
+
+double DesignAbscissa(const GainSchedule& schedule, const DesignConfig& config,
+                      const DisturbanceEstimatorParameters& disturbance,
+                      const std::vector<double>& masses) {
+  if (config.controller == ControllerType::kDisturbanceAdaptive) {
+    return MaxDisturbanceAdaptiveAbscissa(schedule, masses, config.scenarios.front(), disturbance);
+  }
+  return MaxSpectralAbscissa(schedule, masses, CableLength(config), Gravity(config));
+}
+
+std::vector<Scenario> WithDisturbanceGains(std::vector<Scenario> scenarios,
+                                           const DisturbanceEstimatorParameters& disturbance) {
+  for (Scenario& s : scenarios) {
+    if (s.controller != ControllerType::kDisturbanceAdaptive) continue;
+    s.disturbance_estimator.rate = disturbance.rate;
+    s.disturbance_estimator.leakage = disturbance.leakage;
+  }
+  return scenarios;
 }
 
 std::vector<FlightCaseResult> FlyCases(const GainSchedule& schedule,
@@ -224,14 +302,16 @@ std::vector<FlightCaseResult> FlyCases(const GainSchedule& schedule,
 namespace {
 
 ScheduleEvaluation EvaluateFlights(const GainSchedule& schedule, const DesignConfig& config,
-                                   int jobs) {
+                                   int jobs, const DisturbanceEstimatorParameters& disturbance) {
   ScheduleEvaluation e;
-  e.max_abscissa =
-      MaxSpectralAbscissa(schedule, config.StabilityMasses(), CableLength(config), Gravity(config));
+  e.max_abscissa = DesignAbscissa(schedule, config, disturbance, config.StabilityMasses());
   e.stability_ok = e.max_abscissa <= -config.margin;
   if (!(e.max_abscissa < 0.0)) return e;  // unstable linear loop: not flown, infeasible
-  e.cases = FlyCases(schedule, config.scenarios, config.masses, config.log_period, jobs,
-                     config.rotor_limits);
+  e.cases = config.controller == ControllerType::kDisturbanceAdaptive
+                ? FlyCases(schedule, WithDisturbanceGains(config.scenarios, disturbance),
+                           config.masses, config.log_period, jobs, config.rotor_limits)
+                : FlyCases(schedule, config.scenarios, config.masses, config.log_period, jobs,
+                           config.rotor_limits);
   // Summed in the fixed (scenario, mass) order, so the value is independent of `jobs`.
   double objective = 0.0;
   double max_thrust = 0.0;
@@ -253,8 +333,10 @@ ScheduleEvaluation EvaluateFlights(const GainSchedule& schedule, const DesignCon
 }  // namespace
 
 ScheduleEvaluation EvaluateSchedule(const GainSchedule& schedule, const DesignConfig& config,
-                                    int jobs, const DesignConstraints* constraints) {
-  ScheduleEvaluation e = EvaluateFlights(schedule, config, jobs);
+                                    int jobs, const DesignConstraints* constraints,
+                                    const DisturbanceEstimatorParameters* disturbance) {
+  ScheduleEvaluation e = EvaluateFlights(
+      schedule, config, jobs, disturbance != nullptr ? *disturbance : InitialDisturbanceGains(config));
   if (constraints != nullptr) {
     e.constraints = constraints->Evaluate(schedule, e);
   } else if (DesignConstraints::AnyEnabled(config)) {

@@ -9,12 +9,14 @@
 
 #include "config/design_config.h"
 #include "systems/controllers/knot_gain_schedule.h"
+#include "systems/estimators/disturbance_estimator.h"
 
 namespace slung {
 
 /// Maps the decision vector of a design to a KnotGainSchedule: x holds log(gain) of every
-/// non-fixed KnotGain at every knot (knot-major), then log(k_m) if k_m is designed. Log gains
-/// keep every gain positive and make COBYLA's steps relative.
+/// non-fixed KnotGain at every knot (knot-major), then log(k_m) if k_m is designed, then (for a
+/// disturbance_adaptive design) log of every non-fixed DisturbanceGain. Log gains keep every
+/// gain positive and make COBYLA's steps relative.
 class ScheduleParametrization {
  public:
   explicit ScheduleParametrization(const DesignConfig& config);
@@ -25,15 +27,22 @@ class ScheduleParametrization {
   /// The config's initial gains (the same at every knot).
   Eigen::VectorXd Initial() const;
   KnotGainSchedule ToSchedule(const Eigen::VectorXd& x) const;
-  /// x for `schedule` sampled at the knots, clamped into the bounds (fixed gains ignored).
+  /// The disturbance estimator's rates and leakages at x (x and y share theirs; fixed gains at
+  /// their value). For a var_param design, the config's (unused) initial values.
+  DisturbanceEstimatorParameters ToDisturbance(const Eigen::VectorXd& x) const;
+  /// x for `schedule` sampled at the knots, clamped into the bounds (fixed gains ignored); the
+  /// disturbance gains at their initial values.
   Eigen::VectorXd FromSchedule(const GainSchedule& schedule) const;
-  /// Names of the entries of x, e.g. "kpl@0.4".
+  /// Names of the entries of x, e.g. "kpl@0.4", "km", "rate_xy".
   std::vector<std::string> Names() const;
 
  private:
+  int DisturbanceOffset() const { return size() - static_cast<int>(free_disturbance_.size()); }
+
   DesignConfig config_;
   std::vector<int> free_gains_;  // KnotGain indices that are designed
   bool km_free_ = false;
+  std::vector<int> free_disturbance_;  // DisturbanceGain indices that are designed
   Eigen::VectorXd lower_, upper_;
 };
 
@@ -41,6 +50,27 @@ class ScheduleParametrization {
 /// gains at each mass, 1/s. Uses the x–β, y–α and z blocks (their spectra make up A2's).
 double MaxSpectralAbscissa(const GainSchedule& schedule, const std::vector<double>& masses,
                            double cable_length, double gravity);
+
+/// max over `masses` of the spectral abscissa of the 14-state disturbance-adaptive loop
+/// (DisturbanceAdaptiveClosedLoopMatrix, docs/disturbance.md §7: A2 with m̂ − m_p and δ̂ as
+/// states) for the schedule's gains at each mass, 1/s.
+double MaxDisturbanceAdaptiveAbscissa(const GainSchedule& schedule,
+                                      const std::vector<double>& masses, const Scenario& nominal,
+                                      const DisturbanceEstimatorParameters& disturbance);
+
+/// The disturbance estimator at the config's initial (for a fixed gain: its) rates and leakages.
+DisturbanceEstimatorParameters InitialDisturbanceGains(const DesignConfig& config);
+
+/// The design's stability-grid abscissa over `masses`: A2's (MaxSpectralAbscissa) for a
+/// var_param design, the disturbance-adaptive loop's with `disturbance` for the other, 1/s.
+double DesignAbscissa(const GainSchedule& schedule, const DesignConfig& config,
+                      const DisturbanceEstimatorParameters& disturbance,
+                      const std::vector<double>& masses);
+
+/// `scenarios` with the disturbance estimator's rates and leakages of `disturbance` (the rest of
+/// each scenario's estimator, and every var_param scenario, unchanged).
+std::vector<Scenario> WithDisturbanceGains(std::vector<Scenario> scenarios,
+                                           const DisturbanceEstimatorParameters& disturbance);
 
 /// What the flights of one schedule gave.
 struct FlightCaseResult {
@@ -103,9 +133,12 @@ std::vector<FlightCaseResult> FlyCases(const GainSchedule& schedule,
 /// constraint is checked first; a schedule that violates it is not flown (its objective stays
 /// +inf), since an unstable linear loop makes a meaningless, and often failing, flight.
 /// `constraints` evaluates the config's further constraints (built here when null, which flies
-/// the reference schedule again: pass one to evaluate many schedules).
+/// the reference schedule again: pass one to evaluate many schedules). A disturbance_adaptive
+/// design flies and certifies `disturbance`'s rates and leakages (the config's initial ones
+/// when null).
 ScheduleEvaluation EvaluateSchedule(const GainSchedule& schedule, const DesignConfig& config,
-                                    int jobs, const DesignConstraints* constraints = nullptr);
+                                    int jobs, const DesignConstraints* constraints = nullptr,
+                                    const DisturbanceEstimatorParameters* disturbance = nullptr);
 
 /// Progress of a design run, reported after every evaluation.
 struct DesignProgress {
@@ -131,6 +164,8 @@ struct DesignOptions {
 struct DesignResult {
   bool feasible = false;  ///< a feasible schedule was found (else `schedule` is the start)
   std::unique_ptr<KnotGainSchedule> schedule;
+  /// disturbance_adaptive: the designed rates and leakages that go with `schedule`.
+  DisturbanceEstimatorParameters disturbance;
   ScheduleEvaluation evaluation;        ///< of `schedule`
   ScheduleEvaluation start_evaluation;  ///< of the start point
   Eigen::VectorXd x;                    ///< decision vector of `schedule`

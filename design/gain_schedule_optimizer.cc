@@ -38,7 +38,8 @@ class Evaluator {
 
   const ScheduleEvaluation& Evaluate(const Eigen::VectorXd& x) {
     if (have_last_ && x == last_x_) return last_;
-    last_ = EvaluateSchedule(param_.ToSchedule(x), config_, jobs_, &constraints_);
+    const DisturbanceEstimatorParameters disturbance = param_.ToDisturbance(x);
+    last_ = EvaluateSchedule(param_.ToSchedule(x), config_, jobs_, &constraints_, &disturbance);
     last_x_ = x;
     have_last_ = true;
     ++evaluations_;
@@ -177,7 +178,9 @@ std::string RunNloptStage(nlopt::algorithm algorithm, int max_evaluations, doubl
   opt.set_min_objective(NloptObjective, evaluator);
   std::vector<FurtherConstraintData> further;
   if (feasibility) {
-    opt.set_stopval(0.0);
+    // NLopt stops when f < stopval, strictly: with 0 the phase never stopped at a feasible
+    // point (violation exactly 0) and spent the whole budget there.
+    opt.set_stopval(std::numeric_limits<double>::min());
   } else {
     opt.add_inequality_constraint(NloptStability, evaluator, 0.0);
     opt.add_inequality_constraint(NloptThrust, evaluator, 0.0);
@@ -411,6 +414,7 @@ DesignResult DesignGainSchedule(const DesignConfig& config, const DesignOptions&
   result.feasible = evaluator.have_best();
   result.x = result.feasible ? evaluator.best_x() : start;
   result.schedule = std::make_unique<KnotGainSchedule>(param.ToSchedule(result.x));
+  result.disturbance = param.ToDisturbance(result.x);
   result.evaluation = result.feasible ? evaluator.best() : result.start_evaluation;
   return result;
 }

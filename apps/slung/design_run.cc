@@ -40,14 +40,14 @@ struct ScheduleReport {
   double max_thrust = 0.0;
 };
 
-ScheduleReport Report(const GainSchedule& schedule, const DesignConfig& config, int jobs) {
+// `disturbance`: the disturbance-adaptive design's rates and leakages flown with `schedule`.
+ScheduleReport Report(const GainSchedule& schedule, const DesignConfig& config,
+                      const DisturbanceEstimatorParameters& disturbance, int jobs) {
   ScheduleReport r;
-  const double length = config.scenarios.front().vehicle.cable_length;
-  const double gravity = config.scenarios.front().vehicle.gravity;
-  r.max_abscissa = MaxSpectralAbscissa(schedule, config.StabilityMasses(), length, gravity);
+  r.max_abscissa = DesignAbscissa(schedule, config, disturbance, config.StabilityMasses());
   if (!config.report_scenarios.empty()) {
-    r.cases = FlyCases(schedule, config.report_scenarios, {}, config.log_period, jobs,
-                       config.rotor_limits);
+    r.cases = FlyCases(schedule, WithDisturbanceGains(config.report_scenarios, disturbance), {},
+                       config.log_period, jobs, config.rotor_limits);
   }
   for (const FlightCaseResult& c : r.cases) {
     r.total_iae += c.failed ? std::numeric_limits<double>::quiet_NaN() : c.iae.sum();
@@ -89,10 +89,23 @@ std::string ReportMarkdown(const DesignConfig& config, const DesignResult& resul
      << StrFormat("%.4f", result.evaluation.objective) << " designed.\n\n";
   md << "Stability over " << StrFormat("%g", config.stability_mass_min) << "-"
      << StrFormat("%g", config.stability_mass_max) << " kg (step "
-     << StrFormat("%g", config.stability_mass_step) << " kg): max Re(eig A2) designed "
+     << StrFormat("%g", config.stability_mass_step) << " kg): max Re(eig "
+     << (config.controller == ControllerType::kDisturbanceAdaptive ? "A2 with m_hat, delta_hat"
+                                                                     : "A2")
+     << ") designed "
      << StrFormat("%.4f", designed.max_abscissa)
      << " 1/s (required <= " << StrFormat("%g", -config.margin) << "), Table 2 "
      << StrFormat("%.4f", paper.max_abscissa) << " 1/s.\n\n";
+  if (config.controller == ControllerType::kDisturbanceAdaptive) {
+    const auto gains = [](const DisturbanceEstimatorParameters& d) {
+      return StrFormat("rate c = [%.4g, %.4g, %.4g] 1/s, leakage sigma = [%.4g, %.4g, %.4g] 1/s",
+                       d.rate.x(), d.rate.y(), d.rate.z(), d.leakage.x(), d.leakage.y(),
+                       d.leakage.z());
+    };
+    md << "Controller disturbance_adaptive: designed " << gains(result.disturbance)
+       << "; Table 2 is flown at the initial " << gains(InitialDisturbanceGains(config))
+       << ".\n\n";
+  }
   if (!result.evaluation.constraints.empty()) {
     md << "Further constraints of the design (value <= 0 is met):";
     for (const ConstraintValue& c : result.evaluation.constraints) {
@@ -121,7 +134,9 @@ std::string ReportMarkdown(const DesignConfig& config, const DesignResult& resul
   return md.str();
 }
 
-void WritePlots(const std::string& dir, const GainSchedule& designed, const DesignConfig& config) {
+void WritePlots(const std::string& dir, const GainSchedule& designed, const DesignConfig& config,
+                const DisturbanceEstimatorParameters& designed_disturbance,
+                const DisturbanceEstimatorParameters& default_disturbance) {
   PaperGainSchedule paper;
   std::vector<double> masses = config.StabilityMasses();
   const double length = config.scenarios.front().vehicle.cable_length;
@@ -154,7 +169,10 @@ void WritePlots(const std::string& dir, const GainSchedule& designed, const Desi
   // Pole migration: real parts and |imaginary parts| of the eigenvalues vs mass, one curve per
   // eigenvalue (followed over mass). The y-alpha block has the x-beta spectrum.
   std::vector<Figure> poles(4);
-  Figure abscissa{"Spectral abscissa of A2", "payload mass [kg]", "max Re(lambda) [1/s]", {}};
+  const bool adaptive = config.controller == ControllerType::kDisturbanceAdaptive;
+  Figure abscissa{adaptive ? "Spectral abscissa of the disturbance-adaptive loop (14 states)"
+                           : "Spectral abscissa of A2",
+                  "payload mass [kg]", "max Re(lambda) [1/s]", {}};
   for (int s = 0; s < 2; ++s) {
     const GainSchedule& schedule = s == 0 ? static_cast<const GainSchedule&>(paper) : designed;
     const std::string who = s == 0 ? "Table 2" : "designed";
@@ -175,7 +193,8 @@ void WritePlots(const std::string& dir, const GainSchedule& designed, const Desi
       e4.push_back(XBetaBlock(g, length, gravity).eigenvalues());
       e2.push_back(VerticalBlock(g).eigenvalues());
       ab.x.push_back(m);
-      ab.y.push_back(MaxSpectralAbscissa(schedule, {m}, length, gravity));
+      ab.y.push_back(DesignAbscissa(schedule, config,
+                                    s == 0 ? default_disturbance : designed_disturbance, {m}));
     }
     // Followed over mass: sorting each spectrum would swap curves where they cross.
     e4 = TrackEigenvalues(std::move(e4));
@@ -206,8 +225,19 @@ DesignConfig WithSets(DesignConfig config, const std::vector<std::string>& sets)
   const auto reload = [&](const std::vector<std::string>& files, std::vector<Scenario>* out) {
     for (size_t i = 0; i < files.size(); ++i) {
       (*out)[i] = LoadScenarioWithSets(files[i], sets);
-      if ((*out)[i].controller != ControllerType::kVarParam) {
-        throw BadInput{files[i] + " with --set: a design flies controller.type: var_param"};
+      Scenario& s = (*out)[i];
+      if (s.controller != ControllerType::kVarParam && s.controller != config.controller) {
+        throw BadInput{files[i] + " with --set: a design flies controller.type: var_param" +
+                       (config.controller == ControllerType::kVarParam
+                            ? std::string()
+                            : std::string(" or ") + ControllerTypeName(config.controller))};
+      }
+      if (config.controller == ControllerType::kDisturbanceAdaptive) {
+        // As the design file reads it: the design's controller at the initial gains.
+        const DisturbanceEstimatorParameters d = InitialDisturbanceGains(config);
+        s.controller = config.controller;
+        s.disturbance_estimator.rate = d.rate;
+        s.disturbance_estimator.leakage = d.leakage;
       }
     }
   };
@@ -274,8 +304,10 @@ int RunDesignCommand(const DesignCommandOptions& options) {
   }
   SaveGainSchedule(*result.schedule, output.Staged(schedule_name));
 
-  const ScheduleReport designed = Report(*result.schedule, config, options.jobs);
-  const ScheduleReport paper = Report(PaperGainSchedule(), config, options.jobs);
+  // A disturbance-adaptive design is compared with Table 2 at the undesigned (initial) rates.
+  const DisturbanceEstimatorParameters initial = InitialDisturbanceGains(config);
+  const ScheduleReport designed = Report(*result.schedule, config, result.disturbance, options.jobs);
+  const ScheduleReport paper = Report(PaperGainSchedule(), config, initial, options.jobs);
   nlohmann::json summary;
   summary["design"] = config.name;
   summary["slung"] = SlungBuildJson();
@@ -289,6 +321,15 @@ int RunDesignCommand(const DesignCommandOptions& options) {
   summary["objective"] = {{"start", Number(result.start_evaluation.objective)},
                           {"designed", Number(result.evaluation.objective)}};
   summary["design_cases_max_thrust"] = Number(result.evaluation.max_thrust);
+  summary["controller"] = ControllerTypeName(config.controller);
+  if (config.controller == ControllerType::kDisturbanceAdaptive) {
+    const auto gains = [](const DisturbanceEstimatorParameters& d) {
+      return nlohmann::json{{"rate", {d.rate.x(), d.rate.y(), d.rate.z()}},
+                            {"leakage", {d.leakage.x(), d.leakage.y(), d.leakage.z()}}};
+    };
+    summary["disturbance_estimator"] = {{"designed", gains(result.disturbance)},
+                                        {"initial", gains(initial)}};
+  }
   summary["constraints"] = {
       {"margin", config.margin},
       {"max_thrust", config.max_thrust},
@@ -316,7 +357,9 @@ int RunDesignCommand(const DesignCommandOptions& options) {
   WriteJson(output.Staged(stem + ".summary.json"), summary);
   WriteFileAtomically(output.Staged(stem + ".summary.md"),
                       ReportMarkdown(config, result, designed, paper, options.out));
-  if (plots_output) WritePlots(plots_output->staging(), *result.schedule, config);
+  if (plots_output) {
+    WritePlots(plots_output->staging(), *result.schedule, config, result.disturbance, initial);
+  }
   output.Commit();
   if (plots_output) plots_output->Commit();
 
@@ -324,9 +367,11 @@ int RunDesignCommand(const DesignCommandOptions& options) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf(
       "design %s: objective %.4f (start %.4f) after %d evaluations in %.1f s; max "
-      "Re(eig A2) %.4f 1/s (Table 2 %.4f); wrote %s\n",
+      "Re(eig %s) %.4f 1/s (Table 2 %.4f); wrote %s\n",
       config.name.c_str(), result.evaluation.objective, result.start_evaluation.objective,
-      result.evaluations, wall, designed.max_abscissa, paper.max_abscissa, options.out.c_str());
+      result.evaluations, wall,
+      config.controller == ControllerType::kDisturbanceAdaptive ? "A2 with m_hat, delta_hat" : "A2",
+      designed.max_abscissa, paper.max_abscissa, options.out.c_str());
   if (!designed.cases.empty()) {
     std::printf("  summed IAE of %zu report cases: designed %.4f, Table 2 %.4f (%.1f %% lower)\n",
                 designed.cases.size(), designed.total_iae, paper.total_iae,

@@ -171,5 +171,69 @@ TEST(DesignConfigTest, BadFurtherConstraintKeysNameTheKeyAndRange) {
   EXPECT_NE(e.find("constraints.rotor_limits"), std::string::npos) << e;
 }
 
+TEST(DesignConfigTest, DisturbanceDesignFliesItsControllerFromTheInitialGains) {
+  const DesignConfig c = ParseDesignConfig(
+      kMinimal + "parametrisation: {controller: disturbance_adaptive}\n", "min.yaml");
+  EXPECT_EQ(c.controller, ControllerType::kDisturbanceAdaptive);
+  const GainRange& rate = c.disturbance[static_cast<int>(DisturbanceGain::kRateXy)];
+  EXPECT_FALSE(rate.fixed);
+  EXPECT_EQ(rate.initial, 1.0);  // the scenario default c_x = c_y = 1
+  EXPECT_TRUE(c.disturbance[static_cast<int>(DisturbanceGain::kRateZ)].fixed);
+  EXPECT_TRUE(c.disturbance[static_cast<int>(DisturbanceGain::kLeakageXy)].fixed);
+  // A var_param scenario is flown with the design's controller at its initial gains.
+  ASSERT_EQ(c.scenarios.size(), 1u);
+  EXPECT_EQ(c.scenarios[0].controller, ControllerType::kDisturbanceAdaptive);
+  EXPECT_EQ(c.scenarios[0].disturbance_estimator.rate, Eigen::Vector3d(1, 1, 0));
+  EXPECT_EQ(c.scenarios[0].disturbance_estimator.leakage, Eigen::Vector3d(0, 0, 1));
+
+  const DesignConfig d = ParseDesignConfig(
+      kMinimal +
+          "parametrisation:\n  controller: disturbance_adaptive\n  disturbance:\n"
+          "    rate_xy: {min: 0.1, max: 3, initial: 0.5}\n    rate_z: {fixed: 0.4}\n"
+          "    leakage_z: {fixed: 2}\n",
+      "d.yaml");
+  EXPECT_EQ(d.scenarios[0].disturbance_estimator.rate, Eigen::Vector3d(0.5, 0.5, 0.4));
+  EXPECT_EQ(d.scenarios[0].disturbance_estimator.leakage, Eigen::Vector3d(0, 0, 2));
+
+  const DesignConfig shipped =
+      LoadDesignConfig(std::string(SLUNG_SOURCE_DIR) + "/examples/designs/disturbance.yaml");
+  EXPECT_EQ(shipped.controller, ControllerType::kDisturbanceAdaptive);
+  for (const Scenario& s : shipped.scenarios) {
+    EXPECT_EQ(s.controller, ControllerType::kDisturbanceAdaptive) << s.name;
+  }
+  // The default design stays var_param and refuses another controller's scenario.
+  const std::string wind =
+      std::string(SLUNG_SOURCE_DIR) + "/examples/scenarios/steady-wind-disturbance-adaptive.yaml";
+  const std::string e = ErrorOf("objective: {scenarios: [" + wind + "]}\n");
+  EXPECT_NE(e.find("objective.scenarios"), std::string::npos) << e;
+  EXPECT_NE(e.find("var_param"), std::string::npos) << e;
+}
+
+TEST(DesignConfigTest, BadDisturbanceGainsNameTheKeyAndRange) {
+  const std::string head = kMinimal + "parametrisation:\n  controller: disturbance_adaptive\n";
+  std::string e = ErrorOf(head + "  disturbance: {rate_xy: {min: -1}}\n");
+  EXPECT_NE(e.find("parametrisation.disturbance.rate_xy.min"), std::string::npos) << e;
+  EXPECT_NE(e.find("positive"), std::string::npos) << e;
+
+  e = ErrorOf(head + "  disturbance: {leakage_xy: {fixed: -0.5}}\n");
+  EXPECT_NE(e.find("parametrisation.disturbance.leakage_xy.fixed"), std::string::npos) << e;
+  EXPECT_NE(e.find(">= 0"), std::string::npos) << e;
+
+  e = ErrorOf(head + "  disturbance: {rate_z: {min: 0.1, max: 1}, leakage_z: {fixed: 0}}\n");
+  EXPECT_NE(e.find("parametrisation.disturbance.rate_z"), std::string::npos) << e;
+  EXPECT_NE(e.find("leakage_z"), std::string::npos) << e;
+
+  e = ErrorOf(head + "  disturbance: {rate_x: {fixed: 1}}\n");
+  EXPECT_NE(e.find("did you mean 'parametrisation.disturbance.rate_xy'"), std::string::npos) << e;
+
+  e = ErrorOf(kMinimal + "parametrisation: {disturbance: {rate_xy: {fixed: 1}}}\n");
+  EXPECT_NE(e.find("parametrisation.disturbance.rate_xy"), std::string::npos) << e;
+  EXPECT_NE(e.find("controller: disturbance_adaptive"), std::string::npos) << e;
+
+  e = ErrorOf(kMinimal + "parametrisation: {controller: smc}\n");
+  EXPECT_NE(e.find("parametrisation.controller"), std::string::npos) << e;
+  EXPECT_NE(e.find("disturbance_adaptive"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace slung

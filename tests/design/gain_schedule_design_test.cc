@@ -195,6 +195,86 @@ TEST(DesignGainScheduleTest, DetunedStartIsStrictlyImproved) {
       << "start " << start.objective << ", known better " << better;
 }
 
+// A disturbance-adaptive design whose only free variable is the horizontal adaptation rate:
+// every knot gain fixed, one 10-s flight in the 3 m/s steady wind at 0.8 kg, where the steady
+// offset decays at the slow pole the rate sets.
+DesignConfig WindRateConfig(int evaluations) {
+  const std::string yaml =
+      "name: wind-rate\n"
+      "parametrisation:\n"
+      "  controller: disturbance_adaptive\n"
+      "  gains: {kpq_xy: {fixed: 1}, kpq_z: {fixed: 6}, kdq_xy: {fixed: 3}, kdq_z: {fixed: 7},\n"
+      "          kpl: {fixed: 2}, kdl: {fixed: 1.5}}\n"
+      "objective:\n"
+      "  scenarios: [" +
+      kScenarios +
+      "steady-wind-disturbance-adaptive.yaml]\n"
+      "  masses: [0.8]\n"
+      "start: initial\n"
+      "smooth_stage: {enabled: false}\n"
+      "local_stage: {max_evaluations: " +
+      std::to_string(evaluations) + ", initial_step: 0.3}\n";
+  DesignConfig c = ParseDesignConfig(yaml, "wind-rate.yaml");
+  for (Scenario& s : c.scenarios) s.duration = 10.0;
+  return c;
+}
+
+// The rate is a decision variable: from its default (1/s), which leaves part of the wind's
+// offset after 10 s, the design moves it and strictly lowers the objective; the result is
+// certified by slung verify's certificate of the 14-state loop at the designed rate.
+TEST(DesignGainScheduleTest, DisturbanceRateIsDesignedAwayFromItsDefault) {
+  const DesignConfig c = WindRateConfig(10);
+  const ScheduleParametrization p(c);
+  ASSERT_EQ(p.size(), 1);
+  EXPECT_EQ(p.Names(), std::vector<std::string>{"rate_xy"});
+  EXPECT_EQ(p.ToDisturbance(p.Initial()).rate, Eigen::Vector3d(1, 1, 0));
+  const DesignResult r = DesignGainSchedule(c);
+  ASSERT_TRUE(r.start_evaluation.feasible());
+  ASSERT_TRUE(r.feasible);
+  EXPECT_NE(r.disturbance.rate.x(), 1.0);
+  EXPECT_EQ(r.disturbance.rate.y(), r.disturbance.rate.x());
+  EXPECT_EQ(r.disturbance.rate.z(), 0.0);
+  EXPECT_EQ(r.disturbance.leakage, Eigen::Vector3d(0, 0, 1));
+  EXPECT_LT(r.evaluation.objective, 0.99 * r.start_evaluation.objective)
+      << "designed rate " << r.disturbance.rate.x();
+  // Re-evaluated independently at the designed rate: the same flights, the same objective.
+  const ScheduleEvaluation again = EvaluateSchedule(*r.schedule, c, 2, nullptr, &r.disturbance);
+  EXPECT_EQ(again.objective, r.evaluation.objective);
+  CertificateOptions cert;
+  cert.margin = c.margin;
+  cert.disturbance_adaptive = true;
+  cert.disturbance = r.disturbance;
+  EXPECT_TRUE(CertifyGainSchedule(*r.schedule, ParseMassRange("0:1.5:0.01"), cert).pass);
+}
+
+// A disturbance-adaptive design's grid constraint is the 14-state loop's: a rate that the
+// integrator's phase lag destabilises is refused (and not flown) although A2, which has no
+// rate, keeps its margin; the closed-form Routh-Hurwitz conditions of the certificate agree.
+TEST(EvaluateScheduleTest, DisturbanceDesignCertifiesTheAugmentedLoop) {
+  const DesignConfig c = WindRateConfig(1);
+  const ScheduleParametrization p(c);
+  const KnotGainSchedule schedule = p.ToSchedule(p.Initial());
+  const std::vector<double> grid = c.StabilityMasses();
+  EXPECT_LE(MaxSpectralAbscissa(schedule, grid, 1.0, 9.81), -c.margin);
+  const ScheduleEvaluation slow = EvaluateSchedule(schedule, c, 1);
+  EXPECT_TRUE(slow.feasible());
+  EXPECT_LE(slow.max_abscissa, -c.margin);
+  DisturbanceEstimatorParameters fast = p.ToDisturbance(p.Initial());
+  fast.rate << 8.0, 8.0, 0.0;
+  const ScheduleEvaluation e = EvaluateSchedule(schedule, c, 1, nullptr, &fast);
+  EXPECT_FALSE(e.stability_ok);
+  EXPECT_GT(e.max_abscissa, 0.0);
+  EXPECT_TRUE(e.cases.empty());
+  CertificateOptions cert;
+  cert.disturbance_adaptive = true;
+  cert.disturbance = fast;
+  const StabilityCertificate refused = CertifyGainSchedule(schedule, grid, cert);
+  EXPECT_FALSE(refused.pass);
+  bool any_condition_fails = false;
+  for (const MassCertificate& m : refused.masses) any_condition_fails |= !m.routh_hurwitz_pass;
+  EXPECT_TRUE(any_condition_fails);
+}
+
 TEST(DesignGainScheduleTest, SmoothStageStartIsWithinTheMarginAndLowersTheH2Cost) {
   DesignConfig c = TinyConfig(0, "");
   c.start = "smooth";
@@ -227,7 +307,19 @@ TEST(DesignGainScheduleTest, InfeasibleStartReachesFeasibilityWhenAFeasiblePoint
   ASSERT_FALSE(EvaluateSchedule(pc.ToSchedule(pc.Initial()), c, 2).feasible());
   ASSERT_TRUE(EvaluateSchedule(ps.ToSchedule(ps.Initial()), c, 2).feasible());
 
-  const DesignResult r = DesignGainSchedule(c);
+  // The feasibility phase stops at its first feasible point: no evaluation of that stage
+  // follows one that is feasible.
+  DesignOptions options;
+  bool feasible_seen = false;
+  int feasibility_after_feasible = 0;
+  options.progress = [&](const DesignProgress& p) {
+    if (p.stage != "feasibility") return;
+    if (feasible_seen) ++feasibility_after_feasible;
+    feasible_seen |= p.feasible;
+  };
+  const DesignResult r = DesignGainSchedule(c, options);
+  EXPECT_TRUE(feasible_seen);
+  EXPECT_EQ(feasibility_after_feasible, 0);
   EXPECT_FALSE(r.start_evaluation.feasible());
   ASSERT_TRUE(r.feasible) << "margin " << c.margin << ", start abscissa " << start.max_abscissa
                           << ", known point " << known.max_abscissa;
