@@ -89,7 +89,9 @@ void BindAnalysis(py::module_& m) {
       .def_readwrite("cable_length", &CertificateOptions::cable_length)
       .def_readwrite("gravity", &CertificateOptions::gravity)
       .def_readwrite("margin", &CertificateOptions::margin)
-      .def_readwrite("quadrotor_mass", &CertificateOptions::quadrotor_mass);
+      .def_readwrite("quadrotor_mass", &CertificateOptions::quadrotor_mass)
+      .def_readwrite("disturbance_adaptive", &CertificateOptions::disturbance_adaptive)
+      .def_readwrite("disturbance", &CertificateOptions::disturbance);
   m.def(
       "_certify",
       [](const GainSchedule& schedule, const std::vector<double>& masses,

@@ -13,6 +13,7 @@
 #include "systems/baseline/sliding_mode_controller.h"
 #include "systems/baseline/sliding_mode_design.h"
 #include "systems/controllers/disturbance_adaptive_position_controller.h"
+#include "systems/controllers/swing_reference.h"
 #include "systems/controllers/geometric_attitude_controller.h"
 #include "systems/controllers/knot_gain_schedule.h"
 #include "systems/controllers/paper_gain_schedule.h"
@@ -171,13 +172,21 @@ void BindPlantAndControllers(py::module_& m) {
 
 // The disturbance-adaptive controller and its estimator (docs/disturbance.md).
 void BindDisturbanceAdaptive(py::module_& m) {
+  py::enum_<SwingReference>(m, "SwingReference")
+      .value("kZero", SwingReference::kZero)
+      .value("kAcceleration", SwingReference::kAcceleration);
+  m.def("EquilibriumSwing", &EquilibriumSwing, py::arg("acceleration"), py::arg("gravity"),
+        "The swing (alpha_d, beta_d) at which a payload accelerating with `acceleration` hangs "
+        "still (docs/disturbance.md §10).");
   py::class_<DisturbanceCompensation>(m, "DisturbanceCompensation")
       .def(py::init<>()) SLUNG_FIELD(DisturbanceCompensation, drag_compensation)
-          SLUNG_FIELD(DisturbanceCompensation, drag);
+          SLUNG_FIELD(DisturbanceCompensation, drag)
+              SLUNG_FIELD(DisturbanceCompensation, swing_reference);
   using Estimator = DisturbanceEstimatorParameters;
   py::class_<Estimator>(m, "DisturbanceEstimatorParameters")
       .def(py::init<>()) SLUNG_FIELD(Estimator, rate) SLUNG_FIELD(Estimator, leakage)
-          SLUNG_FIELD(Estimator, max_acceleration) SLUNG_FIELD(Estimator, freeze_input);
+          SLUNG_FIELD(Estimator, max_acceleration) SLUNG_FIELD(Estimator, freeze_input)
+              SLUNG_FIELD(Estimator, cable_taut_input);
   py::class_<DisturbanceEstimator, LeafSystem>(m, "DisturbanceEstimator", py::dynamic_attr())
       .def(py::init<const Estimator&, std::string>(), py::arg("parameters") = Estimator{},
            py::arg("name") = "disturbance_estimator");

@@ -50,6 +50,11 @@ py::dict Design(const std::string& path, int jobs) {
   out["smooth_cost"] = result.smooth_cost;
   out["x"] = Eigen::VectorXd(result.x);
   out["x_names"] = ScheduleParametrization(config).Names();
+  out["controller"] = ControllerTypeName(config.controller);
+  // disturbance_adaptive: the designed estimator rates and leakages that go with the schedule.
+  out["disturbance"] = config.controller == ControllerType::kDisturbanceAdaptive
+                           ? py::cast(result.disturbance)
+                           : py::object(py::none());
   out["schedule_yaml"] = result.feasible ? py::object(py::str(EmitGainSchedule(*result.schedule)))
                                          : py::object(py::none());
   out["schedule"] = py::cast(std::unique_ptr<GainSchedule>(std::move(result.schedule)));

@@ -1,9 +1,12 @@
 """The paper's baseline from Python: the sliding-mode law, block and design, the input shaper;
 checked against independent derivations (sliding motion, hover balance, the shaper's sum)."""
+import math
+
 import numpy as np
 import pytest
 
 import slung
+from conftest import SCENARIOS
 
 L, G = 1.0, 9.81
 
@@ -166,3 +169,50 @@ def test_disturbance_estimator_rate_law():
                                rtol=1e-14)
     np.testing.assert_array_equal(estimator.GetOutputPort("disturbance_estimate").Eval(context),
                                   delta)
+
+
+def test_swing_reference_and_the_new_gains_from_python():
+    """controller.swing_reference, drag_compensation and the estimator's gains reach the block,
+    the certificate and the flights; EquilibriumSwing is the hanging equilibrium of §10."""
+    for a in ([0.0, 0.0, 0.0], [0.4, -0.3, 0.2], [-1.0, 2.0, -1.5]):
+        alpha, beta = slung.EquilibriumSwing(a, G)
+        specific = np.array(a) + [0.0, 0.0, G]
+        # The cable p1 = [s_beta, -c_beta s_alpha, -c_beta c_alpha] hangs along -(a + g e3).
+        p1 = [math.sin(beta), -math.cos(beta) * math.sin(alpha), -math.cos(beta) * math.cos(alpha)]
+        np.testing.assert_allclose(p1, -specific / np.linalg.norm(specific), atol=1e-12)
+    table2, model = slung.PaperGainSchedule(), slung.ControllerModel()
+    compensation = slung.DisturbanceCompensation()
+    assert compensation.swing_reference == slung.SwingReference.kZero  # the printed (68)
+    lean = slung.DisturbanceAdaptivePositionController(
+        model, table2, slung.DisturbanceCompensation(
+            swing_reference=slung.SwingReference.kAcceleration))
+    plain = slung.DisturbanceAdaptivePositionController(model, table2, compensation)
+    state = slung.QuadrotorSlungLoadPlant.MakeState([0.1, -0.2, 1.0], 0.05, -0.02, 0.0, 0.0)
+    for accel, same in (([0.0, 0.0, 0.0], True), ([0.5, 0.3, 0.0], False)):
+        reference = np.concatenate([[0.0, 0.0, 1.0], [0.0, 0.0, 0.0], accel])
+        f = []
+        for block in (lean, plain):
+            context = _controller_context(block, state, reference, 0.6)
+            block.GetInputPort("disturbance_estimate").FixValue(context, np.zeros(3))
+            f.append(block.GetOutputPort("force").Eval(context))
+        # The reference only matters where the reference accelerates.
+        assert np.allclose(f[0], f[1], rtol=0, atol=1e-12) == same
+    estimator = slung.DisturbanceEstimatorParameters(cable_taut_input=True)
+    assert estimator.cable_taut_input
+    slung.DisturbanceEstimator(estimator).GetInputPort("cable_taut")  # declared by the flag
+    # The 14-state certificate of slung verify: c = 1 passes at 1 kg, c = 4 is too fast.
+    fine = slung.certify(table2, [1.0], disturbance_adaptive=True,
+                         disturbance=slung.DisturbanceEstimatorParameters(rate=[1.0, 1.0, 0.0]))
+    fast = slung.certify(table2, [1.0], disturbance_adaptive=True,
+                         disturbance=slung.DisturbanceEstimatorParameters(rate=[4.0, 4.0, 0.0]))
+    assert fine["pass"] and not fast["pass"]
+    assert len(fine["masses"][0]["eigenvalues"]) == 14
+    # In a flight: the keys are read, reported and change the helix, not a set point.
+    helix = slung.load_scenario(str(SCENARIOS / "paper-helix-1kg-disturbance-adaptive.yaml"))
+    runs = {ref: slung.simulate(helix, simulation__duration=4, controller__swing_reference=ref,
+                                controller__drag_compensation=True)
+            for ref in ("zero", "acceleration")}
+    for ref, run in runs.items():
+        assert run.summary["scenario"]["controller"]["swing_reference"] == ref
+        assert run.summary["scenario"]["controller"]["drag_compensation"] is True
+    assert not np.array_equal(runs["zero"].log["x"], runs["acceleration"].log["x"])

@@ -170,3 +170,26 @@ def test_capacity_errors_are_the_clis():
     with pytest.raises(slung.ConfigError, match="pid"):
         slung.capacity(SCENARIOS / "paper-p2p-0.5kg.yaml", controllers=["pid"],
                        **{"rotors.max_thrust": 6})
+
+
+def test_disturbance_design_returns_its_designed_rates(tmp_path):
+    """A disturbance-adaptive design with only the horizontal rate free: the rate is the
+    decision vector, and the result carries the estimator gains that go with the schedule."""
+    scenario = tmp_path / "short.yaml"
+    scenario.write_text(SHORT_P2P)
+    config = tmp_path / "design.yaml"
+    fixed = ", ".join(f"{k}: {{fixed: {v}}}" for k, v in
+                      (("kpq_xy", 1), ("kpq_z", 6), ("kdq_xy", 3), ("kdq_z", 7), ("kpl", 2),
+                       ("kdl", 1.5)))
+    config.write_text("name: rate\nparametrisation:\n  controller: disturbance_adaptive\n"
+                      f"  gains: {{{fixed}}}\n"
+                      f"objective: {{scenarios: [{scenario}], masses: [0.5]}}\n"
+                      "start: initial\nsmooth_stage: {enabled: false}\n"
+                      "local_stage: {max_evaluations: 3}\n")
+    result = slung.design(config, jobs=1)
+    assert result["feasible"] and result["controller"] == "disturbance_adaptive"
+    assert result["x_names"] == ["rate_xy"]
+    rate = result["disturbance"].rate
+    assert rate[0] == rate[1] == pytest.approx(np.exp(result["x"][0]), rel=1e-12)
+    assert rate[2] == 0.0 and list(result["disturbance"].leakage) == [0.0, 0.0, 1.0]
+    assert slung.design(_tiny_design(tmp_path))["disturbance"] is None
