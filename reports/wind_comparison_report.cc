@@ -69,8 +69,8 @@ std::vector<Figure> WindComparisonPanels(const std::vector<WindComparisonFlight>
       if (!f.failure.empty()) continue;
       std::vector<double> e, s;
       ErrorAndSwing(f.result.log, &e, &s);
-      error.series.push_back({f.controller, f.result.log.times(), e});
-      swing.series.push_back({f.controller, f.result.log.times(), s});
+      error.series.push_back({WindComparisonLabel(f), f.result.log.times(), e});
+      swing.series.push_back({WindComparisonLabel(f), f.result.log.times(), s});
     }
     panels.push_back(error);
     panels.push_back(swing);
@@ -79,8 +79,24 @@ std::vector<Figure> WindComparisonPanels(const std::vector<WindComparisonFlight>
 }
 
 const std::vector<std::string>& WindComparisonExampleNames() {
-  static const std::vector<std::string> names = {"steady-wind-disturbance-adaptive", "gusty-wind"};
+  static const std::vector<std::string> names = {"steady-wind-disturbance-adaptive", "gusty-wind",
+                                                  "helix-steady-wind"};
   return names;
+}
+
+const std::vector<std::vector<std::string>>& WindComparisonTrackingVariants() {
+  static const std::vector<std::vector<std::string>> variants = {
+      {"controller.drag_compensation=true"},
+      {"controller.drag_compensation=true", "controller.swing_reference=zero"}};
+  return variants;
+}
+
+std::string WindComparisonLabel(const WindComparisonFlight& flight) {
+  std::string label = flight.controller;
+  for (const std::string& set : flight.sets) {
+    label += ", " + set.substr(set.find('.') + 1);  // "drag_compensation=true"
+  }
+  return label;
 }
 
 const std::vector<std::string>& WindComparisonControllers() {
@@ -101,6 +117,17 @@ std::vector<WindComparisonFlight> RunWindComparison(
       f.scenario = LoadScenarioWithSets(file, {"controller.type=" + controller});
       flights.push_back(std::move(f));
     }
+    if (flights.back().scenario.trajectory.type == TrajectorySpec::Type::kSetPoint) continue;
+    for (const std::vector<std::string>& sets : WindComparisonTrackingVariants()) {
+      WindComparisonFlight f;
+      f.file = file;
+      f.controller = "disturbance_adaptive";
+      f.sets = sets;
+      std::vector<std::string> all = {"controller.type=" + f.controller};
+      all.insert(all.end(), sets.begin(), sets.end());
+      f.scenario = LoadScenarioWithSets(file, all);
+      flights.push_back(std::move(f));
+    }
   }
   std::mutex mutex;
   ParallelFor(static_cast<int>(flights.size()), jobs, [&](int i) {
@@ -108,7 +135,7 @@ std::vector<WindComparisonFlight> RunWindComparison(
     f.failure = FlyAndMeasure(f.scenario, &f.result, &f.metrics);
     if (progress) {
       std::lock_guard<std::mutex> lock(mutex);
-      progress("wind: " + f.scenario.name + " " + f.controller +
+      progress("wind: " + f.scenario.name + " " + WindComparisonLabel(f) +
                (f.failure.empty() ? " done" : " FAILED"));
     }
   });
@@ -132,7 +159,7 @@ ReportSection WindComparisonSection(const std::vector<WindComparisonFlight>& fli
         "[m s] | peak swing [deg] | m̂(T) / m_p [kg] |\n";
   md << "|---|---|---:|---:|---:|---:|---:|\n";
   for (const WindComparisonFlight& f : flights) {
-    md << "| `" << f.scenario.name << "` | " << f.controller << " | ";
+    md << "| `" << f.scenario.name << "` | " << WindComparisonLabel(f) << " | ";
     if (!f.failure.empty()) {
       md << "failed: " << f.failure << " | | | | |\n";
       continue;
@@ -147,6 +174,13 @@ ReportSection WindComparisonSection(const std::vector<WindComparisonFlight>& fli
         "proportional gain balances the drag; the disturbance-adaptive controller's estimate "
         "takes the drag over and the offset decays at the rate of its slow integrator pole. "
         "The price is swing damping: the integrator's phase lag shows in the peak swing. "
+        "On the helix the disturbance turns with the vehicle (the circling drag), which a "
+        "constant estimate lags; the drag feedforward (`controller.drag_compensation`) takes "
+        "the modelled part over, and what remains is the swing loop's push against the lean "
+        "the turn needs: the default swing reference (`controller.swing_reference: "
+        "acceleration`) leans the desired swing into the turn, the printed zero reference "
+        "fights it and ends several times further off (docs/disturbance.md §10). At a set "
+        "point the two references are the same law. "
         "`examples/sweeps/wind-direction-speed.yaml` flies the same comparison over the wind's "
         "speed and direction.\n";
   if (figures) {

@@ -17,6 +17,9 @@ struct WindComparisonFlight {
   std::string file;  ///< the scenario file as given
   std::string
       controller;  ///< controller.type set on it ("var_param", "disturbance_adaptive", "smc")
+  /// The further settings of a tracking case's extra disturbance_adaptive flights, as
+  /// `--set` text ("controller.drag_compensation=true", …); empty for the plain flights.
+  std::vector<std::string> sets;
   Scenario scenario;
   FlightResult result;
   RunMetrics metrics;
@@ -24,16 +27,25 @@ struct WindComparisonFlight {
 };
 
 /// The wind scenarios of examples/scenarios/ the comparison flies, in report order: the steady
-/// 3 m/s wind at 0.8 kg, the gusty wind at 1 kg.
+/// 3 m/s wind at 0.8 kg, the gusty wind at 1 kg, the paper's helix at 1 kg in a 3 m/s wind.
 const std::vector<std::string>& WindComparisonExampleNames();
 
 /// The controllers compared, in column order: var_param, disturbance_adaptive, smc.
 const std::vector<std::string>& WindComparisonControllers();
 
+/// The extra disturbance_adaptive flights of a tracking case (a trajectory other than a set
+/// point, where the swing reference acts): with the drag feedforward, and with it and the zero
+/// swing reference of the printed (68) (docs/disturbance.md §10).
+const std::vector<std::vector<std::string>>& WindComparisonTrackingVariants();
+
+/// A flight's label in the table and the figure: the controller, then its further sets.
+std::string WindComparisonLabel(const WindComparisonFlight& flight);
+
 /// Loads every file once per controller (as `slung simulate FILE --set controller.type=C`;
 /// ConfigError propagates: bad input) and flies them, `jobs` at a time (0: hardware
 /// concurrency; results do not depend on it). A flight that fails (SimulationError) is kept
-/// with its `failure` text. Flights are ordered file by file, controllers in the order above.
+/// with its `failure` text. Flights are ordered file by file, controllers in the order above,
+/// then (for a tracking case) the variants above.
 std::vector<WindComparisonFlight> RunWindComparison(
     const std::vector<std::string>& files, int jobs,
     const std::function<void(const std::string&)>& progress = {});

@@ -10,6 +10,8 @@
 #include <fstream>
 
 #include "config/config_error.h"
+#include "config/scenario_overlay.h"
+#include "reports/real_conditions_report.h"
 #include "slung_source_paths.h"
 
 namespace slung {
@@ -27,13 +29,32 @@ std::vector<std::string> WindFiles() {
 
 TEST(WindComparisonReportTest, EveryControllerFliesEveryScenarioWithARow) {
   const std::vector<WindComparisonFlight> flights = RunWindComparison(WindFiles(), 2);
-  ASSERT_EQ(flights.size(), WindFiles().size() * WindComparisonControllers().size());
+  // Every controller on every file; the tracking case (the helix, last) also has the variants.
+  const size_t n = WindComparisonControllers().size();
+  const size_t variants = WindComparisonTrackingVariants().size();
+  ASSERT_EQ(flights.size(), WindFiles().size() * n + variants);
   for (size_t i = 0; i < flights.size(); ++i) {
     const WindComparisonFlight& f = flights[i];
-    EXPECT_EQ(f.failure, "") << f.file << " " << f.controller;
-    EXPECT_EQ(f.controller, WindComparisonControllers()[i % WindComparisonControllers().size()]);
+    EXPECT_EQ(f.failure, "") << f.file << " " << WindComparisonLabel(f);
+    const size_t in_file = i < 2 * n ? i % n : i - 2 * n;
+    EXPECT_EQ(f.controller, in_file < n ? WindComparisonControllers()[in_file]
+                                        : std::string("disturbance_adaptive"));
+    EXPECT_EQ(f.sets.empty(), in_file < n);
     EXPECT_STREQ(ControllerTypeName(f.scenario.controller), f.controller.c_str());
   }
+  // The helix: its variants carry the drag feedforward, the last the printed zero reference.
+  const WindComparisonFlight& fed = flights[3 * n];
+  const WindComparisonFlight& zero = flights[3 * n + 1];
+  ASSERT_EQ(fed.scenario.trajectory.type, TrajectorySpec::Type::kHelix);
+  EXPECT_TRUE(fed.scenario.drag_compensation);
+  EXPECT_EQ(fed.scenario.swing_reference, SwingReference::kAcceleration);
+  EXPECT_EQ(zero.scenario.swing_reference, SwingReference::kZero);
+  EXPECT_EQ(WindComparisonLabel(zero),
+            "disturbance_adaptive, drag_compensation=true, swing_reference=zero");
+  // Leaning into the turn removes most of the swing loop's push (docs/disturbance.md §10
+  // predicts a ratio of 0.18 with R = R_d, about 0.3 with the attitude loop's lag).
+  EXPECT_LT(fed.metrics.steady_state_position_error,
+            0.5 * zero.metrics.steady_state_position_error);
   // The steady 3-m/s wind: only the law with a horizontal integrator removes the offset
   // (docs/disturbance.md §4); the proportional laws keep one of the order of F/(m_q k_p).
   const WindComparisonFlight& var_param = flights[0];
@@ -49,7 +70,7 @@ TEST(WindComparisonReportTest, EveryControllerFliesEveryScenarioWithARow) {
   ASSERT_EQ(panels.size(), 2 * WindFiles().size());
   for (const Figure& panel : panels) {
     EXPECT_EQ(panel.y_min, 0.0) << panel.title;
-    ASSERT_EQ(panel.series.size(), WindComparisonControllers().size()) << panel.title;
+    EXPECT_GE(panel.series.size(), n) << panel.title;
     for (const PlotSeries& series : panel.series) {
       for (double y : series.y) EXPECT_GE(y, 0.0) << panel.title << " " << series.label;
     }
@@ -58,11 +79,30 @@ TEST(WindComparisonReportTest, EveryControllerFliesEveryScenarioWithARow) {
   EXPECT_EQ(section.title, std::string(kWindComparisonTitle));
   for (const WindComparisonFlight& f : flights) {
     EXPECT_THAT(section.markdown,
-                HasSubstr("| `" + f.scenario.name + "` | " + f.controller + " |"));
+                HasSubstr("| `" + f.scenario.name + "` | " + WindComparisonLabel(f) + " |"));
   }
   EXPECT_EQ(section.markdown,
             WindComparisonSection(RunWindComparison(WindFiles(), 1), ::testing::TempDir(), false)
                 .markdown);
+}
+
+// At a set point the desired swing is zero whatever the reference (p̈_d = 0), so the two swing
+// references fly the same law and the same flight: the set-point cases have no variants.
+TEST(WindComparisonReportTest, SwingReferenceChangesNothingAtASetPoint) {
+  const std::string steady = WindFiles()[0];
+  std::vector<FlightResult> results;
+  for (const char* reference : {"acceleration", "zero"}) {
+    Scenario s = LoadScenarioWithSets(
+        steady, {"controller.swing_reference=" + std::string(reference), "simulation.duration=5"});
+    ASSERT_EQ(s.trajectory.type, TrajectorySpec::Type::kSetPoint);
+    FlightResult r;
+    RunMetrics m;
+    ASSERT_EQ(FlyAndMeasure(s, &r, &m), "");
+    results.push_back(std::move(r));
+  }
+  ASSERT_EQ(results[0].log.size(), results[1].log.size());
+  EXPECT_EQ(results[0].log.Column("x"), results[1].log.Column("x"));
+  EXPECT_EQ(results[0].log.Column("alpha"), results[1].log.Column("alpha"));
 }
 
 TEST(WindComparisonReportTest, BadInputStopsBeforeAnyFlightAndSkippedStatesWhy) {
