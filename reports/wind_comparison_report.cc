@@ -16,6 +16,8 @@ namespace slung {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+// s: where a tracking case's zoomed panels start (the helix's transient is over by then).
+constexpr double kTrackingZoomStart = 8.0;
 
 std::string Format(double value, int digits) {
   if (!std::isfinite(value)) return "—";
@@ -74,6 +76,36 @@ std::vector<Figure> WindComparisonPanels(const std::vector<WindComparisonFlight>
     }
     panels.push_back(error);
     panels.push_back(swing);
+    if (first.scenario.trajectory.type == TrajectorySpec::Type::kSetPoint) continue;
+    // A tracking case: the disturbance-adaptive flights once the transient is over, in mm, where
+    // the swing references differ (on the full scale the proportional laws' offset hides them).
+    Figure zoom{first.scenario.name + ": disturbance_adaptive, t >= " +
+                    Format(kTrackingZoomStart, 0) + " s",
+                "t [s]", "|e_p| [mm]", {}};
+    Figure lean{first.scenario.name + ": disturbance_adaptive swing, t >= " +
+                    Format(kTrackingZoomStart, 0) + " s",
+                "t [s]", "swing [deg]", {}};
+    zoom.y_min = 0.0;
+    lean.y_min = 0.0;
+    for (size_t j = i; j < flights.size() && flights[j].file == first.file; ++j) {
+      const WindComparisonFlight& f = flights[j];
+      if (!f.failure.empty() || f.controller != "disturbance_adaptive") continue;
+      std::vector<double> e, s;
+      ErrorAndSwing(f.result.log, &e, &s);
+      PlotSeries ze{WindComparisonLabel(f), {}, {}}, ls{WindComparisonLabel(f), {}, {}};
+      const std::vector<double>& t = f.result.log.times();
+      for (size_t k = 0; k < t.size(); ++k) {
+        if (t[k] < kTrackingZoomStart) continue;
+        ze.x.push_back(t[k]);
+        ze.y.push_back(1e3 * e[k]);
+        ls.x.push_back(t[k]);
+        ls.y.push_back(s[k]);
+      }
+      zoom.series.push_back(std::move(ze));
+      lean.series.push_back(std::move(ls));
+    }
+    panels.push_back(zoom);
+    panels.push_back(lean);
   }
   return panels;
 }
@@ -199,7 +231,8 @@ ReportSection WindComparisonSection(const std::vector<WindComparisonFlight>& fli
         section.figures.push_back(
             {relative,
              "Position error and swing of each controller in the wind scenarios (one row per "
-             "scenario)."});
+             "scenario; for the helix a second row zooms on the disturbance-adaptive flights "
+             "after the transient)."});
       } catch (const GnuplotError& e) {
         md << "\nFigure skipped: gnuplot failed (" << e.what() << ").\n";
       }

@@ -51,7 +51,8 @@ std::vector<WindComparisonFlight> RunWindComparison(
     const std::function<void(const std::string&)>& progress = {});
 
 /// The figure's panels: per scenario ‖e_p‖ [m] and the swing from the vertical,
-/// acos(cos α cos β) [deg], against time, one curve per controller that flew; both axes start
+/// acos(cos α cos β) [deg], against time, one curve per flight; for a tracking case also both
+/// for the disturbance-adaptive flights after the transient (‖e_p‖ in mm); every y axis starts
 /// at 0.
 std::vector<Figure> WindComparisonPanels(const std::vector<WindComparisonFlight>& flights);
 

@@ -67,7 +67,8 @@ TEST(WindComparisonReportTest, EveryControllerFliesEveryScenarioWithARow) {
   EXPECT_LT(adaptive.metrics.steady_state_position_error, 0.01 * offset);
   // The figure: two panels per scenario, magnitudes on axes that start at 0, all data on them.
   const std::vector<Figure> panels = WindComparisonPanels(flights);
-  ASSERT_EQ(panels.size(), 2 * WindFiles().size());
+  ASSERT_EQ(panels.size(), 2 * WindFiles().size() + 2);  // the helix's zoomed pair
+  EXPECT_EQ(panels[6].series.size(), 1 + variants);      // its disturbance-adaptive flights
   for (const Figure& panel : panels) {
     EXPECT_EQ(panel.y_min, 0.0) << panel.title;
     EXPECT_GE(panel.series.size(), n) << panel.title;
