@@ -73,8 +73,8 @@ GainRange ReadRange(const ConfigReader& parent, const std::string& key, const Ga
       r.Fail("fixed", "a fixed gain takes no min, max or initial");
     }
     g.fixed = true;
-    g.initial = zero_fixed ? r.GetDouble("fixed", 0.0, 0.0, kInf, "(>= 0)")
-                           : r.GetPositive("fixed", 1.0);
+    g.initial =
+        zero_fixed ? r.GetDouble("fixed", 0.0, 0.0, kInf, "(>= 0)") : r.GetPositive("fixed", 1.0);
     g.min = g.max = g.initial;
     return g;
   }
@@ -212,7 +212,8 @@ const std::vector<std::string>& CompareNames() {
 }
 
 const std::vector<std::string>& DesignControllerNames() {
-  static const std::vector<std::string> names = {"var_param", "disturbance_adaptive"};
+  // The default last, as the other choices (the key test sets the first name).
+  static const std::vector<std::string> names = {"disturbance_adaptive", "var_param"};
   return names;
 }
 
@@ -289,9 +290,10 @@ const KeyTable<DesignConfig>& DesignKeys() {
           "`disturbance_adaptive` (the 14-state loop with m̂ and δ̂, "
           "[disturbance.md](disturbance.md) §7; its gains below join the design)",
           DesignControllerNames,
-          [](const C& c) { return c.controller == ControllerType::kDisturbanceAdaptive ? 1 : 0; },
+          [](const C& c) { return c.controller == ControllerType::kDisturbanceAdaptive ? 0 : 1; },
           [](C& c, int i) {
-            c.controller = i == 1 ? ControllerType::kDisturbanceAdaptive : ControllerType::kVarParam;
+            c.controller =
+                i == 0 ? ControllerType::kDisturbanceAdaptive : ControllerType::kVarParam;
           }),
       Custom("parametrisation.disturbance.rate_xy", "min 0.05, max 5, initial 1", "1/s",
              "disturbance_adaptive: adaptation rate c_x = c_y of δ̂, 1/s, one for all masses; "

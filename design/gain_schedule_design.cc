@@ -244,9 +244,9 @@ double MaxDisturbanceAdaptiveAbscissa(const GainSchedule& schedule,
   model.gravity = nominal.vehicle.gravity;
   double worst = -std::numeric_limits<double>::infinity();
   for (double m : masses) {
-    worst = std::max(worst, MaxRealEigenvalue<DisturbanceLoopState::kSize>(
-                                DisturbanceAdaptiveClosedLoopMatrix(schedule.Evaluate(m), m,
-                                                                    model, disturbance)));
+    worst = std::max(
+        worst, MaxRealEigenvalue<DisturbanceLoopState::kSize>(DisturbanceAdaptiveClosedLoopMatrix(
+                   schedule.Evaluate(m), m, model, disturbance)));
   }
   return worst;
 }
@@ -335,8 +335,9 @@ ScheduleEvaluation EvaluateFlights(const GainSchedule& schedule, const DesignCon
 ScheduleEvaluation EvaluateSchedule(const GainSchedule& schedule, const DesignConfig& config,
                                     int jobs, const DesignConstraints* constraints,
                                     const DisturbanceEstimatorParameters* disturbance) {
-  ScheduleEvaluation e = EvaluateFlights(
-      schedule, config, jobs, disturbance != nullptr ? *disturbance : InitialDisturbanceGains(config));
+  ScheduleEvaluation e =
+      EvaluateFlights(schedule, config, jobs,
+                      disturbance != nullptr ? *disturbance : InitialDisturbanceGains(config));
   if (constraints != nullptr) {
     e.constraints = constraints->Evaluate(schedule, e);
   } else if (DesignConstraints::AnyEnabled(config)) {

@@ -79,12 +79,16 @@ std::vector<Figure> WindComparisonPanels(const std::vector<WindComparisonFlight>
     if (first.scenario.trajectory.type == TrajectorySpec::Type::kSetPoint) continue;
     // A tracking case: the disturbance-adaptive flights once the transient is over, in mm, where
     // the swing references differ (on the full scale the proportional laws' offset hides them).
-    Figure zoom{first.scenario.name + ": disturbance_adaptive, t >= " +
-                    Format(kTrackingZoomStart, 0) + " s",
-                "t [s]", "|e_p| [mm]", {}};
-    Figure lean{first.scenario.name + ": disturbance_adaptive swing, t >= " +
-                    Format(kTrackingZoomStart, 0) + " s",
-                "t [s]", "swing [deg]", {}};
+    Figure zoom{first.scenario.name +
+                    ": disturbance_adaptive, t >= " + Format(kTrackingZoomStart, 0) + " s",
+                "t [s]",
+                "|e_p| [mm]",
+                {}};
+    Figure lean{first.scenario.name +
+                    ": disturbance_adaptive swing, t >= " + Format(kTrackingZoomStart, 0) + " s",
+                "t [s]",
+                "swing [deg]",
+                {}};
     zoom.y_min = 0.0;
     lean.y_min = 0.0;
     for (size_t j = i; j < flights.size() && flights[j].file == first.file; ++j) {
@@ -112,7 +116,7 @@ std::vector<Figure> WindComparisonPanels(const std::vector<WindComparisonFlight>
 
 const std::vector<std::string>& WindComparisonExampleNames() {
   static const std::vector<std::string> names = {"steady-wind-disturbance-adaptive", "gusty-wind",
-                                                  "helix-steady-wind"};
+                                                 "helix-steady-wind"};
   return names;
 }
 

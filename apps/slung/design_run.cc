@@ -91,9 +91,8 @@ std::string ReportMarkdown(const DesignConfig& config, const DesignResult& resul
      << StrFormat("%g", config.stability_mass_max) << " kg (step "
      << StrFormat("%g", config.stability_mass_step) << " kg): max Re(eig "
      << (config.controller == ControllerType::kDisturbanceAdaptive ? "A2 with m_hat, delta_hat"
-                                                                     : "A2")
-     << ") designed "
-     << StrFormat("%.4f", designed.max_abscissa)
+                                                                   : "A2")
+     << ") designed " << StrFormat("%.4f", designed.max_abscissa)
      << " 1/s (required <= " << StrFormat("%g", -config.margin) << "), Table 2 "
      << StrFormat("%.4f", paper.max_abscissa) << " 1/s.\n\n";
   if (config.controller == ControllerType::kDisturbanceAdaptive) {
@@ -103,8 +102,7 @@ std::string ReportMarkdown(const DesignConfig& config, const DesignResult& resul
                        d.leakage.z());
     };
     md << "Controller disturbance_adaptive: designed " << gains(result.disturbance)
-       << "; Table 2 is flown at the initial " << gains(InitialDisturbanceGains(config))
-       << ".\n\n";
+       << "; Table 2 is flown at the initial " << gains(InitialDisturbanceGains(config)) << ".\n\n";
   }
   if (!result.evaluation.constraints.empty()) {
     md << "Further constraints of the design (value <= 0 is met):";
@@ -172,7 +170,9 @@ void WritePlots(const std::string& dir, const GainSchedule& designed, const Desi
   const bool adaptive = config.controller == ControllerType::kDisturbanceAdaptive;
   Figure abscissa{adaptive ? "Spectral abscissa of the disturbance-adaptive loop (14 states)"
                            : "Spectral abscissa of A2",
-                  "payload mass [kg]", "max Re(lambda) [1/s]", {}};
+                  "payload mass [kg]",
+                  "max Re(lambda) [1/s]",
+                  {}};
   for (int s = 0; s < 2; ++s) {
     const GainSchedule& schedule = s == 0 ? static_cast<const GainSchedule&>(paper) : designed;
     const std::string who = s == 0 ? "Table 2" : "designed";
@@ -306,7 +306,8 @@ int RunDesignCommand(const DesignCommandOptions& options) {
 
   // A disturbance-adaptive design is compared with Table 2 at the undesigned (initial) rates.
   const DisturbanceEstimatorParameters initial = InitialDisturbanceGains(config);
-  const ScheduleReport designed = Report(*result.schedule, config, result.disturbance, options.jobs);
+  const ScheduleReport designed =
+      Report(*result.schedule, config, result.disturbance, options.jobs);
   const ScheduleReport paper = Report(PaperGainSchedule(), config, initial, options.jobs);
   nlohmann::json summary;
   summary["design"] = config.name;
