@@ -184,7 +184,9 @@ def design(config, jobs=0):
     "feasible", "evaluations", "start" and "designed" ({objective, max_abscissa, max_thrust,
     feasible}), the stages' statuses, "x"/"x_names" (the decision vector), "schedule" (a
     KnotGainSchedule) and "schedule_yaml", the bytes `slung design --out` writes (None when no
-    feasible schedule was found: the CLI then writes nothing and exits 3). Deterministic
+    feasible schedule was found: the CLI then writes nothing and exits 3), "controller" and,
+    for a disturbance_adaptive design, "disturbance" (the designed
+    DisturbanceEstimatorParameters; else None). Deterministic
     whatever `jobs` (threads per evaluation, 0: one per core). Raises ConfigError for a bad
     file."""
     return _slung._design(os.fspath(config), jobs)
