@@ -16,6 +16,8 @@ namespace slung {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+// s: where a tracking case's zoomed panels start (the helix's transient is over by then).
+constexpr double kTrackingZoomStart = 8.0;
 
 std::string Format(double value, int digits) {
   if (!std::isfinite(value)) return "—";
@@ -69,18 +71,68 @@ std::vector<Figure> WindComparisonPanels(const std::vector<WindComparisonFlight>
       if (!f.failure.empty()) continue;
       std::vector<double> e, s;
       ErrorAndSwing(f.result.log, &e, &s);
-      error.series.push_back({f.controller, f.result.log.times(), e});
-      swing.series.push_back({f.controller, f.result.log.times(), s});
+      error.series.push_back({WindComparisonLabel(f), f.result.log.times(), e});
+      swing.series.push_back({WindComparisonLabel(f), f.result.log.times(), s});
     }
     panels.push_back(error);
     panels.push_back(swing);
+    if (first.scenario.trajectory.type == TrajectorySpec::Type::kSetPoint) continue;
+    // A tracking case: the disturbance-adaptive flights once the transient is over, in mm, where
+    // the swing references differ (on the full scale the proportional laws' offset hides them).
+    Figure zoom{first.scenario.name +
+                    ": disturbance_adaptive, t >= " + Format(kTrackingZoomStart, 0) + " s",
+                "t [s]",
+                "|e_p| [mm]",
+                {}};
+    Figure lean{first.scenario.name +
+                    ": disturbance_adaptive swing, t >= " + Format(kTrackingZoomStart, 0) + " s",
+                "t [s]",
+                "swing [deg]",
+                {}};
+    zoom.y_min = 0.0;
+    lean.y_min = 0.0;
+    for (size_t j = i; j < flights.size() && flights[j].file == first.file; ++j) {
+      const WindComparisonFlight& f = flights[j];
+      if (!f.failure.empty() || f.controller != "disturbance_adaptive") continue;
+      std::vector<double> e, s;
+      ErrorAndSwing(f.result.log, &e, &s);
+      PlotSeries ze{WindComparisonLabel(f), {}, {}}, ls{WindComparisonLabel(f), {}, {}};
+      const std::vector<double>& t = f.result.log.times();
+      for (size_t k = 0; k < t.size(); ++k) {
+        if (t[k] < kTrackingZoomStart) continue;
+        ze.x.push_back(t[k]);
+        ze.y.push_back(1e3 * e[k]);
+        ls.x.push_back(t[k]);
+        ls.y.push_back(s[k]);
+      }
+      zoom.series.push_back(std::move(ze));
+      lean.series.push_back(std::move(ls));
+    }
+    panels.push_back(zoom);
+    panels.push_back(lean);
   }
   return panels;
 }
 
 const std::vector<std::string>& WindComparisonExampleNames() {
-  static const std::vector<std::string> names = {"steady-wind-disturbance-adaptive", "gusty-wind"};
+  static const std::vector<std::string> names = {"steady-wind-disturbance-adaptive", "gusty-wind",
+                                                 "helix-steady-wind"};
   return names;
+}
+
+const std::vector<std::vector<std::string>>& WindComparisonTrackingVariants() {
+  static const std::vector<std::vector<std::string>> variants = {
+      {"controller.drag_compensation=true"},
+      {"controller.drag_compensation=true", "controller.swing_reference=zero"}};
+  return variants;
+}
+
+std::string WindComparisonLabel(const WindComparisonFlight& flight) {
+  std::string label = flight.controller;
+  for (const std::string& set : flight.sets) {
+    label += ", " + set.substr(set.find('.') + 1);  // "drag_compensation=true"
+  }
+  return label;
 }
 
 const std::vector<std::string>& WindComparisonControllers() {
@@ -101,6 +153,17 @@ std::vector<WindComparisonFlight> RunWindComparison(
       f.scenario = LoadScenarioWithSets(file, {"controller.type=" + controller});
       flights.push_back(std::move(f));
     }
+    if (flights.back().scenario.trajectory.type == TrajectorySpec::Type::kSetPoint) continue;
+    for (const std::vector<std::string>& sets : WindComparisonTrackingVariants()) {
+      WindComparisonFlight f;
+      f.file = file;
+      f.controller = "disturbance_adaptive";
+      f.sets = sets;
+      std::vector<std::string> all = {"controller.type=" + f.controller};
+      all.insert(all.end(), sets.begin(), sets.end());
+      f.scenario = LoadScenarioWithSets(file, all);
+      flights.push_back(std::move(f));
+    }
   }
   std::mutex mutex;
   ParallelFor(static_cast<int>(flights.size()), jobs, [&](int i) {
@@ -108,7 +171,7 @@ std::vector<WindComparisonFlight> RunWindComparison(
     f.failure = FlyAndMeasure(f.scenario, &f.result, &f.metrics);
     if (progress) {
       std::lock_guard<std::mutex> lock(mutex);
-      progress("wind: " + f.scenario.name + " " + f.controller +
+      progress("wind: " + f.scenario.name + " " + WindComparisonLabel(f) +
                (f.failure.empty() ? " done" : " FAILED"));
     }
   });
@@ -132,7 +195,7 @@ ReportSection WindComparisonSection(const std::vector<WindComparisonFlight>& fli
         "[m s] | peak swing [deg] | m̂(T) / m_p [kg] |\n";
   md << "|---|---|---:|---:|---:|---:|---:|\n";
   for (const WindComparisonFlight& f : flights) {
-    md << "| `" << f.scenario.name << "` | " << f.controller << " | ";
+    md << "| `" << f.scenario.name << "` | " << WindComparisonLabel(f) << " | ";
     if (!f.failure.empty()) {
       md << "failed: " << f.failure << " | | | | |\n";
       continue;
@@ -147,6 +210,13 @@ ReportSection WindComparisonSection(const std::vector<WindComparisonFlight>& fli
         "proportional gain balances the drag; the disturbance-adaptive controller's estimate "
         "takes the drag over and the offset decays at the rate of its slow integrator pole. "
         "The price is swing damping: the integrator's phase lag shows in the peak swing. "
+        "On the helix the disturbance turns with the vehicle (the circling drag), which a "
+        "constant estimate lags; the drag feedforward (`controller.drag_compensation`) takes "
+        "the modelled part over, and what remains is the swing loop's push against the lean "
+        "the turn needs: the default swing reference (`controller.swing_reference: "
+        "acceleration`) leans the desired swing into the turn, the printed zero reference "
+        "fights it and ends several times further off (docs/disturbance.md §10). At a set "
+        "point the two references are the same law. "
         "`examples/sweeps/wind-direction-speed.yaml` flies the same comparison over the wind's "
         "speed and direction.\n";
   if (figures) {
@@ -165,7 +235,8 @@ ReportSection WindComparisonSection(const std::vector<WindComparisonFlight>& fli
         section.figures.push_back(
             {relative,
              "Position error and swing of each controller in the wind scenarios (one row per "
-             "scenario)."});
+             "scenario; for the helix a second row zooms on the disturbance-adaptive flights "
+             "after the transient)."});
       } catch (const GnuplotError& e) {
         md << "\nFigure skipped: gnuplot failed (" << e.what() << ").\n";
       }
