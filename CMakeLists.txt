@@ -214,8 +214,15 @@ endforeach()
 
 # libFuzzer targets, one per reader (tests/fuzz/fuzz_targets.h); `make fuzz` runs them.
 if(SLUNG_FUZZ)
+  # The targets' code is compiled once and linked into each program; only the small main,
+  # which names its target, is compiled per program.
+  add_library(slung_fuzz_targets OBJECT tests/fuzz/fuzz_targets.cc)
+  target_include_directories(slung_fuzz_targets PRIVATE ${PROJECT_SOURCE_DIR}
+                             ${PROJECT_BINARY_DIR}/generated)
+  target_link_libraries(slung_fuzz_targets PRIVATE slung_campaigns slung_options)
   foreach(target scenario schedule design sweep journal simulate)
-    add_executable(fuzz_${target} tests/fuzz/libfuzzer_main.cc tests/fuzz/fuzz_targets.cc)
+    add_executable(fuzz_${target} tests/fuzz/libfuzzer_main.cc
+                   $<TARGET_OBJECTS:slung_fuzz_targets>)
     target_compile_definitions(fuzz_${target} PRIVATE SLUNG_FUZZ_TARGET="${target}")
     target_include_directories(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR}
                                ${PROJECT_BINARY_DIR}/generated)
