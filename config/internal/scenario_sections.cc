@@ -33,6 +33,10 @@ double GetAutoDouble(const ConfigReader& r, const std::string& key, double fallb
 // flights name the same one or two files. A read that fails leaves the message to
 // LoadGainSchedule; schedules are immutable, so flights on other threads share one.
 std::shared_ptr<const GainSchedule> LoadGainScheduleOnce(const std::string& path) {
+  // A directory or a special file is LoadGainSchedule's to refuse: reading one through a
+  // stream buffer throws std::ios_failure (EISDIR), which is no configuration error.
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) return LoadGainSchedule(path);
   std::string text;
   {
     std::ifstream in(path, std::ios::binary);
@@ -145,6 +149,7 @@ void WriteQuaternion(const Scenario& s, nlohmann::json* j) {
 void ReadGainSchedule(const ConfigReader& r, const std::string& base, Scenario* s) {
   const std::string schedule = r.GetString("gain_schedule", "paper");
   if (schedule == "paper") return;
+  if (schedule.empty()) r.Fail("gain_schedule", "expected 'paper' or a gain-schedule file, got ''");
   std::filesystem::path path(schedule);
   if (path.is_relative()) path = std::filesystem::path(base) / path;
   s->gain_schedule_file = path.lexically_normal().string();

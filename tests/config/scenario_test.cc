@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "config/config_reader.h"
@@ -239,6 +240,28 @@ TEST_F(ScenarioScheduleFileTest, ScheduleFileIsReadOncePerText) {
   const Scenario c = ParseScenario(text, "c.yaml", Path(""));
   EXPECT_EQ(c.gain_schedule->Evaluate(1.0).km, 0.5);
   EXPECT_EQ(a.gain_schedule->Evaluate(1.0).km, 0.25);
+}
+
+// A directory, the empty name (also what a bare YAML tag such as `!paper` reads as) and a
+// missing file are configuration errors naming the key, never an I/O exception.
+TEST_F(ScenarioScheduleFileTest, RefusesADirectoryOrAnEmptyNameAsTheScheduleFile) {
+  std::filesystem::create_directories(Path("dir"));
+  const auto error_of = [&](const std::string& text) -> std::string {
+    try {
+      ParseScenario(text, "s.yaml", Path(""));
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_THAT(error_of("controller: {gain_schedule: dir}\n"),
+              ::testing::AllOf(::testing::HasSubstr("key 'controller.gain_schedule'"),
+                               ::testing::HasSubstr("is a directory")));
+  EXPECT_THAT(error_of("controller: {gain_schedule: .}\n"), ::testing::HasSubstr("is a directory"));
+  EXPECT_THAT(error_of("controller: {gain_schedule: !paper}\n"),
+              ::testing::HasSubstr("expected 'paper' or a gain-schedule file, got ''"));
+  EXPECT_THAT(error_of("controller: {gain_schedule: missing.yaml}\n"),
+              ::testing::HasSubstr("cannot open gain schedule file"));
 }
 
 TEST(ConfigReaderTest, NearestMatch) {

@@ -1,0 +1,2 @@
+controller:
+  gain_schedule: !paper
