@@ -185,16 +185,20 @@ void CheckUtf8(const std::string& text, const std::string& source) {
                     "); save the file as UTF-8");
 }
 
-ConfigReader ConfigReader::Load(const std::string& path, const std::string& what) {
+std::string ConfigReader::ReadText(const std::string& path, const std::string& what) {
   std::error_code error;
   if (std::filesystem::is_directory(path, error)) {
     throw ConfigError(path + ": is a directory; expected " + what + " (a YAML file)");
   }
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path + ": cannot open " + what + " (missing or unreadable)");
   std::stringstream text;
   text << in.rdbuf();
-  return Parse(text.str(), path);
+  return text.str();
+}
+
+ConfigReader ConfigReader::Load(const std::string& path, const std::string& what) {
+  return Parse(ReadText(path, what), path);
 }
 
 ConfigReader ConfigReader::Parse(const std::string& text, const std::string& source) {

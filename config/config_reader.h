@@ -22,6 +22,9 @@ class ConfigReader {
   /// Parses `path`; throws ConfigError for a missing file or malformed YAML. `what` names
   /// the file in the message for a missing one ("cannot open the file").
   static ConfigReader Load(const std::string& path, const std::string& what = "the file");
+  /// The bytes of the configuration file `path`; throws ConfigError naming `path` for a
+  /// directory, a missing or unreadable file, or a read error.
+  static std::string ReadText(const std::string& path, const std::string& what = "the file");
   /// Parses YAML text (for tests and inline configs); `source` names it in messages.
   static ConfigReader Parse(const std::string& text, const std::string& source);
 

@@ -1,10 +1,9 @@
 #include "config/scenario_overlay.h"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "config/config_error.h"
+#include "config/config_reader.h"
 #include "config/internal/scenario_reader.h"
 #include "config/internal/yaml_node.h"
 
@@ -165,13 +164,10 @@ ScenarioOverlay::Values ParseSetArguments(const std::vector<std::string>& sets) 
 Scenario LoadScenarioWithSets(const std::string& path, const std::vector<std::string>& sets) {
   if (sets.empty()) return LoadScenario(path);
   const ScenarioOverlay::Values values = ParseSetArguments(sets);
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the file (missing or unreadable)");
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = ConfigReader::ReadText(path);
   std::string source = path + " with";
   for (const std::string& set : sets) source += " --set " + set;
-  const ScenarioOverlay overlay(text.str(), path, values, source);
+  const ScenarioOverlay overlay(text, path, values, source);
   return overlay.ParseBase(source);
 }
 

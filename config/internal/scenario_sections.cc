@@ -2,8 +2,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <map>
 #include <memory>
@@ -33,15 +31,10 @@ double GetAutoDouble(const ConfigReader& r, const std::string& key, double fallb
 // flights name the same one or two files. A read that fails leaves the message to
 // LoadGainSchedule; schedules are immutable, so flights on other threads share one.
 std::shared_ptr<const GainSchedule> LoadGainScheduleOnce(const std::string& path) {
-  // A directory or a special file is LoadGainSchedule's to refuse: reading one through a
-  // stream buffer throws std::ios_failure (EISDIR), which is no configuration error.
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) return LoadGainSchedule(path);
   std::string text;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (in) text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (!in && !in.eof()) text.clear();
+  try {
+    text = ConfigReader::ReadText(path, "gain schedule file");
+  } catch (const ConfigError&) {
   }
   static std::mutex mutex;
   static std::map<std::string, std::pair<std::string, std::shared_ptr<const GainSchedule>>> cache;

@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,6 +14,7 @@
 #include "closed_loop/scenario_runner.h"
 #include "common/version.h"
 #include "config/config_error.h"
+#include "config/config_reader.h"
 #include "config/scenario.h"
 #include "config/scenario_overlay.h"
 #include "reports/capacity_report.h"
@@ -69,11 +68,7 @@ Scenario Resolve(const ScenarioHandle& h) {
 
 ScenarioHandle LoadFile(const std::string& path) {
   ScenarioHandle h;
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the file (missing or unreadable)");
-  std::stringstream text;
-  text << in.rdbuf();
-  h.text = text.str();
+  h.text = ConfigReader::ReadText(path);
   h.path = path;
   h.source = path;
   h.scenario = LoadScenario(path);

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "config/config_error.h"
 
 namespace slung {
@@ -77,6 +79,18 @@ TEST(ScenarioOverlayTest, MalformedScenarioNamesTheFile) {
     ADD_FAILURE();
   } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), HasSubstr("dir/s.yaml: malformed YAML at line"));
+  }
+}
+
+// `slung simulate DIR --set …` once read a directory as an empty scenario and flew the defaults.
+TEST(ScenarioOverlayTest, RefusesADirectoryWithSets) {
+  const std::string dir = ::testing::TempDir() + "/overlay-directory";
+  std::filesystem::create_directories(dir);
+  try {
+    LoadScenarioWithSets(dir, {"payload.mass=0.5"});
+    ADD_FAILURE() << "a directory was read as a scenario";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(dir + ": is a directory"));
   }
 }
 
