@@ -2,8 +2,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <map>
 #include <memory>
@@ -34,10 +32,9 @@ double GetAutoDouble(const ConfigReader& r, const std::string& key, double fallb
 // LoadGainSchedule; schedules are immutable, so flights on other threads share one.
 std::shared_ptr<const GainSchedule> LoadGainScheduleOnce(const std::string& path) {
   std::string text;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (in) text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (!in && !in.eof()) text.clear();
+  try {
+    text = ConfigReader::ReadText(path, "gain schedule file");
+  } catch (const ConfigError&) {
   }
   static std::mutex mutex;
   static std::map<std::string, std::pair<std::string, std::shared_ptr<const GainSchedule>>> cache;
@@ -145,6 +142,7 @@ void WriteQuaternion(const Scenario& s, nlohmann::json* j) {
 void ReadGainSchedule(const ConfigReader& r, const std::string& base, Scenario* s) {
   const std::string schedule = r.GetString("gain_schedule", "paper");
   if (schedule == "paper") return;
+  if (schedule.empty()) r.Fail("gain_schedule", "expected 'paper' or a gain-schedule file, got ''");
   std::filesystem::path path(schedule);
   if (path.is_relative()) path = std::filesystem::path(base) / path;
   s->gain_schedule_file = path.lexically_normal().string();
