@@ -10,6 +10,7 @@
 
 namespace slung {
 
+class LeafSystem;
 class System;
 
 /// All run-time values of a System: time, continuous state, discrete state, numeric
@@ -85,6 +86,16 @@ class Context {
 
   void CopyValuesExceptContinuous(const Context& other);
 
+  // Where an input of this context's system reads its value when no value is fixed: the leaf
+  // output it is connected to, found once when the enclosing diagram's context is created, so
+  // that an evaluation follows one pointer instead of walking the diagram (null `system`: an
+  // input exported by the parent diagram, looked up through it).
+  struct InputSource {
+    const LeafSystem* system = nullptr;
+    const Context* context = nullptr;
+    int port = -1;
+  };
+
   Context(const System* system, Context* root, Context* parent, int index_in_parent,
           double* xc_storage, int num_xc);
 
@@ -104,6 +115,7 @@ class Context {
   Eigen::VectorXd params_;
   std::vector<Eigen::VectorXd> fixed_inputs_;
   std::vector<char> has_fixed_input_;
+  std::vector<InputSource> input_sources_;  // [input port], set by Diagram::DoCreateContext
   mutable std::vector<Eigen::VectorXd> output_cache_;
   mutable std::vector<int64_t> output_epoch_;
   // A leaf's cache entries, stamped with the epoch like the outputs.

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "systems/framework/leaf_system.h"
+
 namespace slung {
 
 Diagram::Diagram(std::string name) : System(std::move(name)) {}
@@ -24,31 +26,25 @@ int Diagram::GetSubsystemIndex(const System& system) const {
   throw std::out_of_range("'" + system.name() + "' is not a subsystem of diagram '" + name() + "'");
 }
 
-bool Diagram::FindPath(const System& system, std::vector<int>* path) const {
+const Context* Diagram::FindContext(const System& system, const Context& context) const {
   for (int i = 0; i < num_subsystems(); ++i) {
-    if (systems_[i].get() == &system) {
-      path->push_back(i);
-      return true;
-    }
+    if (systems_[i].get() == &system) return &context.subcontext(i);
     if (const auto* d = dynamic_cast<const Diagram*>(systems_[i].get())) {
-      path->push_back(i);
-      if (d->FindPath(system, path)) return true;
-      path->pop_back();
+      if (const Context* found = d->FindContext(system, context.subcontext(i))) return found;
     }
   }
-  return false;
+  return nullptr;
 }
 
 const Context& Diagram::GetSubsystemContext(const System& system, const Context& context) const {
   ValidateContext(context);
   if (&system == this) return context;
-  std::vector<int> path;
-  if (!FindPath(system, &path)) {
+  // No path vector: monitors call this at every step, which must not allocate.
+  const Context* found = FindContext(system, context);
+  if (found == nullptr) {
     throw std::out_of_range("'" + system.name() + "' is not inside diagram '" + name() + "'");
   }
-  const Context* c = &context;
-  for (int i : path) c = &c->subcontext(i);
-  return *c;
+  return *found;
 }
 
 Context& Diagram::GetMutableSubsystemContext(const System& system, Context* context) const {
@@ -61,6 +57,24 @@ std::unique_ptr<Context> Diagram::DoCreateContext(Context* root, Context* parent
   Context* r = (root == nullptr) ? c.get() : root;
   for (int i = 0; i < num_subsystems(); ++i) {
     c->children_.push_back(systems_[i]->DoCreateContext(r, c.get(), i, c->xc_ + xc_offsets_[i]));
+  }
+  // Each input connected to a sibling reads that sibling's output, or through a sibling diagram
+  // the leaf output it exports: found here once rather than on every evaluation.
+  for (int i = 0; i < num_subsystems(); ++i) {
+    for (size_t j = 0; j < input_sources_[i].size(); ++j) {
+      const InputSource& src = input_sources_[i][j];
+      if (src.system < 0) continue;  // the diagram's own input: looked up through it
+      const System* system = systems_[src.system].get();
+      const Context* context = c->children_[src.system].get();
+      int port = src.port;
+      while (const auto* d = dynamic_cast<const Diagram*>(system)) {
+        const OutputSource& out = d->output_sources_[port];
+        context = context->children_[out.system].get();
+        system = d->systems_[out.system].get();
+        port = out.port;
+      }
+      c->children_[i]->input_sources_[j] = {static_cast<const LeafSystem*>(system), context, port};
+    }
   }
   return c;
 }

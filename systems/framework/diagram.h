@@ -42,8 +42,9 @@ class Diagram final : public System {
 
   explicit Diagram(std::string name);
 
-  // Finds `system` below this diagram; returns false if absent. `path` gets child indices.
-  bool FindPath(const System& system, std::vector<int>* path) const;
+  // The context of `system` below this diagram inside `context` (this diagram's); null if
+  // `system` is not below it.
+  const Context* FindContext(const System& system, const Context& context) const;
 
   std::unique_ptr<Context> DoCreateContext(Context* root, Context* parent, int index,
                                            double* xc_storage) const final;

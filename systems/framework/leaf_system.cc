@@ -113,28 +113,12 @@ void LeafSystem::HandleWitness(Context* context, int index) const {
   witnesses_.at(index).handler(context);
 }
 
-const Eigen::VectorXd& LeafSystem::EvalCached(const Context& context, const VectorCalc& calc,
-                                              Eigen::VectorXd* value, int64_t* epoch) {
-  if (*epoch != context.root_->epoch_) {
-    calc(context, value);
-    // Callbacks only read the context, so the epoch after the call is the one the value is for.
-    *epoch = context.root_->epoch_;
-  }
-  return *value;
-}
-
 const Eigen::VectorXd& LeafSystem::DoEvalOutput(const Context& context, int index) const {
-  return EvalCached(context, output_calcs_[index], &context.output_cache_[index],
-                    &context.output_epoch_[index]);
+  return EvalOutputUnchecked(context, index);
 }
 
-const Eigen::VectorXd& LeafSystem::EvalCacheEntry(const Context& context, int index) const {
-  if (context.system_ != this) ValidateContext(context);
-  if (index < 0 || index >= num_cache_entries()) {
-    throw std::out_of_range("'" + name() + "' has no cache entry " + std::to_string(index));
-  }
-  return EvalCached(context, cache_calcs_[index], &context.cache_values_[index],
-                    &context.cache_epoch_[index]);
+void LeafSystem::ThrowNoCacheEntry(int index) const {
+  throw std::out_of_range("'" + name() + "' has no cache entry " + std::to_string(index));
 }
 
 }  // namespace slung

@@ -47,7 +47,19 @@ class LeafSystem : public System {
   const CacheEntry& get_cache_entry(int index) const { return *cache_entries_.at(index); }
   /// The value of cache entry `index` in `context`, computed if the context changed since it
   /// was last computed (CacheEntry::Eval).
-  const Eigen::VectorXd& EvalCacheEntry(const Context& context, int index) const;
+  const Eigen::VectorXd& EvalCacheEntry(const Context& context, int index) const {
+    if (context.system_ != this) ValidateContext(context);
+    if (index < 0 || index >= num_cache_entries()) ThrowNoCacheEntry(index);
+    return EvalCached(context, cache_calcs_[index], &context.cache_values_[index],
+                      &context.cache_epoch_[index]);
+  }
+
+  /// Output `index` in `context` (this leaf's own context, unchecked): the cached value, or
+  /// computed now if the context changed since. The connected inputs' path (InputPort::Eval).
+  const Eigen::VectorXd& EvalOutputUnchecked(const Context& context, int index) const {
+    return EvalCached(context, output_calcs_[index], &context.output_cache_[index],
+                      &context.output_epoch_[index]);
+  }
 
  protected:
   /// Computes a vector value from a context into an output that arrives sized.
@@ -164,7 +176,16 @@ class LeafSystem : public System {
   const CacheEntry& AddCacheEntry(std::string description, int size, VectorCalc calc);
   // Returns `*value`, first recomputing it with `calc` unless `*epoch` is the root's epoch.
   static const Eigen::VectorXd& EvalCached(const Context& context, const VectorCalc& calc,
-                                           Eigen::VectorXd* value, int64_t* epoch);
+                                           Eigen::VectorXd* value, int64_t* epoch) {
+    if (*epoch != context.root_->epoch_) {
+      calc(context, value);
+      // Callbacks only read the context, so the epoch after the call is the one the value is
+      // for.
+      *epoch = context.root_->epoch_;
+    }
+    return *value;
+  }
+  [[noreturn]] void ThrowNoCacheEntry(int index) const;
 
   std::unique_ptr<Context> DoCreateContext(Context* root, Context* parent, int index,
                                            double* xc_storage) const final;

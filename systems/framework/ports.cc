@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "systems/framework/context.h"
+#include "systems/framework/leaf_system.h"
 #include "systems/framework/system.h"
 
 namespace slung {
@@ -10,6 +11,9 @@ namespace slung {
 const Eigen::VectorXd& InputPort::Eval(const Context& context) const {
   if (context.system_ != system_) system_->ValidateContext(context);
   if (context.has_fixed_input_[index_]) return context.fixed_inputs_[index_];
+  const Context::InputSource& source = context.input_sources_[index_];
+  if (source.system != nullptr)
+    return source.system->EvalOutputUnchecked(*source.context, source.port);
   if (context.parent_ == nullptr) {
     throw std::logic_error("Eval: input '" + name_ + "' of '" + system_->name() +
                            "' is neither connected nor fixed");

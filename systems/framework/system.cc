@@ -24,20 +24,14 @@ void System::set_name(std::string name) {
   name_ = std::move(name);
 }
 
-const InputPort& System::get_input_port(int index) const {
-  if (index < 0 || index >= num_input_ports()) {
-    throw std::out_of_range("'" + name_ + "' has no input port " + std::to_string(index) +
-                            " (it has " + std::to_string(num_input_ports()) + ")");
-  }
-  return *inputs_[index];
+void System::ThrowNoInputPort(int index) const {
+  throw std::out_of_range("'" + name_ + "' has no input port " + std::to_string(index) +
+                          " (it has " + std::to_string(num_input_ports()) + ")");
 }
 
-const OutputPort& System::get_output_port(int index) const {
-  if (index < 0 || index >= num_output_ports()) {
-    throw std::out_of_range("'" + name_ + "' has no output port " + std::to_string(index) +
-                            " (it has " + std::to_string(num_output_ports()) + ")");
-  }
-  return *outputs_[index];
+void System::ThrowNoOutputPort(int index) const {
+  throw std::out_of_range("'" + name_ + "' has no output port " + std::to_string(index) +
+                          " (it has " + std::to_string(num_output_ports()) + ")");
 }
 
 const InputPort& System::GetInputPort(const std::string& name) const {
@@ -107,6 +101,7 @@ std::unique_ptr<Context> System::MakeContext(Context* root, Context* parent, int
       new Context(this, root, parent, index, xc_storage, num_continuous_states_));
   c->fixed_inputs_.resize(inputs_.size());
   c->has_fixed_input_.assign(inputs_.size(), 0);
+  c->input_sources_.resize(inputs_.size());
   c->output_cache_.resize(outputs_.size());
   for (size_t i = 0; i < outputs_.size(); ++i) {
     c->output_cache_[i] = Eigen::VectorXd::Zero(outputs_[i]->size());

@@ -41,8 +41,15 @@ class System {
 
   int num_input_ports() const { return static_cast<int>(inputs_.size()); }
   int num_output_ports() const { return static_cast<int>(outputs_.size()); }
-  const InputPort& get_input_port(int index) const;
-  const OutputPort& get_output_port(int index) const;
+  // Inline: blocks look their ports up by index on every evaluation.
+  const InputPort& get_input_port(int index) const {
+    if (index < 0 || index >= num_input_ports()) ThrowNoInputPort(index);
+    return *inputs_[index];
+  }
+  const OutputPort& get_output_port(int index) const {
+    if (index < 0 || index >= num_output_ports()) ThrowNoOutputPort(index);
+    return *outputs_[index];
+  }
   /// Port look-up by name; throws std::out_of_range listing the valid names.
   const InputPort& GetInputPort(const std::string& name) const;
   const OutputPort& GetOutputPort(const std::string& name) const;
@@ -88,6 +95,9 @@ class System {
   friend class DiagramBuilder;
   friend class InputPort;
   friend class OutputPort;
+
+  [[noreturn]] void ThrowNoInputPort(int index) const;
+  [[noreturn]] void ThrowNoOutputPort(int index) const;
 
   // Builds this system's part of a context tree; `xc_storage` holds its continuous state.
   virtual std::unique_ptr<Context> DoCreateContext(Context* root, Context* parent, int index,

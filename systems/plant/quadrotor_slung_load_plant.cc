@@ -56,6 +56,12 @@ SlungLoadParameters FromVector(const VectorXd& v) {
   return p;
 }
 
+// Layout of the "dynamics" cache entry (CalcDynamics).
+constexpr int kQuadrotorAcceleration = SlungLoadState::kSize;
+constexpr int kPayloadAcceleration = kQuadrotorAcceleration + 3;
+constexpr int kTension = kPayloadAcceleration + 3;
+constexpr int kDynamicsSize = kTension + 1;
+
 // Tolerance on the payload's height above the ground and on |s| for a payload starting on it.
 constexpr double kGroundTolerance = 1e-9;
 
@@ -120,6 +126,7 @@ QuadrotorSlungLoadPlant::QuadrotorSlungLoadPlant(const SlungLoadParameters& para
   DeclareVectorInputPort("torque", 3);
   DeclareVectorInputPort("force_quadrotor", 3);
   DeclareVectorInputPort("force_payload", 3);
+  dynamics_ = &DeclareCacheEntry("dynamics", kDynamicsSize, &QuadrotorSlungLoadPlant::CalcDynamics);
   DeclareVectorOutputPort("state", SlungLoadState::kSize, &QuadrotorSlungLoadPlant::CalcState,
                           DirectFeedthrough::kNo);
   DeclareVectorOutputPort("swing", 4, &QuadrotorSlungLoadPlant::CalcSwing, DirectFeedthrough::kNo);
@@ -195,9 +202,9 @@ void QuadrotorSlungLoadPlant::Tighten(Context* context) const {
   if (restitution > 0.0 && !IsGrounded(*context)) {
     // A rebound of speed e v_r against a separating relative acceleration a_r returns after
     // 2 e v_r / a_r.
-    SlungLoadEvaluation free;
-    Evaluate(*context, &free);
-    const double a_r = n.dot(free.payload_acceleration - free.quadrotor_acceleration);
+    const VectorXd& free = dynamics_->Eval(*context);
+    const double a_r =
+        n.dot(free.segment<3>(kPayloadAcceleration) - free.segment<3>(kQuadrotorAcceleration));
     if (2.0 * e * v_r < kCaptureTime * a_r) restitution = 0.0;
   }
   Eigen::VectorXd& xd = context->get_mutable_discrete_state();
@@ -365,28 +372,36 @@ VectorXd QuadrotorSlungLoadPlant::MakeGroundState(const Vector3d& position,
   return x;
 }
 
-void QuadrotorSlungLoadPlant::Evaluate(const Context& context, SlungLoadEvaluation* result) const {
+void QuadrotorSlungLoadPlant::CalcDynamics(const Context& context, VectorXd* packed) const {
   const SlungLoadParameters p = FromVector(context.get_numeric_parameters());
   const StateVector x = context.get_continuous_state();
   SlungLoadInput u;
   u.thrust = thrust_input().Eval(context)[0];
-  u.torque = torque_input().Eval(context);
+  u.torque.setZero();
   u.force_quadrotor = force_quadrotor_input().Eval(context);
   u.force_payload = force_payload_input().Eval(context);
+  SlungLoadEvaluation result;
   if (IsGrounded(context)) {
-    HybridCable::EvaluateGrounded(p, x, u, !IsSlack(context), result);
+    HybridCable::EvaluateGrounded(p, x, u, !IsSlack(context), &result);
   } else if (IsSlack(context)) {
-    HybridCable::EvaluateSlack(p, x, u, result);
+    HybridCable::EvaluateSlack(p, x, u, &result);
   } else {
-    SlungLoadDynamics::Evaluate(p, x, u, result);
+    SlungLoadDynamics::Evaluate(p, x, u, &result);
   }
+  packed->head<SlungLoadState::kSize>() = result.derivative;
+  packed->segment<3>(kQuadrotorAcceleration) = result.quadrotor_acceleration;
+  packed->segment<3>(kPayloadAcceleration) = result.payload_acceleration;
+  (*packed)[kTension] = result.tension;
 }
 
 void QuadrotorSlungLoadPlant::DoCalcTimeDerivatives(const Context& context,
                                                     Eigen::Ref<VectorXd> derivatives) const {
-  SlungLoadEvaluation result;
-  Evaluate(context, &result);
-  derivatives = result.derivative;
+  derivatives = dynamics_->Eval(context).head<SlungLoadState::kSize>();
+  const Vector3d torque = torque_input().Eval(context);
+  const auto x = context.get_continuous_state();
+  derivatives.segment<3>(SlungLoadState::kAngularVelocity) = SlungLoadDynamics::AngularAcceleration(
+      context.get_numeric_parameters().segment<3>(kInertiaX),
+      x.segment<3>(SlungLoadState::kAngularVelocity), torque);
 }
 
 std::string QuadrotorSlungLoadPlant::DoCheckInvariants(const Context& context) const {
@@ -469,9 +484,7 @@ void QuadrotorSlungLoadPlant::CalcPayload(const Context& context, VectorXd* valu
 }
 
 void QuadrotorSlungLoadPlant::CalcAcceleration(const Context& context, VectorXd* value) const {
-  SlungLoadEvaluation result;
-  Evaluate(context, &result);
-  *value = result.quadrotor_acceleration;
+  *value = dynamics_->Eval(context).segment<3>(kQuadrotorAcceleration);
 }
 
 void QuadrotorSlungLoadPlant::CalcMode(const Context& context, VectorXd* value) const {
@@ -483,24 +496,7 @@ void QuadrotorSlungLoadPlant::CalcCableTaut(const Context& context, VectorXd* va
 }
 
 void QuadrotorSlungLoadPlant::CalcTension(const Context& context, VectorXd* value) const {
-  SlungLoadEvaluation result;
-  if (IsGrounded(context) || IsSlack(context)) {
-    Evaluate(context, &result);
-    (*value)[0] = result.tension;
-    return;
-  }
-  // Taut and airborne, the torque only turns the vehicle: the tension does not depend on it, so the
-  // monitor, the invariant check and the slackening guard, which sample the tension at every step
-  // and log instant, do not evaluate the attitude controller there.
-  SlungLoadInput u;
-  u.thrust = thrust_input().Eval(context)[0];
-  u.torque.setZero();
-  u.force_quadrotor = force_quadrotor_input().Eval(context);
-  u.force_payload = force_payload_input().Eval(context);
-  const SlungLoadParameters p = FromVector(context.get_numeric_parameters());
-  const StateVector x = context.get_continuous_state();
-  SlungLoadDynamics::Evaluate(p, x, u, &result);
-  (*value)[0] = result.tension;
+  (*value)[0] = dynamics_->Eval(context)[kTension];
 }
 
 }  // namespace slung

@@ -114,8 +114,12 @@ class QuadrotorSlungLoadPlant final : public LeafSystem {
                                          double ground_height);
 
  private:
-  // Reads parameters, state and inputs from `context` and evaluates the dynamics.
-  void Evaluate(const Context& context, SlungLoadEvaluation* result) const;
+  // The "dynamics" cache entry: the equations of motion at `context` with zero torque, packed
+  // (dx/dt, p̈_q, p̈_l, T). The torque only turns the vehicle (Ω̇), so the derivative takes it
+  // from here and adds Ω̇, and the tension and acceleration outputs, which the monitor, the
+  // invariant check and the slackening guard sample at every step and log instant, never
+  // evaluate the attitude controller.
+  void CalcDynamics(const Context& context, Eigen::VectorXd* packed) const;
 
   void DoCalcTimeDerivatives(const Context& context,
                              Eigen::Ref<Eigen::VectorXd> derivatives) const override;
@@ -149,6 +153,7 @@ class QuadrotorSlungLoadPlant final : public LeafSystem {
   }
 
   SlungLoadParameters default_parameters_;
+  const CacheEntry* dynamics_ = nullptr;
 };
 
 }  // namespace slung

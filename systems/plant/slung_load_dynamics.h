@@ -65,6 +65,14 @@ class SlungLoadDynamics {
                               const SlungLoadInput& u, SlungLoadEvaluation* result);
   static double TotalEnergy(const SlungLoadParameters& parameters, const StateVector& x);
 
+  /// Ω̇ = J⁻¹ (τ − Ω × J Ω) (eq. 15), J = diag(`inertia_diagonal`), rad/s².
+  static Eigen::Vector3d AngularAcceleration(const Eigen::Vector3d& inertia_diagonal,
+                                             const Eigen::Vector3d& omega,
+                                             const Eigen::Vector3d& torque) {
+    const Eigen::Vector3d j_omega = inertia_diagonal.cwiseProduct(omega);
+    return (torque - omega.cross(j_omega)).cwiseQuotient(inertia_diagonal);
+  }
+
   /// Attitude rows of dx/dt: q̇ = ½ q ⊗ (0, Ω), J Ω̇ = τ − Ω × J Ω (q normalised).
   static inline void AttitudeDerivative(const SlungLoadParameters& parameters,
                                         const Eigen::Vector4d& q, const Eigen::Vector3d& omega,
@@ -114,12 +122,10 @@ inline void SlungLoadDynamics::AttitudeDerivative(const SlungLoadParameters& par
                                                   const Eigen::Vector3d& omega,
                                                   const Eigen::Vector3d& torque, StateVector* dx) {
   const Eigen::Vector3d qv = q.tail<3>();
-  const Eigen::Vector3d& inertia = parameters.inertia_diagonal;
-  const Eigen::Vector3d j_omega = inertia.cwiseProduct(omega);
   (*dx)[SlungLoadState::kQuaternion] = -0.5 * qv.dot(omega);
   dx->segment<3>(SlungLoadState::kQuaternion + 1) = 0.5 * (q[0] * omega + qv.cross(omega));
   dx->segment<3>(SlungLoadState::kAngularVelocity) =
-      (torque - omega.cross(j_omega)).cwiseQuotient(inertia);
+      AngularAcceleration(parameters.inertia_diagonal, omega, torque);
 }
 
 inline void SlungLoadDynamics::Evaluate(const SlungLoadParameters& parameters, const StateVector& x,

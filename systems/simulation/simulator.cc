@@ -213,6 +213,7 @@ bool Simulator::FireEventsDueAt(double t) {
 }
 
 void Simulator::CheckAndMonitor() {
+  checked_change_count_ = context_->change_count();
   std::string problem = system_.CheckInvariants(*context_);
   if (!problem.empty()) throw SimulationError(context_->get_time(), problem);
   if (monitor_) monitor_(*context_);
@@ -279,7 +280,8 @@ void Simulator::AdvanceTo(double t_final) {
     if (t_event <= t_target) {
       // At a breakpoint the integrator restarts (LeafSystem::DeclareBreakpoint).
       if (FireEventsDueAt(t_target) || t_break <= t_target) integrator_->Reset();
-      CheckAndMonitor();
+      // A publish (a log sample) changes nothing: the context was checked after the step.
+      if (context_->change_count() != checked_change_count_) CheckAndMonitor();
     }
   }
   last_change_count_ = context_->change_count();

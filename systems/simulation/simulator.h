@@ -37,7 +37,9 @@ struct WitnessEventRecord {
 /// integrator after each discrete update) and at each breakpoint the systems declare
 /// (LeafSystem::DeclareBreakpoint), localises witness-function crossings (CVODE root
 /// finding, or bisection for RK4), applies their handlers at the crossing time and restarts the
-/// integrator, checks the system's invariants after every step and calls an optional monitor.
+/// integrator, checks the system's invariants after every step (an accepted step, or the
+/// interpolated state at an output time) and calls an optional monitor there, never inside the
+/// solver's right-hand side.
 class Simulator {
  public:
   explicit Simulator(const System& system, std::unique_ptr<Context> context = nullptr,
@@ -54,7 +56,8 @@ class Simulator {
   Integrator& integrator() { return *integrator_; }
   const Integrator& integrator() const { return *integrator_; }
 
-  /// Called with the context after every integrator step and after every event.
+  /// Called with the context after every integrator step and after every event that changed it
+  /// (not after a publish alone, which leaves the context as the step left it).
   void set_monitor(std::function<void(const Context&)> monitor) { monitor_ = std::move(monitor); }
 
   /// Fires the events due at the initial time and starts the integrator.
@@ -100,7 +103,8 @@ class Simulator {
   Eigen::VectorXd previous_state_;   // the continuous state before the last step
   Eigen::VectorXd rate_scratch_;     // its time derivative, when checked
   bool initialized_ = false;
-  int64_t last_change_count_ = -1;  // context's change count when AdvanceTo last returned
+  int64_t last_change_count_ = -1;     // context's change count when AdvanceTo last returned
+  int64_t checked_change_count_ = -1;  // context's change count at the last CheckAndMonitor
 };
 
 /// Creates the integrator described by `config` for `system` and `context`.

@@ -80,6 +80,31 @@ TEST(DiagramTest, ExportedInputsReachSubsystemsAndNestedDiagramsWork) {
   EXPECT_EQ(outer->get_output_port(0).Eval(*context), Eigen::Vector2d(1.5, 1.5));
 }
 
+// An input connected to a nested diagram's output reads the leaf output inside it (resolved
+// once, when the context is created); a value fixed on the input still takes precedence.
+TEST(DiagramTest, InputFedThroughANestedDiagramAndFixedOverride) {
+  DiagramBuilder inner_builder;
+  auto* triple = inner_builder.AddSystem<Gain>(3.0, 2, "triple");
+  inner_builder.ExportInput(triple->get_input_port(), "in");
+  inner_builder.ExportOutput(triple->get_output_port(), "out");
+  DiagramBuilder builder;
+  auto* source = builder.AddSystem<ConstantVectorSource>(Eigen::Vector2d(1.0, -2.0), "src");
+  auto* nested = builder.AddSystem(inner_builder.Build("inner"));
+  auto* half = builder.AddSystem<Gain>(0.5, 2, "half");
+  builder.Connect(source->get_output_port(), nested->get_input_port(0));
+  builder.Connect(nested->get_output_port(0), half->get_input_port());
+  builder.ExportOutput(half->get_output_port());
+  auto outer = builder.Build("outer");
+  auto context = outer->CreateDefaultContext();
+  EXPECT_EQ(outer->get_output_port(0).Eval(*context), Eigen::Vector2d(1.5, -3.0));
+  const Context& triple_context = outer->GetSubsystemContext(*triple, *context);
+  EXPECT_EQ(&triple_context.system(), triple);
+  EXPECT_EQ(triple->get_input_port().Eval(triple_context), Eigen::Vector2d(1.0, -2.0));
+  Context& half_context = outer->GetMutableSubsystemContext(*half, context.get());
+  half->get_input_port().FixValue(&half_context, Eigen::Vector2d(4.0, 8.0));
+  EXPECT_EQ(outer->get_output_port(0).Eval(*context), Eigen::Vector2d(2.0, 4.0));
+}
+
 TEST(DiagramTest, FixedDiagramInput) {
   DiagramBuilder builder;
   auto* sum = builder.AddSystem<Adder>(2, 1, "sum");
