@@ -1,8 +1,9 @@
 #pragma once
 
-#include <Eigen/Dense>
 #include <string>
 #include <vector>
+
+#include <Eigen/Dense>
 
 namespace slung {
 
