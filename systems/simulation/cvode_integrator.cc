@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/string_format.h"
+#include "systems/simulation/serial_vector_kernels.h"
 #include "systems/simulation/simulation_error.h"
 
 namespace slung {
@@ -138,6 +139,9 @@ CvodeIntegrator::CvodeIntegrator(const System& system, Context* context, CvodeOp
   // CVODE's vectors are clones of y: with the fused operations a linear combination is one
   // pass over the vector instead of a scale and a sum per term (the same arithmetic).
   Check(N_VEnableFusedOps_Serial(s.y, SUNTRUE), "N_VEnableFusedOps_Serial");
+  // The same kernels built optimised (bit-for-bit the same results); CVODE's and the fixed-point
+  // solver's work vectors are clones of y and inherit them.
+  UseOptimizedSerialKernels(s.y);
   const auto x = context->get_continuous_state();
   std::copy(x.data(), x.data() + n, N_VGetArrayPointer(s.y));
   const bool adams = options.method == CvodeOptions::Method::kAdams;

@@ -2,11 +2,17 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
 
 #include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
 
 #include "systems/framework/diagram_builder.h"
 #include "systems/primitives/gain.h"
+#include "systems/simulation/serial_vector_kernels.h"
 #include "systems/simulation/simulator.h"
 #include "tests/common/test_systems.h"
 
@@ -24,6 +30,132 @@ std::unique_ptr<Diagram> HarmonicOscillator(double omega, double x0, double v0) 
   builder.Connect(spring->get_output_port(), velocity->get_input_port());
   builder.ExportOutput(position->get_output_port(), "x");
   return builder.Build("oscillator");
+}
+
+// Owns a SUNDIALS context and serial vectors of one length; `fast` carries the optimised
+// kernels, `plain` SUNDIALS' own.
+class SerialVectors {
+ public:
+  explicit SerialVectors(int n) : n_(n) {
+    SUNContext_Create(nullptr, &context_);
+    template_ = N_VNew_Serial(n, context_);
+    N_VEnableFusedOps_Serial(template_, SUNTRUE);
+    UseOptimizedSerialKernels(template_);
+  }
+  ~SerialVectors() {
+    for (N_Vector v : owned_) N_VDestroy(v);
+    N_VDestroy(template_);
+    SUNContext_Free(&context_);
+  }
+  // A clone (inheriting the optimised kernels) filled with values of mixed sign and magnitude,
+  // some exactly zero.
+  N_Vector Random(std::mt19937* rng) {
+    N_Vector v = N_VClone(template_);
+    owned_.push_back(v);
+    std::uniform_real_distribution<double> u(-3.0, 3.0);
+    for (int i = 0; i < n_; ++i) NV_Ith_S(v, i) = i % 7 == 3 ? 0.0 : std::ldexp(u(*rng), i % 9 - 4);
+    return v;
+  }
+  N_Vector Copy(N_Vector v) {
+    N_Vector c = N_VClone(template_);
+    owned_.push_back(c);
+    std::memcpy(NV_DATA_S(c), NV_DATA_S(v), sizeof(double) * n_);
+    return c;
+  }
+
+ private:
+  int n_;
+  SUNContext context_ = nullptr;
+  N_Vector template_ = nullptr;
+  std::vector<N_Vector> owned_;
+};
+
+bool BitwiseEqual(N_Vector a, N_Vector b) {
+  return std::memcmp(NV_DATA_S(a), NV_DATA_S(b), sizeof(double) * NV_LENGTH_S(a)) == 0;
+}
+
+// The optimised kernels give the bits SUNDIALS' own give, in every special case of the
+// coefficients (±1, equal, opposite) and of aliasing (result in place of an operand).
+TEST(SerialVectorKernelsTest, BitwiseEqualToSundialsKernels) {
+  std::mt19937 rng(7);
+  SerialVectors vectors(23);
+  const double coefficients[] = {1.0, -1.0, 0.0, 0.37, -0.37, 2.5, 1.0 / 3.0};
+  for (double a : coefficients) {
+    for (double b : coefficients) {
+      N_Vector x = vectors.Random(&rng), y = vectors.Random(&rng);
+      N_Vector z1 = vectors.Random(&rng), z2 = vectors.Random(&rng);
+      N_VLinearSum(a, x, b, y, z1);  // through the vector's (optimised) operations
+      N_VLinearSum_Serial(a, x, b, y, z2);
+      EXPECT_TRUE(BitwiseEqual(z1, z2)) << a << " " << b;
+      N_Vector y1 = vectors.Copy(y), y2 = vectors.Copy(y);
+      N_VLinearSum(a, x, b, y1, y1);
+      N_VLinearSum_Serial(a, x, b, y2, y2);
+      EXPECT_TRUE(BitwiseEqual(y1, y2)) << "in place of y: " << a << " " << b;
+      N_Vector x1 = vectors.Copy(x), x2 = vectors.Copy(x);
+      N_VLinearSum(a, x1, b, y, x1);
+      N_VLinearSum_Serial(a, x2, b, y, x2);
+      EXPECT_TRUE(BitwiseEqual(x1, x2)) << "in place of x: " << a << " " << b;
+    }
+    N_Vector x = vectors.Random(&rng), z1 = vectors.Random(&rng), z2 = vectors.Random(&rng);
+    N_VScale(a, x, z1);
+    N_VScale_Serial(a, x, z2);
+    EXPECT_TRUE(BitwiseEqual(z1, z2));
+    N_Vector x1 = vectors.Copy(x), x2 = vectors.Copy(x);
+    N_VScale(a, x1, x1);
+    N_VScale_Serial(a, x2, x2);
+    EXPECT_TRUE(BitwiseEqual(x1, x2));
+    N_VAddConst(x, a, z1);
+    N_VAddConst_Serial(x, a, z2);
+    EXPECT_TRUE(BitwiseEqual(z1, z2));
+    N_VConst(a, z1);
+    N_VConst_Serial(a, z2);
+    EXPECT_TRUE(BitwiseEqual(z1, z2));
+    N_VCompare(std::abs(a), x, z1);
+    N_VCompare_Serial(std::abs(a), x, z2);
+    EXPECT_TRUE(BitwiseEqual(z1, z2));
+  }
+  N_Vector x = vectors.Random(&rng), w = vectors.Random(&rng), y = vectors.Random(&rng);
+  N_Vector z1 = vectors.Random(&rng), z2 = vectors.Random(&rng);
+  EXPECT_EQ(N_VWrmsNorm(x, w), N_VWrmsNorm_Serial(x, w));
+  EXPECT_EQ(N_VMaxNorm(x), N_VMaxNorm_Serial(x));
+  EXPECT_EQ(N_VMin(x), N_VMin_Serial(x));
+  N_VProd(x, y, z1);
+  N_VProd_Serial(x, y, z2);
+  EXPECT_TRUE(BitwiseEqual(z1, z2));
+  N_VAbs(x, z1);
+  N_VAbs_Serial(x, z2);
+  EXPECT_TRUE(BitwiseEqual(z1, z2));
+  N_VInv(w, z1);
+  N_VInv_Serial(w, z2);
+  EXPECT_TRUE(BitwiseEqual(z1, z2));
+  // The fused operations, with and without the result in place of the first operand.
+  for (int nvec = 1; nvec <= 5; ++nvec) {
+    std::vector<double> c = {1.0, 0.25, -1.0, 3.0, -0.125};
+    for (double c0 : {1.0, 0.7}) {
+      c[0] = c0;
+      std::vector<N_Vector> xs1, xs2, ys1, ys2, zs1, zs2;
+      for (int i = 0; i < nvec; ++i) {
+        xs1.push_back(vectors.Random(&rng));
+        xs2.push_back(vectors.Copy(xs1.back()));
+        ys1.push_back(vectors.Random(&rng));
+        ys2.push_back(vectors.Copy(ys1.back()));
+        zs1.push_back(vectors.Random(&rng));
+        zs2.push_back(vectors.Random(&rng));
+      }
+      N_VLinearCombination(nvec, c.data(), xs1.data(), zs1[0]);
+      N_VLinearCombination_Serial(nvec, c.data(), xs1.data(), zs2[0]);
+      EXPECT_TRUE(BitwiseEqual(zs1[0], zs2[0])) << nvec;
+      N_VLinearCombination(nvec, c.data(), xs1.data(), xs1[0]);
+      N_VLinearCombination_Serial(nvec, c.data(), xs2.data(), xs2[0]);
+      EXPECT_TRUE(BitwiseEqual(xs1[0], xs2[0])) << nvec;
+      N_VScaleAddMulti(nvec, c.data(), x, ys1.data(), zs1.data());
+      N_VScaleAddMulti_Serial(nvec, c.data(), x, ys1.data(), zs2.data());
+      for (int i = 0; i < nvec; ++i) EXPECT_TRUE(BitwiseEqual(zs1[i], zs2[i])) << nvec;
+      N_VScaleAddMulti(nvec, c.data(), x, ys1.data(), ys1.data());
+      N_VScaleAddMulti_Serial(nvec, c.data(), x, ys2.data(), ys2.data());
+      for (int i = 0; i < nvec; ++i) EXPECT_TRUE(BitwiseEqual(ys1[i], ys2[i])) << nvec;
+    }
+  }
 }
 
 class CvodeMethodTest : public ::testing::TestWithParam<SimulatorConfig::Integrator> {};
