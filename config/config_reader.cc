@@ -63,6 +63,9 @@ namespace {
 // slung needs are refused before anything is read.
 constexpr int kMaxDepth = 32;
 constexpr long kMaxNodes = 1000000;
+// Keys are names; a longer or unprintable one would also not survive being written back
+// (yaml-cpp escapes control characters, and a plain key may not exceed 1024 characters).
+constexpr size_t kMaxKeyLength = 128;
 
 // 1-based line of byte `offset` of `text`.
 long LineAt(const std::string& text, size_t offset) {
@@ -136,7 +139,17 @@ void CheckTree(const YAML::Node& node, const std::string& source, int depth, lon
                          : key.IsMap()    ? "a mapping"
                                           : "nothing"));
     }
-    const auto [first, inserted] = seen.emplace(key.Scalar(), key);
+    const std::string& name = key.Scalar();
+    const bool printable = std::none_of(name.begin(), name.end(), [](char c) {
+      return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+    });
+    if (name.size() > kMaxKeyLength || !printable) {
+      throw ConfigError(source + ": " + LineOf(key) + ": expected a key name of at most " +
+                        std::to_string(kMaxKeyLength) + " printable characters, got " +
+                        (printable ? std::to_string(name.size()) + " characters"
+                                   : "a control character"));
+    }
+    const auto [first, inserted] = seen.emplace(name, key);
     if (!inserted) {
       throw ConfigError(source + ": " + LineOf(key) + ": key '" + key.Scalar() +
                         "' given twice in one mapping (first at " + LineOf(first->second) + ")");

@@ -63,6 +63,25 @@ TEST(ConfigReaderTest, RefusesKeysThatAreNotNames) {
   EXPECT_THAT(ErrorOf("overrides: {[a]: 5}\n"), HasSubstr("got a list"));
 }
 
+// Found by the fuzzer (simulate): a key of control characters passed, was written back by the
+// --set merge with each one escaped, and the longer text no longer parsed (an uncaught yaml-cpp
+// exception). Keys are names: printable and at most 128 characters.
+TEST(ConfigReaderTest, RefusesKeysThatAreTooLongOrUnprintable) {
+  EXPECT_THAT(ErrorOf("controller:\n  gain\x13\x13x: 1\n"),
+              HasSubstr("f.yaml: line 2: expected a key name of at most 128 printable "
+                        "characters, got a control character"));
+  const auto key_of = [](size_t length) {
+    std::string text(length, 'k');
+    text.append(": 1\n");
+    return text;
+  };
+  EXPECT_THAT(ErrorOf(key_of(130)),
+              HasSubstr("line 1: expected a key name of at most 128 printable characters, got "
+                        "130 characters"));
+  EXPECT_EQ(ErrorOf(key_of(128)), "");
+  EXPECT_EQ(ErrorOf("\"caf\xc3\xa9\": 1\n"), "");  // UTF-8 beyond ASCII is printable
+}
+
 TEST(ConfigReaderTest, RefusesInvalidUtf8AndKeepsValidUtf8) {
   EXPECT_THAT(ErrorOf("name: ok\nname2: \"caf\xe9\"\n"),
               HasSubstr("f.yaml: line 2: invalid UTF-8 (byte 21)"));
