@@ -1,5 +1,6 @@
 #include "config/scenario_overlay.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "config/config_error.h"
@@ -92,6 +93,10 @@ ScenarioOverlay::ScenarioOverlay(const std::string& scenario_text, const std::st
   }
   SetAll(root, overrides, overrides_source);
   base_text_ = EmitYaml(root);
+  // The overrides reach the tree unchecked (a --set value may be a mapping with keys of its
+  // own): the merged text passes the front door too, so that what cannot be read back is a
+  // configuration error.
+  ConfigReader::Parse(base_text_, overrides_source);
   base_tree_ =
       std::make_shared<const ConfigReader::Node>(ConfigReader::Node{YAML::Load(base_text_)});
 }
@@ -145,9 +150,19 @@ ScenarioOverlay::Values ParseSetArguments(const std::vector<std::string>& sets) 
     }
     const size_t equals = set.find('=');
     if (equals == std::string::npos || equals == 0) {
-      throw ConfigError("--set '" + set +
+      throw ConfigError("--set '" + Printable(set) +
                         "': expected KEY=VALUE with a dotted scenario key, e.g. --set "
                         "payload.mass=1.2");
+    }
+    for (const std::string& part : SplitKey(set.substr(0, equals))) {
+      const bool printable = std::none_of(part.begin(), part.end(), [](char c) {
+        return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+      });
+      if (part.empty() || part.size() > 128 || !printable) {
+        throw ConfigError("--set '" + Printable(set) +
+                          "': expected KEY=VALUE with KEY a dotted name of printable "
+                          "characters, at most 128 between dots");
+      }
     }
     std::string value = set.substr(equals + 1);
     if (value.empty()) value = "''";  // "key=" sets the empty string, not null

@@ -82,6 +82,30 @@ TEST(ScenarioOverlayTest, MalformedScenarioNamesTheFile) {
   }
 }
 
+// Found by the fuzzer (simulate): keys with control characters, in the --set key or inside a
+// mapping given as its value, were written back escaped into a text that no longer parsed.
+TEST(ScenarioOverlayTest, RefusesUnprintableKeysInSets) {
+  try {
+    ParseSetArguments({"pay\x01load.mass=1"});
+    ADD_FAILURE() << "a control character in a --set key was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--set 'pay\\x01load.mass=1': expected KEY=VALUE with KEY "
+                                    "a dotted name of printable characters"));
+  }
+  EXPECT_THROW(ParseSetArguments({"payload..mass=1"}), ConfigError);
+  std::string long_key(129, 'k');
+  long_key.append("=1");
+  EXPECT_THROW(ParseSetArguments({long_key}), ConfigError);
+  const std::string map_value = "wind={mean: [1, 0, 0], \"a\\x13b\": 2}";
+  try {
+    ScenarioOverlay(kScenario, "dir/s.yaml", ParseSetArguments({map_value}), "--set");
+    ADD_FAILURE() << "a control character in a key of a --set mapping was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--set: line"));
+    EXPECT_THAT(e.what(), HasSubstr("got a control character"));
+  }
+}
+
 // `slung simulate DIR --set …` once read a directory as an empty scenario and flew the defaults.
 TEST(ScenarioOverlayTest, RefusesADirectoryWithSets) {
   const std::string dir = ::testing::TempDir() + "/overlay-directory";
