@@ -112,15 +112,21 @@ TEST(BuildClosedLoopTest, SmcShaperOnTheClosedLoopSwingModeRemovesTheRingingAfte
   EXPECT_LT(shaped.residual, 0.4 * unshaped.residual);
 }
 
-// A flight with the metrics-only log takes the same steps as with the full log and its log
-// holds the full log's columns of the same names, bit for bit, so its metrics are the same.
-TEST(BuildClosedLoopTest, MetricsLogHoldsTheFullLogsColumnsAndTheSameSteps) {
+// A 3-s set-point flight with a mass estimate far from the payload's, so that every channel moves.
+Scenario ShortSetPointFlight() {
   Scenario s;
   s.gain_schedule = std::make_shared<PaperGainSchedule>();
   s.vehicle.payload_mass = 0.7;
   s.initial_mass_estimate = 0.2;
   s.trajectory.set_point = Eigen::Vector3d(0.5, -0.5, 0.5);
   s.duration = 3.0;
+  return s;
+}
+
+// A flight with the metrics-only log takes the same steps as with the full log and its log
+// holds the full log's columns of the same names, bit for bit, so its metrics are the same.
+TEST(BuildClosedLoopTest, MetricsLogHoldsTheFullLogsColumnsAndTheSameSteps) {
+  Scenario s = ShortSetPointFlight();
   const FlightResult full = RunScenario(s, FlightLog::kFull);
   const FlightResult lean = RunScenario(s, FlightLog::kMetrics);
   EXPECT_EQ(lean.statistics.steps, full.statistics.steps);
@@ -140,12 +146,7 @@ TEST(BuildClosedLoopTest, MetricsLogHoldsTheFullLogsColumnsAndTheSameSteps) {
 // payload change in the middle included), and the pieces' summary columns give the same
 // summary and warnings.
 TEST(BuildClosedLoopTest, StreamedFlightHandsOnTheFullLogInPieces) {
-  Scenario s;
-  s.gain_schedule = std::make_shared<PaperGainSchedule>();
-  s.vehicle.payload_mass = 0.7;
-  s.initial_mass_estimate = 0.2;
-  s.trajectory.set_point = Eigen::Vector3d(0.5, -0.5, 0.5);
-  s.duration = 3.0;
+  Scenario s = ShortSetPointFlight();
   s.payload_changes.push_back({1.234, 0.4, false});
   const FlightResult whole = RunScenario(s);
   std::vector<int> sizes;
