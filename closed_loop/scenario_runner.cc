@@ -33,14 +33,10 @@ FlightResult Fly(const Scenario& scenario, ClosedLoop& loop,
   Simulator simulator(*loop.diagram, nullptr, scenario.integrator);
   reserve(simulator);
   CableEventLog cable(*loop.diagram, *loop.plant);
-  if (monitor) {
-    simulator.set_monitor([&cable, &monitor](const Context& root) {
-      cable.Record(root);
-      monitor(root);
-    });
-  } else {
-    simulator.set_monitor([&cable](const Context& root) { cable.Record(root); });
-  }
+  simulator.set_monitor([&cable, &monitor](const Context& root) {
+    cable.Record(root);
+    if (monitor) monitor(root);
+  });
   nlohmann::json releases = nlohmann::json::array();
   for (const Scenario::PayloadChange& change : scenario.payload_changes) {
     simulator.AdvanceTo(change.time);

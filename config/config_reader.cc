@@ -63,9 +63,6 @@ namespace {
 // slung needs are refused before anything is read.
 constexpr int kMaxDepth = 32;
 constexpr long kMaxNodes = 1000000;
-// Keys are names; a longer or unprintable one would also not survive being written back
-// (yaml-cpp escapes control characters, and a plain key may not exceed 1024 characters).
-constexpr size_t kMaxKeyLength = 128;
 
 // 1-based line of byte `offset` of `text`.
 long LineAt(const std::string& text, size_t offset) {
@@ -140,14 +137,12 @@ void CheckTree(const YAML::Node& node, const std::string& source, int depth, lon
                                           : "nothing"));
     }
     const std::string& name = key.Scalar();
-    const bool printable = std::none_of(name.begin(), name.end(), [](char c) {
-      return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
-    });
-    if (name.size() > kMaxKeyLength || !printable) {
-      throw ConfigError(source + ": " + LineOf(key) + ": expected a key name of at most " +
-                        std::to_string(kMaxKeyLength) + " printable characters, got " +
-                        (printable ? std::to_string(name.size()) + " characters"
-                                   : "a control character"));
+    const bool printable = !ConfigReader::HasControlCharacter(name);
+    if (name.size() > ConfigReader::kMaxKeyLength || !printable) {
+      throw ConfigError(
+          source + ": " + LineOf(key) + ": expected a key name of at most " +
+          std::to_string(ConfigReader::kMaxKeyLength) + " printable characters, got " +
+          (printable ? std::to_string(name.size()) + " characters" : "a control character"));
     }
     const auto [first, inserted] = seen.emplace(name, key);
     if (!inserted) {
@@ -208,6 +203,11 @@ std::string ConfigReader::ReadText(const std::string& path, const std::string& w
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+bool ConfigReader::HasControlCharacter(const std::string& name) {
+  return std::any_of(name.begin(), name.end(),
+                     [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
 }
 
 ConfigReader ConfigReader::Load(const std::string& path, const std::string& what) {

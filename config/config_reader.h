@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cstddef>
 #include <limits>
 #include <memory>
 #include <string>
@@ -25,6 +26,12 @@ class ConfigReader {
   /// The bytes of the configuration file `path`; throws ConfigError naming `path` for a
   /// directory, a missing or unreadable file, or a read error.
   static std::string ReadText(const std::string& path, const std::string& what = "the file");
+
+  /// Keys are names of at most kMaxKeyLength bytes with no control character: a longer or
+  /// unprintable one would not survive being written back (yaml-cpp escapes control
+  /// characters, and a plain key may not exceed 1024 characters).
+  static constexpr size_t kMaxKeyLength = 128;
+  static bool HasControlCharacter(const std::string& name);
   /// Parses YAML text (for tests and inline configs); `source` names it in messages.
   static ConfigReader Parse(const std::string& text, const std::string& source);
 

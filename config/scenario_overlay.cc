@@ -1,6 +1,5 @@
 #include "config/scenario_overlay.h"
 
-#include <algorithm>
 #include <filesystem>
 
 #include "config/config_error.h"
@@ -155,10 +154,8 @@ ScenarioOverlay::Values ParseSetArguments(const std::vector<std::string>& sets) 
                         "payload.mass=1.2");
     }
     for (const std::string& part : SplitKey(set.substr(0, equals))) {
-      const bool printable = std::none_of(part.begin(), part.end(), [](char c) {
-        return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
-      });
-      if (part.empty() || part.size() > 128 || !printable) {
+      if (part.empty() || part.size() > ConfigReader::kMaxKeyLength ||
+          ConfigReader::HasControlCharacter(part)) {
         throw ConfigError("--set '" + Printable(set) +
                           "': expected KEY=VALUE with KEY a dotted name of printable "
                           "characters, at most 128 between dots");

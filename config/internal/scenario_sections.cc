@@ -28,26 +28,20 @@ double GetAutoDouble(const ConfigReader& r, const std::string& key, double fallb
 }
 
 // The schedule in the file at `path`, parsed once per distinct file text: a sweep's thousand
-// flights name the same one or two files. A read that fails leaves the message to
-// LoadGainSchedule; schedules are immutable, so flights on other threads share one.
+// flights name the same one or two files. Schedules are immutable, so flights on other
+// threads share one.
 std::shared_ptr<const GainSchedule> LoadGainScheduleOnce(const std::string& path) {
-  std::string text;
-  try {
-    text = ConfigReader::ReadText(path, "gain schedule file");
-  } catch (const ConfigError&) {
-  }
+  std::string text = ConfigReader::ReadText(path, "gain schedule file");
   static std::mutex mutex;
   static std::map<std::string, std::pair<std::string, std::shared_ptr<const GainSchedule>>> cache;
-  if (!text.empty()) {
+  {
     std::lock_guard<std::mutex> lock(mutex);
     const auto it = cache.find(path);
     if (it != cache.end() && it->second.first == text) return it->second.second;
   }
-  std::shared_ptr<const GainSchedule> schedule = LoadGainSchedule(path);
-  if (!text.empty()) {
-    std::lock_guard<std::mutex> lock(mutex);
-    cache[path] = {std::move(text), schedule};
-  }
+  std::shared_ptr<const GainSchedule> schedule = ParseGainSchedule(text, path);
+  std::lock_guard<std::mutex> lock(mutex);
+  cache[path] = {std::move(text), schedule};
   return schedule;
 }
 
