@@ -15,26 +15,25 @@ double TimeAbsSameSign(double ta, double tb, double a, double b) {
   return (tb - ta) * (std::abs(a) * (2.0 * ta + tb) + std::abs(b) * (ta + 2.0 * tb)) / 6.0;
 }
 
+bool SignChange(double a, double b) { return (a < 0.0 && b > 0.0) || (a > 0.0 && b < 0.0); }
+
 // Exact integral of f(t, x(t)) over one segment on which x is linear from a (at ta) to b (tb).
-double SegmentIntegral(double ta, double tb, double a, double b, Integrand integrand) {
+template <Integrand kIntegrand>
+double SegmentIntegral(double ta, double tb, double a, double b) {
   const double h = tb - ta;
   if (h <= 0.0) return 0.0;
-  const bool sign_change = (a < 0.0 && b > 0.0) || (a > 0.0 && b < 0.0);
-  switch (integrand) {
-    case Integrand::kValue:
-      return 0.5 * h * (a + b);
-    case Integrand::kAbs:
-      if (!sign_change) return 0.5 * h * (std::abs(a) + std::abs(b));
-      return 0.5 * h * (a * a + b * b) / (std::abs(a) + std::abs(b));
-    case Integrand::kSquare:
-      return h * (a * a + a * b + b * b) / 3.0;
-    case Integrand::kTimeAbs: {
-      if (!sign_change) return TimeAbsSameSign(ta, tb, a, b);
-      const double tc = ta + h * std::abs(a) / (std::abs(a) + std::abs(b));
-      return TimeAbsSameSign(ta, tc, a, 0.0) + TimeAbsSameSign(tc, tb, 0.0, b);
-    }
+  if constexpr (kIntegrand == Integrand::kValue) {
+    return 0.5 * h * (a + b);
+  } else if constexpr (kIntegrand == Integrand::kAbs) {
+    if (!SignChange(a, b)) return 0.5 * h * (std::abs(a) + std::abs(b));
+    return 0.5 * h * (a * a + b * b) / (std::abs(a) + std::abs(b));
+  } else if constexpr (kIntegrand == Integrand::kSquare) {
+    return h * (a * a + a * b + b * b) / 3.0;
+  } else {
+    if (!SignChange(a, b)) return TimeAbsSameSign(ta, tb, a, b);
+    const double tc = ta + h * std::abs(a) / (std::abs(a) + std::abs(b));
+    return TimeAbsSameSign(ta, tc, a, 0.0) + TimeAbsSameSign(tc, tb, 0.0, b);
   }
-  return 0.0;
 }
 
 double Lerp(double ta, double tb, double a, double b, double t) {
@@ -121,10 +120,13 @@ double Trapezoid(const std::vector<double>& t, const Eigen::Ref<const Eigen::Vec
   return sum;
 }
 
-double IntegrateSamplesBetween(const std::vector<double>& t,
-                               const Eigen::Ref<const Eigen::VectorXd>& x, Integrand integrand,
-                               double t_begin, double t_end) {
-  CheckSizes(t, x, "IntegrateSamples");
+namespace {
+
+// The sum over the samples' segments clipped to [t_begin, t_end], for one integrand: the
+// metrics call this for every channel of every flight of a sweep.
+template <Integrand kIntegrand>
+double SumSegments(const std::vector<double>& t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                   double t_begin, double t_end) {
   double sum = 0.0;
   for (size_t k = 0; k + 1 < t.size(); ++k) {
     const double ta = t[k];
@@ -134,9 +136,28 @@ double IntegrateSamplesBetween(const std::vector<double>& t,
     if (!(hi > lo)) continue;
     const double a = lo == ta ? x[k] : Lerp(ta, tb, x[k], x[k + 1], lo);
     const double b = hi == tb ? x[k + 1] : Lerp(ta, tb, x[k], x[k + 1], hi);
-    sum += SegmentIntegral(lo, hi, a, b, integrand);
+    sum += SegmentIntegral<kIntegrand>(lo, hi, a, b);
   }
   return sum;
+}
+
+}  // namespace
+
+double IntegrateSamplesBetween(const std::vector<double>& t,
+                               const Eigen::Ref<const Eigen::VectorXd>& x, Integrand integrand,
+                               double t_begin, double t_end) {
+  CheckSizes(t, x, "IntegrateSamples");
+  switch (integrand) {
+    case Integrand::kValue:
+      return SumSegments<Integrand::kValue>(t, x, t_begin, t_end);
+    case Integrand::kAbs:
+      return SumSegments<Integrand::kAbs>(t, x, t_begin, t_end);
+    case Integrand::kSquare:
+      return SumSegments<Integrand::kSquare>(t, x, t_begin, t_end);
+    case Integrand::kTimeAbs:
+      return SumSegments<Integrand::kTimeAbs>(t, x, t_begin, t_end);
+  }
+  return 0.0;
 }
 
 double IntegrateSamples(const std::vector<double>& t, const Eigen::Ref<const Eigen::VectorXd>& x,

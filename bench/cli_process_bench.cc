@@ -6,6 +6,9 @@
 // without a log (the BM_HelixFlightDiagram work of helix_flight_bench), measured in the same
 // run, and the process's peak resident memory; `cpu_vs_integration` is the same ratio in CPU
 // time (user + system of the process, the flight's own CPU time), steadier on a busy machine.
+// BM_SimulateParts splits a simulate into its two halves in this process, in CPU time: the
+// flight with its 100-Hz log of every trajectory.csv channel, and formatting that log as
+// trajectory.csv text, each over the integration alone.
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
 #include <spawn.h>
@@ -21,7 +24,9 @@
 #include <string>
 #include <vector>
 
+#include "analysis/time_series_csv.h"
 #include "closed_loop/closed_loop.h"
+#include "closed_loop/scenario_runner.h"
 #include "config/scenario.h"
 #include "slung_source_paths.h"
 #include "systems/simulation/simulator.h"
@@ -148,6 +153,33 @@ void BM_SlungSimulateHelix(benchmark::State& state, double duration) {
   std::filesystem::remove_all(out);
 }
 
+void BM_SimulateParts(benchmark::State& state, double duration) {
+  const Integration integration = IntegrationTime(duration);
+  Scenario s = LoadScenario(kHelix);
+  s.duration = duration;
+  double flight_cpu = 0.0, format_cpu = 0.0;
+  size_t bytes = 0;
+  for (auto _ : state) {
+    const double t0 = ProcessCpuSeconds();
+    const FlightResult result = RunScenario(s, FlightLog::kFull);
+    const double t1 = ProcessCpuSeconds();
+    const std::string csv = FormatCsv(result.log);
+    const double t2 = ProcessCpuSeconds();
+    benchmark::DoNotOptimize(csv.data());
+    flight_cpu += t1 - t0;
+    format_cpu += t2 - t1;
+    bytes = csv.size();
+    state.SetIterationTime(t2 - t0);
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["integration_ms"] = 1e3 * integration.cpu;
+  state.counters["logged_flight_ms"] = 1e3 * flight_cpu / n;
+  state.counters["format_ms"] = 1e3 * format_cpu / n;
+  state.counters["logged_vs_integration"] = flight_cpu / n / integration.cpu;
+  state.counters["format_vs_integration"] = format_cpu / n / integration.cpu;
+  state.counters["csv_MB"] = bytes / 1e6;
+}
+
 void BM_SweepPerFlight(benchmark::State& state) {
   constexpr int kFlights = 1000;  // examples/sweeps/p2p-monte-carlo.yaml
   std::vector<ProcessRun> runs;
@@ -173,6 +205,18 @@ BENCHMARK_CAPTURE(BM_SlungSimulateHelix, 200s, 200.0)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 BENCHMARK_CAPTURE(BM_SlungSimulateHelix, 2000s, 2000.0)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_SimulateParts, 20s, 20.0)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10);
+BENCHMARK_CAPTURE(BM_SimulateParts, 200s, 200.0)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_SimulateParts, 2000s, 2000.0)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string_view>
 
 #include "config/design_config.h"
 #include "config/scenario.h"
@@ -11,9 +12,12 @@
 namespace slung {
 namespace {
 
-std::string SectionOf(const std::string& path) {
-  const size_t dot = path.rfind('.');
-  return dot == std::string::npos ? "" : path.substr(0, dot);
+// Whether `path` is a direct key of `section` ("" for the top level). Without building the
+// section's name: a scenario is read section by section, each pass over the whole table.
+bool InSection(const char* path, const std::string& section) {
+  const std::string_view p(path);
+  const size_t dot = p.rfind('.');
+  return dot == std::string_view::npos ? section.empty() : p.substr(0, dot) == section;
 }
 
 std::string LeafOf(const std::string& path) { return path.substr(path.rfind('.') + 1); }
@@ -156,17 +160,17 @@ class Keys {
   // reads, in that order, since a custom key may depend on the others.
   void ReadValues(const ConfigReader& r, const std::string& section, Config* c) const {
     for (const Key& k : table_) {
-      if (k.kind != Kind::kCustom && SectionOf(k.path) == section) ReadPlain(k, r, c);
+      if (k.kind != Kind::kCustom && InSection(k.path, section)) ReadPlain(k, r, c);
     }
     for (const Key& k : table_) {
-      if (k.kind != Kind::kSection || SectionOf(k.path) != section || !r.Has(LeafOf(k.path))) {
+      if (k.kind != Kind::kSection || !InSection(k.path, section) || !r.Has(LeafOf(k.path))) {
         continue;
       }
       k.flag(*c) = true;
       ReadSubtree(r.Child(LeafOf(k.path)), k.path, c);
     }
     for (const Key& k : table_) {
-      if (k.read != nullptr && SectionOf(k.path) == section) k.read(r, base_, c);
+      if (k.read != nullptr && InSection(k.path, section)) k.read(r, base_, c);
     }
   }
 
@@ -174,13 +178,13 @@ class Keys {
   // apply, then the checks, then the optional sections' own.
   void CheckValues(const ConfigReader& r, const std::string& section, const Config& c) const {
     for (const Key& k : table_) {
-      if (SectionOf(k.path) != section) continue;
+      if (!InSection(k.path, section)) continue;
       const std::string leaf = LeafOf(k.path);
       if (k.applies != nullptr && !k.applies(c) && r.Has(leaf)) r.Fail(leaf, k.unused_message);
       if (k.check != nullptr) k.check(r, leaf, c);
     }
     for (const Key& k : table_) {
-      if (k.kind == Kind::kSection && SectionOf(k.path) == section && r.Has(LeafOf(k.path))) {
+      if (k.kind == Kind::kSection && InSection(k.path, section) && r.Has(LeafOf(k.path))) {
         CheckSubtree(r.Child(LeafOf(k.path)), k.path, c);
       }
     }
@@ -222,9 +226,21 @@ std::string key::RangeText(const ConfigKey<Config>& k) {
 
 template <class Config>
 std::vector<std::string> SectionKeys(const KeyTable<Config>& table, const std::string& section) {
-  std::vector<std::string> paths;
-  for (const ConfigKey<Config>& k : table) paths.emplace_back(k.path);
-  return ChildNames(paths, section);
+  // ChildNames over the table's paths, without copying them.
+  std::vector<std::string> names;
+  for (const ConfigKey<Config>& k : table) {
+    std::string_view rest(k.path);
+    if (!section.empty()) {
+      if (rest.size() <= section.size() || rest.compare(0, section.size(), section) != 0 ||
+          rest[section.size()] != '.') {
+        continue;
+      }
+      rest.remove_prefix(section.size() + 1);
+    }
+    rest = rest.substr(0, rest.find('.'));
+    if (std::find(names.begin(), names.end(), rest) == names.end()) names.emplace_back(rest);
+  }
+  return names;
 }
 
 template <class Config>

@@ -135,13 +135,14 @@ CvodeIntegrator::CvodeIntegrator(const System& system, Context* context, CvodeOp
   Impl& s = *impl_;
   if (SUNContext_Create(nullptr, &s.sunctx) != 0) throw std::runtime_error("SUNContext_Create");
   s.y = N_VNew_Serial(n, s.sunctx);
-  s.y_out = N_VNew_Serial(n, s.sunctx);
   // CVODE's vectors are clones of y: with the fused operations a linear combination is one
   // pass over the vector instead of a scale and a sum per term (the same arithmetic).
   Check(N_VEnableFusedOps_Serial(s.y, SUNTRUE), "N_VEnableFusedOps_Serial");
   // The same kernels built optimised (bit-for-bit the same results); CVODE's and the fixed-point
   // solver's work vectors are clones of y and inherit them.
   UseOptimizedSerialKernels(s.y);
+  // The interpolation target too: CVodeGetDky's linear combination dispatches on it.
+  s.y_out = N_VClone(s.y);
   const auto x = context->get_continuous_state();
   std::copy(x.data(), x.data() + n, N_VGetArrayPointer(s.y));
   const bool adams = options.method == CvodeOptions::Method::kAdams;
