@@ -7,8 +7,8 @@
 // run, and the process's peak resident memory; `cpu_vs_integration` is the same ratio in CPU
 // time (user + system of the process, the flight's own CPU time), steadier on a busy machine.
 // BM_SimulateParts splits a simulate into its two halves in this process, in CPU time: the
-// flight with its 100-Hz log of every trajectory.csv channel, and formatting that log as
-// trajectory.csv text, each over the integration alone.
+// flight with its 100-Hz log of every trajectory.csv channel, and writing that log as
+// trajectory.csv (formatting and the file), each over the integration alone.
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
 #include <spawn.h>
@@ -157,26 +157,28 @@ void BM_SimulateParts(benchmark::State& state, double duration) {
   const Integration integration = IntegrationTime(duration);
   Scenario s = LoadScenario(kHelix);
   s.duration = duration;
+  const std::string out = ScratchDirectory("parts");
+  std::filesystem::create_directories(out);
+  const std::string csv = out + "/trajectory.csv";
   double flight_cpu = 0.0, format_cpu = 0.0;
-  size_t bytes = 0;
   for (auto _ : state) {
     const double t0 = ProcessCpuSeconds();
     const FlightResult result = RunScenario(s, FlightLog::kFull);
     const double t1 = ProcessCpuSeconds();
-    const std::string csv = FormatCsv(result.log);
+    WriteCsv(csv, result.log);  // as `slung simulate` writes it: one reused buffer, staged file
     const double t2 = ProcessCpuSeconds();
-    benchmark::DoNotOptimize(csv.data());
     flight_cpu += t1 - t0;
     format_cpu += t2 - t1;
-    bytes = csv.size();
     state.SetIterationTime(t2 - t0);
   }
+  const double bytes = static_cast<double>(std::filesystem::file_size(csv));
+  std::filesystem::remove_all(out);
   const double n = static_cast<double>(state.iterations());
   state.counters["integration_ms"] = 1e3 * integration.cpu;
   state.counters["logged_flight_ms"] = 1e3 * flight_cpu / n;
-  state.counters["format_ms"] = 1e3 * format_cpu / n;
+  state.counters["write_csv_ms"] = 1e3 * format_cpu / n;
   state.counters["logged_vs_integration"] = flight_cpu / n / integration.cpu;
-  state.counters["format_vs_integration"] = format_cpu / n / integration.cpu;
+  state.counters["write_csv_vs_integration"] = format_cpu / n / integration.cpu;
   state.counters["csv_MB"] = bytes / 1e6;
 }
 
