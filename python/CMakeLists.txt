@@ -51,6 +51,17 @@ install(FILES ${SLUNG_PYTHON_FILES} DESTINATION ${SLUNG_PYTHON_INSTALL_DIR}/slun
 if(SLUNG_BUILD_TESTS)
   set(slung_py_env "PYTHONPATH=${SLUNG_PYTHON_DIR}" "MPLBACKEND=Agg"
       "SLUNG_CLI=$<TARGET_FILE:slung_cli>" "SLUNG_TEST_OUT=${PROJECT_BINARY_DIR}/python-test-out")
+  if(SLUNG_SANITIZE)
+    # An instrumented module in the uninstrumented interpreter: AddressSanitizer's runtime must
+    # be loaded first, with libstdc++ beside it (its __cxa_throw interceptor needs the real one
+    # at start), and the interpreter's own allocations at exit are no leaks of slung's.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE slung_libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                    OUTPUT_VARIABLE slung_libstdcxx OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND slung_py_env "LD_PRELOAD=${slung_libasan} ${slung_libstdcxx}"
+         "ASAN_OPTIONS=detect_leaks=0")
+  endif()
   add_test(NAME python_pytest
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${PROJECT_SOURCE_DIR}/tests/python
