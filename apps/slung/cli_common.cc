@@ -27,6 +27,16 @@ void PrepareOutputDirectory(const std::string& directory) {
   fs::remove(probe, ec);
 }
 
+bool IsExistingDirectory(const std::string& option, const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (ec && status.type() != fs::file_type::not_found) {
+    throw BadInput{option + " '" + path + "': " + ec.message()};
+  }
+  return fs::is_directory(status);
+}
+
 void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets) {
   cmd->add_option("--set", *sets,
                   "Set a scenario key over the file, e.g. --set payload.mass=1.2 or --set "

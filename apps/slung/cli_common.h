@@ -24,6 +24,11 @@ struct BadInput {
 /// naming the directory otherwise. Writes nothing that stays behind.
 void PrepareOutputDirectory(const std::string& directory);
 
+/// Whether `path`, given as `option`, names an existing directory; false if it names nothing
+/// or something else. Throws BadInput naming the option when the system cannot look the name up
+/// (a part longer than 255 bytes, a loop of links, no permission).
+bool IsExistingDirectory(const std::string& option, const std::string& path);
+
 /// Adds `--set KEY=VALUE` (repeatable) to `cmd`: scenario keys set over the scenario file.
 void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets);
 

@@ -254,7 +254,7 @@ int RunDesignCommand(const DesignCommandOptions& options) {
   // the plots are staged and moved into place together at the end.
   const std::filesystem::path out(options.out);
   if (options.out.empty()) throw BadInput{"--out: the output path is empty"};
-  if (std::filesystem::is_directory(out) || !out.has_filename()) {
+  if (IsExistingDirectory("--out", options.out) || !out.has_filename()) {
     throw BadInput{"--out '" + options.out +
                    "' is a directory; expected the schedule file to write, e.g. "
                    "out/design/designed.yaml"};

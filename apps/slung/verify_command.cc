@@ -219,12 +219,12 @@ VerifyInputs ValidateVerifyOptions(const VerifyOptions& o, bool write) {
   }
   if (!write) return in;
   const std::filesystem::path out(o.out);
-  if (std::filesystem::is_directory(out)) {
+  if (IsExistingDirectory("--out", o.out)) {
     throw BadInput{"--out '" + o.out + "' is a directory; expected a JSON file name"};
   }
   in.out_name = out.filename().string();
   const std::string parent = out.has_parent_path() ? out.parent_path().string() : ".";
-  if (!std::filesystem::is_directory(parent)) {
+  if (!IsExistingDirectory("--out", parent)) {
     throw BadInput{"--out '" + o.out + "': the directory '" + parent + "' does not exist"};
   }
   in.output = std::make_unique<StagedOutput>(parent);

@@ -108,6 +108,12 @@ TEST_F(SlungDesignTest, BadOutputOrStartExitsTwoBeforeDesigning) {
   r = Slung("design " + config + " --out ''");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("--out: the output path is empty"));
+  // A name the system cannot look up (a part longer than 255 bytes) is bad input too.
+  std::string overlong;
+  overlong.append(300, 'n');
+  r = Slung("design " + config + " --out " + (dir_ / overlong / "s.yaml").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("File name too long"));
   r = Slung("design " + config + " --out " + (dir_ / "s.yaml").string() + " --plots ''");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("the output path is empty"));

@@ -180,6 +180,14 @@ TEST_F(SlungVerifyTest, EmptyMarginAndOutputAreRefused) {
   const CommandResult dir = Slung("verify " + kPaper + " --masses 0.5 --out " + dir_.string());
   EXPECT_EQ(dir.exit_code, 2) << dir.output;
   EXPECT_THAT(dir.output, HasSubstr("is a directory"));
+  std::string overlong;
+  overlong.append(300, 'n');
+  for (const fs::path& out : {dir_ / overlong, dir_ / overlong / "v.json"}) {
+    const CommandResult run_long =
+        Slung("verify " + kPaper + " --masses 0.5 --out " + out.string());
+    EXPECT_EQ(run_long.exit_code, 2) << run_long.output;
+    EXPECT_THAT(run_long.output, HasSubstr("File name too long"));
+  }
 }
 
 // 0:99999:1 once took 2 GB and wrote 397 MB; above --max-masses it is refused before any work.

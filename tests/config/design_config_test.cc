@@ -114,6 +114,20 @@ TEST(DesignConfigTest, ErrorsNameFileKeyAndRange) {
   EXPECT_NE(e.find("constraints.stability_masses.max"), std::string::npos) << e;
 }
 
+// A name the file system refuses (a part longer than NAME_MAX) is bad input with the key named,
+// not a filesystem_error escaping the reader (found by the design fuzzer).
+TEST(DesignConfigTest, RefusesFileNamesTheSystemCannotLookUp) {
+  std::string overlong;
+  overlong.append(300, 'x');
+  overlong.append(".yaml");
+  std::string e = ErrorOf(kMinimal + "start: " + overlong + "\n");
+  EXPECT_NE(e.find("'start'"), std::string::npos) << e;
+  EXPECT_NE(e.find("too long"), std::string::npos) << e;
+
+  e = ErrorOf("objective: {scenarios: [" + overlong + "]}\n");
+  EXPECT_NE(e.find("objective.scenarios"), std::string::npos) << e;
+}
+
 TEST(DesignConfigTest, FurtherConstraintsAreOffByDefaultAndReadWithDerivedDefaults) {
   const DesignConfig off = ParseDesignConfig(kMinimal, "min.yaml");
   EXPECT_FALSE(off.rotor_limits || off.reference_enabled || off.continuum ||
