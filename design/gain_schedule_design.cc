@@ -301,10 +301,26 @@ std::vector<FlightCaseResult> FlyCases(const GainSchedule& schedule,
 
 namespace {
 
+// DesignAbscissa over contiguous parts of `masses` on `jobs` threads: a maximum does not depend
+// on how its terms are grouped, so the value is the one-thread value bit for bit.
+double DesignAbscissaOnThreads(const GainSchedule& schedule, const DesignConfig& config,
+                               const DisturbanceEstimatorParameters& disturbance,
+                               const std::vector<double>& masses, int jobs) {
+  const int parts = std::max(1, std::min(jobs, static_cast<int>(masses.size())));
+  std::vector<double> worst(parts);
+  ParallelFor(parts, parts, [&](int p) {
+    const size_t begin = masses.size() * p / parts, end = masses.size() * (p + 1) / parts;
+    worst[p] = DesignAbscissa(schedule, config, disturbance,
+                              std::vector<double>(masses.begin() + begin, masses.begin() + end));
+  });
+  return *std::max_element(worst.begin(), worst.end());
+}
+
 ScheduleEvaluation EvaluateFlights(const GainSchedule& schedule, const DesignConfig& config,
                                    int jobs, const DisturbanceEstimatorParameters& disturbance) {
   ScheduleEvaluation e;
-  e.max_abscissa = DesignAbscissa(schedule, config, disturbance, config.StabilityMasses());
+  e.max_abscissa =
+      DesignAbscissaOnThreads(schedule, config, disturbance, config.StabilityMasses(), jobs);
   e.stability_ok = e.max_abscissa <= -config.margin;
   if (!(e.max_abscissa < 0.0)) return e;  // unstable linear loop: not flown, infeasible
   e.cases = config.controller == ControllerType::kDisturbanceAdaptive

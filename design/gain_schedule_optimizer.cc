@@ -212,8 +212,8 @@ std::string RunNloptStage(nlopt::algorithm algorithm, int max_evaluations, doubl
 class SmoothStageProblem final : public Ipopt::TNLP {
  public:
   SmoothStageProblem(const DesignConfig& config, const ScheduleParametrization& param,
-                     Eigen::VectorXd start)
-      : config_(config), param_(param), x_(std::move(start)) {
+                     Eigen::VectorXd start, int jobs)
+      : config_(config), param_(param), x_(std::move(start)), jobs_(jobs) {
     const double span = config.stability_mass_max - config.stability_mass_min;
     const int n = std::max(1, static_cast<int>(std::ceil(span / config.smooth_mass_step - 1e-9)));
     for (int i = 0; i <= n; ++i) masses_.push_back(config.stability_mass_min + span * i / n);
@@ -253,17 +253,21 @@ class SmoothStageProblem final : public Ipopt::TNLP {
     return std::isfinite(f);  // false: Ipopt shortens the step (outside the margin's barrier)
   }
   bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* grad) override {
-    Eigen::VectorXd xp = Eigen::Map<const Eigen::VectorXd>(x, n);
-    const double f0 = Cost(xp);
-    if (!std::isfinite(f0)) return false;
+    const Eigen::VectorXd x0 = Eigen::Map<const Eigen::VectorXd>(x, n);
     constexpr double kStep = 1e-6;  // log-gain units, i.e. a relative gain change of 1e-6
+    // The 2n + 1 costs are independent, so they run on the design's threads; each is the same
+    // pure function of its point, so the gradient does not depend on the thread count.
+    std::vector<double> costs(2 * n + 1);
+    ParallelFor(2 * n + 1, jobs_, [&](int k) {
+      Eigen::VectorXd xk = x0;
+      if (k > 0) xk[(k - 1) / 2] += (k % 2 == 1) ? kStep : -kStep;
+      costs[k] = Cost(xk);
+    });
+    const double f0 = costs[0];
+    if (!std::isfinite(f0)) return false;
     for (Ipopt::Index i = 0; i < n; ++i) {
-      const double xi = xp[i];
-      xp[i] = xi + kStep;
-      const double fp = Cost(xp);
-      xp[i] = xi - kStep;
-      const double fm = Cost(xp);
-      xp[i] = xi;
+      const double fp = costs[2 * i + 1];
+      const double fm = costs[2 * i + 2];
       if (std::isfinite(fp) && std::isfinite(fm)) {
         grad[i] = (fp - fm) / (2.0 * kStep);
       } else if (std::isfinite(fp)) {
@@ -309,6 +313,7 @@ class SmoothStageProblem final : public Ipopt::TNLP {
   const DesignConfig& config_;
   const ScheduleParametrization& param_;
   Eigen::VectorXd x_;
+  int jobs_;
   std::vector<double> masses_;
   std::string status_ = "not run";
 };
@@ -328,7 +333,8 @@ DesignResult DesignGainSchedule(const DesignConfig& config, const DesignOptions&
   if (config.start == "file") x0 = param.FromSchedule(*LoadGainSchedule(config.start_file));
   std::vector<Eigen::VectorXd> candidates = {x0};
   if (config.start == "smooth") {
-    auto problem = Ipopt::SmartPtr<SmoothStageProblem>(new SmoothStageProblem(config, param, x0));
+    auto problem =
+        Ipopt::SmartPtr<SmoothStageProblem>(new SmoothStageProblem(config, param, x0, jobs));
     result.smooth_cost_start = problem->Cost(x0);
     if (std::isfinite(result.smooth_cost_start)) {
       Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();

@@ -176,6 +176,25 @@ TEST(DesignGainScheduleTest, TinyDesignIsFeasibleNoWorseAndThreadCountIndependen
   EXPECT_EQ(r1.evaluations, r2.evaluations);
 }
 
+// The smooth stage alone (no flights after its start): its gradients run on the design's
+// threads, and the stage's result, its cost and the schedule are the same on 1 and 2 threads.
+TEST(DesignGainScheduleTest, SmoothStageIsThreadCountIndependent) {
+  DesignConfig c = TinyConfig(0);
+  c.start = "smooth";
+  c.smooth_enabled = true;
+  c.smooth_max_iterations = 8;
+  DesignOptions one, two;
+  one.jobs = 1;
+  two.jobs = 2;
+  const DesignResult r1 = DesignGainSchedule(c, one);
+  const DesignResult r2 = DesignGainSchedule(c, two);
+  ASSERT_TRUE(std::isfinite(r1.smooth_cost));
+  EXPECT_LT(r1.smooth_cost, r1.smooth_cost_start) << r1.smooth_status;
+  EXPECT_EQ(r1.smooth_cost, r2.smooth_cost);
+  EXPECT_EQ(r1.smooth_status, r2.smooth_status);
+  EXPECT_EQ(EmitGainSchedule(*r1.schedule), EmitGainSchedule(*r2.schedule));
+}
+
 // A start detuned on purpose (sluggish horizontal position gains) next to a point known to be
 // better (the default gains, evaluated here): the design must strictly improve on its start.
 TEST(DesignGainScheduleTest, DetunedStartIsStrictlyImproved) {
