@@ -1,8 +1,8 @@
 // The slung program as a user runs it, one whole process per iteration: `slung --help`
-// (start-up alone), `slung simulate` of the 1-kg helix for 20, 200 and 2,000 simulated seconds
-// (reading, flying, writing trajectory.csv and summary.json), and the sweep's cost per flight
-// on examples/sweeps/p2p-monte-carlo.yaml with one thread. Each simulate row also reports
-// `vs_integration`: its wall time over that of the same flight integrated in this process
+// (start-up alone, beside /bin/true's), `slung simulate` of the 1-kg helix for 20, 200 and 2,000
+// simulated seconds (reading, flying, writing trajectory.csv and summary.json), and the sweep's
+// cost per flight on examples/sweeps/p2p-monte-carlo.yaml with one thread. Each simulate row also
+// reports `vs_integration`: its wall time over that of the same flight integrated in this process
 // without a log (the BM_HelixFlightDiagram work of helix_flight_bench), measured in the same
 // run, and the process's peak resident memory; `cpu_vs_integration` is the same ratio in CPU
 // time (user + system of the process, the flight's own CPU time), steadier on a busy machine.
@@ -75,7 +75,7 @@ ProcessRun Run(const std::vector<std::string>& args) {
   r.cpu = Seconds(usage.ru_utime) + Seconds(usage.ru_stime);
   r.peak_rss = usage.ru_maxrss / 1024.0;
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw std::runtime_error(args[0] + " " + args[1] + " failed");
+    throw std::runtime_error(args[0] + (args.size() > 1 ? " " + args[1] : "") + " failed");
   }
   return r;
 }
@@ -126,13 +126,18 @@ void Report(benchmark::State& state, const std::vector<ProcessRun>& runs) {
   state.counters["peak_rss_MB"] = rss;
 }
 
+// Beside each `slung --help`, /bin/true: the cost of starting and ending any process on this
+// machine (exec, loader, exit), which no change to slung can remove.
 void BM_SlungHelp(benchmark::State& state) {
   std::vector<ProcessRun> runs;
+  double bare_wall = 0.0;
   for (auto _ : state) {
+    bare_wall += Run({"/bin/true"}).wall;
     runs.push_back(Run({SLUNG_CLI, "--help"}));
     state.SetIterationTime(runs.back().wall);
   }
   Report(state, runs);
+  state.counters["bare_process_ms"] = 1e3 * bare_wall / runs.size();
 }
 
 void BM_SlungSimulateHelix(benchmark::State& state, double duration) {
@@ -197,7 +202,7 @@ void BM_SweepPerFlight(benchmark::State& state) {
   state.counters["flights_per_s"] = 1e3 / state.counters["ms_per_flight"];
 }
 
-BENCHMARK(BM_SlungHelp)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
+BENCHMARK(BM_SlungHelp)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(100);
 BENCHMARK_CAPTURE(BM_SlungSimulateHelix, 20s, 20.0)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)

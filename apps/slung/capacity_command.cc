@@ -20,7 +20,7 @@
 
 namespace slung::cli {
 
-CommandRunner AddCapacityCommand(CLI::App& app) {
+CommandRunner AddCapacityCommand(CLI::App& app, CommandParts parts) {
   struct Options {
     std::string scenario;
     std::string out = "out/capacity";
@@ -44,6 +44,7 @@ CommandRunner AddCapacityCommand(CLI::App& app) {
       "finite mass estimate), by bisection on payload.mass. The scenario needs a rotors: "
       "section (the thrust limit f_max). Writes DIR/capacity.json and DIR/capacity.md and "
       "prints the capacity with the thrust-to-weight ratio 4 f_max/((m_q + m_p) g) it assumes.");
+  if (parts == CommandParts::kSummary) return nullptr;
   cmd->add_option("scenario", options->scenario,
                   "Scenario YAML file with a rotors: section (see examples/capacity/)")
       ->required();

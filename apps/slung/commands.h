@@ -1,8 +1,7 @@
 #pragma once
 
-#include <functional>
-
 #include <CLI/CLI.hpp>
+#include <functional>
 
 namespace slung::cli {
 
@@ -10,11 +9,17 @@ namespace slung::cli {
 /// an exit code). Commands throw BadInput / ConfigError / SimulationError; main() maps them.
 using CommandRunner = std::function<int()>;
 
-CommandRunner AddSimulateCommand(CLI::App& app);
-CommandRunner AddReproduceCommand(CLI::App& app);
-CommandRunner AddVerifyCommand(CLI::App& app);
-CommandRunner AddDesignCommand(CLI::App& app);
-CommandRunner AddSweepCommand(CLI::App& app);
-CommandRunner AddCapacityCommand(CLI::App& app);
+/// What an Add*Command builds: the subcommand's name and description only, which is all
+/// `slung --help` shows (the runner returned is empty), or also its options and runner, for
+/// the command on the command line: building every command's options took 0.2 ms of the
+/// 3.2 ms `slung --help` took (docs/architecture.md, "Start-up").
+enum class CommandParts { kSummary, kFull };
+
+CommandRunner AddSimulateCommand(CLI::App& app, CommandParts parts);
+CommandRunner AddReproduceCommand(CLI::App& app, CommandParts parts);
+CommandRunner AddVerifyCommand(CLI::App& app, CommandParts parts);
+CommandRunner AddDesignCommand(CLI::App& app, CommandParts parts);
+CommandRunner AddSweepCommand(CLI::App& app, CommandParts parts);
+CommandRunner AddCapacityCommand(CLI::App& app, CommandParts parts);
 
 }  // namespace slung::cli

@@ -10,7 +10,7 @@
 
 namespace slung::cli {
 
-CommandRunner AddDesignCommand(CLI::App& app) {
+CommandRunner AddDesignCommand(CLI::App& app, CommandParts parts) {
   auto options = std::make_shared<DesignCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "design",
@@ -19,6 +19,7 @@ CommandRunner AddDesignCommand(CLI::App& app) {
       "dense mass grid and a thrust limit (Ipopt H2 start, NLopt COBYLA search). Writes the "
       "schedule YAML and, beside it, .summary.json and .summary.md comparing it with Table 2. "
       "Exits 4 if no feasible schedule was found.");
+  if (parts == CommandParts::kSummary) return nullptr;
   cmd->add_option("design", options->config, "DESIGN.yaml (see examples/designs/default.yaml)")
       ->required();
   cmd->add_option("--out,-o", options->out, "Schedule YAML to write")->required();

@@ -1,6 +1,7 @@
 // slung: simulate, control and design controllers for a quadrotor with a slung payload.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <map>
 #include <string>
@@ -54,14 +55,21 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", slung::SlungVersionLine(), "Print the version and exit");
   app.footer("Example:\n  slung simulate examples/scenarios/paper-helix-1kg.yaml --out out/helix");
+  // Only a command named on the command line gets its options (CommandParts).
+  auto parts = [&](const char* name) {
+    for (int i = 1; i < argc; ++i) {
+      if (std::strcmp(argv[i], name) == 0) return CommandParts::kFull;
+    }
+    return CommandParts::kSummary;
+  };
   std::map<CLI::App*, CommandRunner> commands;
   auto add = [&](CommandRunner runner) { commands[app.get_subcommands({}).back()] = runner; };
-  add(AddSimulateCommand(app));
-  add(AddReproduceCommand(app));
-  add(AddVerifyCommand(app));
-  add(AddDesignCommand(app));
-  add(AddSweepCommand(app));
-  add(AddCapacityCommand(app));
+  add(AddSimulateCommand(app, parts("simulate")));
+  add(AddReproduceCommand(app, parts("reproduce")));
+  add(AddVerifyCommand(app, parts("verify")));
+  add(AddDesignCommand(app, parts("design")));
+  add(AddSweepCommand(app, parts("sweep")));
+  add(AddCapacityCommand(app, parts("capacity")));
   if (argc > 1 && argv[1][0] != '-' && !IsCommand(app, argv[1])) {
     ReportUnknownCommand(app, argv[1]);
     return kBadInput;
@@ -80,7 +88,7 @@ int main(int argc, char** argv) {
   }
   try {
     for (auto& [cmd, run] : commands) {
-      if (cmd->parsed()) return run();
+      if (cmd->parsed() && run) return run();
     }
     return kInternalError;
   } catch (const BadInput& e) {

@@ -71,7 +71,7 @@ ReproductionJobOptions JobOptions(const ReproduceOptions& options) {
 
 }  // namespace
 
-CommandRunner AddReproduceCommand(CLI::App& app) {
+CommandRunner AddReproduceCommand(CLI::App& app, CommandParts parts) {
   auto options = std::make_shared<ReproduceOptions>();
   CLI::App* cmd = app.add_subcommand(
       "reproduce",
@@ -82,6 +82,7 @@ CommandRunner AddReproduceCommand(CLI::App& app) {
       "DIR/figures/*.png (paper Figs. 3-6, rendered by gnuplot) and DIR/runs/*.csv. The report "
       "ends with a section comparing a designed gain schedule with Table 2 (gains, pole "
       "migration and stability certificate over 0-1.5 kg, IAE of the same cases).");
+  if (parts == CommandParts::kSummary) return nullptr;
   cmd->add_option("--out,-o", options->out, "Output directory (created if missing)")
       ->capture_default_str();
   cmd->add_option("--cases", options->cases,

@@ -66,7 +66,7 @@ FlightResult Fly(const Scenario& scenario, bool keep_log, const StagedOutput& ou
 
 }  // namespace
 
-CommandRunner AddSimulateCommand(CLI::App& app) {
+CommandRunner AddSimulateCommand(CLI::App& app, CommandParts parts) {
   struct Options {
     std::string scenario;
     std::string out = "out/simulate";
@@ -87,6 +87,7 @@ CommandRunner AddSimulateCommand(CLI::App& app) {
       "warnings, the slung version, the resolved scenario); docs/outputs.md lists every column "
       "and key. A flight that diverges or ends more than 1 m from its reference exits 0 with a "
       "warning on stderr.");
+  if (parts == CommandParts::kSummary) return nullptr;
   cmd->add_option("scenario", options->scenario, "Scenario YAML file (see examples/scenarios/)")
       ->required();
   cmd->add_option("--out,-o", options->out, "Output directory (created if missing)")

@@ -202,7 +202,7 @@ class Progress {
 
 }  // namespace
 
-CommandRunner AddSweepCommand(CLI::App& app) {
+CommandRunner AddSweepCommand(CLI::App& app, CommandParts parts) {
   struct Options {
     std::string sweep;
     std::string out;
@@ -224,6 +224,7 @@ CommandRunner AddSweepCommand(CLI::App& app) {
       "do not depend on --jobs or MPI ranks. Finished flights are journaled in DIR/journal: "
       "rerunning an interrupted campaign flies only the rest. Under `mpirun -n K` the flights "
       "are split across the K ranks and rank 0 writes the same files.");
+  if (parts == CommandParts::kSummary) return nullptr;
   cmd->add_option("sweep", options->sweep, "Campaign file (YAML)")->required();
   cmd->add_option("--out,-o", options->out, "Output directory (created if missing)")->required();
   cmd->add_option("--jobs,-j", options->jobs,

@@ -320,7 +320,7 @@ void AddAnalysisOptions(CLI::App* cmd, VerifyOptions* options) {
 
 }  // namespace
 
-CommandRunner AddVerifyCommand(CLI::App& app) {
+CommandRunner AddVerifyCommand(CLI::App& app, CommandParts parts) {
   auto options = std::make_shared<VerifyOptions>();
   CLI::App* cmd = app.add_subcommand(
       "verify",
@@ -330,6 +330,7 @@ CommandRunner AddVerifyCommand(CLI::App& app) {
       "extreme eigenvalues of the Lyapunov solution P2 (eq. 81). A mass passes when every "
       "Routh-Hurwitz condition is > 0 and max Re(lambda) <= -margin. Exit code 0 if every mass "
       "passes, 4 if any fails, 2 for bad input.");
+  if (parts == CommandParts::kSummary) return nullptr;
   cmd->add_option("schedule", options->schedule,
                   "Gain schedule YAML file (type: paper or type: knots; see examples/schedules/)")
       ->required();
