@@ -15,6 +15,7 @@
 #include "systems/controllers/parameter_adaptive_control_law.h"
 #include "systems/disturbances/drag_disturbance.h"
 #include "systems/plant/slung_load_dynamics.h"
+#include "systems/simulation/simulation_error.h"
 #include "systems/simulation/simulator.h"
 #include "systems/trajectories/helix_trajectory.h"
 
@@ -25,7 +26,11 @@ Scenario HelixScenario() {
   return LoadScenario(std::string(SLUNG_SOURCE_DIR) + "/examples/scenarios/paper-helix-1kg.yaml");
 }
 
-// Plant (19 states) + mass estimate (1 state), every block's equations in one function.
+// Plant (19 states) + mass estimate (1 state), every block's equations in one function, with
+// the diagram plant's safety work done once per point: the cable tension checked at every
+// accepted step and watched by CVODE's root finding (the plant's "cable slackens" witness).
+// Derivatives and tension come from one cache entry, so the RHS, the guard and the check at the
+// same point share one evaluation, as the diagram's cached outputs do.
 class FusedHelixFlight final : public LeafSystem {
  public:
   explicit FusedHelixFlight(const Scenario& s)
@@ -42,9 +47,14 @@ class FusedHelixFlight final : public LeafSystem {
     Eigen::VectorXd x0(SlungLoadState::kSize + 1);
     x0 << InitialPlantState(s), s.initial_mass_estimate;
     DeclareContinuousState(x0);
+    evaluation_ = &DeclareCacheEntry("evaluation", kSize + 1, &FusedHelixFlight::CalcEvaluation);
+    DeclareWitnessFunction("cable slackens", WitnessDirection::kPositiveThenNonPositive,
+                           &FusedHelixFlight::SlackeningGuard, &FusedHelixFlight::Slacken);
   }
 
  private:
+  static constexpr int kSize = SlungLoadState::kSize + 1;  // derivatives, then the tension
+
   static ControllerModel Model(const Scenario& s) {
     ControllerModel m;
     m.quadrotor_mass = s.vehicle.quadrotor_mass;
@@ -54,18 +64,26 @@ class FusedHelixFlight final : public LeafSystem {
     return m;
   }
 
-  // Same safety check as the diagram's plant: the cable tension at every accepted step.
+  double Tension(const Context& c) const { return evaluation_->Eval(c)[kSize]; }
+
   std::string DoCheckInvariants(const Context& c) const override {
-    double tension = 0.0;
-    Derivatives(c, nullptr, &tension);
-    return tension < 0.0 ? "cable tension negative" : "";
+    return Tension(c) < 0.0 ? "cable tension negative" : "";
+  }
+
+  // The plant's guard: tension over the payload's weight, plus the same slack tolerance.
+  double SlackeningGuard(const Context& c) const {
+    return Tension(c) / (parameters_.payload_mass * parameters_.gravity) + 1e-9;
+  }
+
+  void Slacken(Context* c) const {
+    throw SimulationError(c->get_time(), "the hand-written flight models a taut cable only");
   }
 
   void DoCalcTimeDerivatives(const Context& c, Eigen::Ref<Eigen::VectorXd> d) const override {
-    Derivatives(c, &d, nullptr);
+    d = evaluation_->Eval(c).head<kSize>();
   }
 
-  void Derivatives(const Context& c, Eigen::Ref<Eigen::VectorXd>* d, double* tension) const {
+  void CalcEvaluation(const Context& c, Eigen::VectorXd* value) const {
     const auto x = c.get_continuous_state();
     const SlungLoadDynamics::StateVector plant = x.head<SlungLoadState::kSize>();
     const double m_hat = std::clamp(x[SlungLoadState::kSize], 0.0, max_estimate_);
@@ -83,13 +101,12 @@ class FusedHelixFlight final : public LeafSystem {
     u.force_quadrotor = DragDisturbance::Force(drag_, plant.segment<3>(SlungLoadState::kVelocity));
     SlungLoadEvaluation e;
     SlungLoadDynamics::Evaluate(parameters_, plant, u, &e);
-    if (tension != nullptr) *tension = e.tension;
-    if (d == nullptr) return;
-    d->head<SlungLoadState::kSize>() = e.derivative;
+    value->head<SlungLoadState::kSize>() = e.derivative;
     const double raw = x[SlungLoadState::kSize];
     double rate = schedule_->Evaluate(m_hat).km * control.u_q[2];
     if ((raw <= 0.0 && rate < 0.0) || (raw >= max_estimate_ && rate > 0.0)) rate = 0.0;
-    (*d)[SlungLoadState::kSize] = rate;
+    (*value)[SlungLoadState::kSize] = rate;
+    (*value)[kSize] = e.tension;
   }
 
   SlungLoadParameters parameters_;
@@ -99,6 +116,7 @@ class FusedHelixFlight final : public LeafSystem {
   AttitudeGains attitude_;
   DragParameters drag_;
   double max_estimate_;
+  const CacheEntry* evaluation_ = nullptr;
 };
 
 void Fly(const System& system, const SimulatorConfig& config, double duration,

@@ -94,7 +94,11 @@ void LeafSystem::DoCollectPeriodicEvents(Context* context,
 
 void LeafSystem::DoCollectWitnessFunctions(Context* context,
                                            std::vector<BoundWitness>* witnesses) const {
-  for (int i = 0; i < num_witness_functions(); ++i) witnesses->push_back({this, context, i});
+  for (int i = 0; i < num_witness_functions(); ++i) {
+    if (!witnesses_[i].armed || witnesses_[i].armed(*context)) {
+      witnesses->push_back({this, context, i});
+    }
+  }
 }
 
 void LeafSystem::DeclareBreakpoint(double time) {

@@ -141,7 +141,21 @@ class LeafSystem : public System {
     const S* self = static_cast<const S*>(this);
     witnesses_.push_back({name() + ": " + std::move(description), direction,
                           [self, guard](const Context& c) { return (self->*guard)(c); },
-                          [self, handler](Context* c) { (self->*handler)(c); }});
+                          [self, handler](Context* c) { (self->*handler)(c); }, nullptr});
+  }
+  /// As above, watched only while `armed(context)` holds: a witness that cannot fire in the
+  /// context's current mode (a slack cable cannot slacken) is left out of the integrator's root
+  /// finding until an event, a discrete update or a change to the context re-arms it (Drake's
+  /// DoGetWitnessFunctions, which returns the witnesses of the current mode). Its guard must
+  /// still be defined, and keep away from zero, while it is disarmed.
+  template <class S>
+  void DeclareWitnessFunction(std::string description, WitnessDirection direction,
+                              double (S::*guard)(const Context&) const,
+                              void (S::*handler)(Context*) const,
+                              bool (S::*armed)(const Context&) const) {
+    DeclareWitnessFunction(std::move(description), direction, guard, handler);
+    const S* self = static_cast<const S*>(this);
+    witnesses_.back().armed = [self, armed](const Context& c) { return (self->*armed)(c); };
   }
 
   /// Declares a breakpoint: a time at which an output of this system starts (or stops) to
@@ -171,6 +185,7 @@ class LeafSystem : public System {
     WitnessDirection direction;
     std::function<double(const Context&)> guard;
     std::function<void(Context*)> handler;
+    std::function<bool(const Context&)> armed;  // null: always watched
   };
   void AddPeriodicEvent(PeriodicEvent::Kind kind, double period, double offset);
   const CacheEntry& AddCacheEntry(std::string description, int size, VectorCalc calc);

@@ -71,7 +71,8 @@ class System {
 
   /// Appends this system's periodic events, bound to the leaf contexts under `context`.
   void CollectPeriodicEvents(Context* context, std::vector<PeriodicEvent>* events) const;
-  /// Appends this system's witness functions, bound to the leaf contexts under `context`.
+  /// Appends this system's witness functions armed in `context` (all but those declared with an
+  /// `armed` condition that is false), bound to the leaf contexts under `context`.
   void CollectWitnessFunctions(Context* context, std::vector<BoundWitness>* witnesses) const;
   /// Appends this system's breakpoints (LeafSystem::DeclareBreakpoint), unsorted.
   void CollectBreakpoints(std::vector<double>* times) const { DoCollectBreakpoints(times); }

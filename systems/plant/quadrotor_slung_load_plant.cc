@@ -139,16 +139,20 @@ QuadrotorSlungLoadPlant::QuadrotorSlungLoadPlant(const SlungLoadParameters& para
   DeclareVectorOutputPort("mode", 1, &QuadrotorSlungLoadPlant::CalcMode, DirectFeedthrough::kNo);
   DeclareVectorOutputPort("cable_taut", 1, &QuadrotorSlungLoadPlant::CalcCableTaut,
                           DirectFeedthrough::kNo);
+  // Each watched only in the modes it can fire from (its guard is 1 in the others), so a taut
+  // cable in the air costs the integrator's root finding one guard, not four.
   DeclareWitnessFunction("cable slackens", WitnessDirection::kPositiveThenNonPositive,
                          &QuadrotorSlungLoadPlant::SlackeningGuard,
-                         &QuadrotorSlungLoadPlant::Slacken);
+                         &QuadrotorSlungLoadPlant::Slacken, &QuadrotorSlungLoadPlant::CanSlacken);
   DeclareWitnessFunction("cable tightens", WitnessDirection::kPositiveThenNonPositive,
                          &QuadrotorSlungLoadPlant::TighteningGuard,
-                         &QuadrotorSlungLoadPlant::Tighten);
+                         &QuadrotorSlungLoadPlant::Tighten, &QuadrotorSlungLoadPlant::CanTighten);
   DeclareWitnessFunction("payload lands", WitnessDirection::kPositiveThenNonPositive,
-                         &QuadrotorSlungLoadPlant::LandingGuard, &QuadrotorSlungLoadPlant::Land);
+                         &QuadrotorSlungLoadPlant::LandingGuard, &QuadrotorSlungLoadPlant::Land,
+                         &QuadrotorSlungLoadPlant::CanLand);
   DeclareWitnessFunction("payload lifts off", WitnessDirection::kPositiveThenNonPositive,
-                         &QuadrotorSlungLoadPlant::LiftOffGuard, &QuadrotorSlungLoadPlant::LiftOff);
+                         &QuadrotorSlungLoadPlant::LiftOffGuard, &QuadrotorSlungLoadPlant::LiftOff,
+                         &QuadrotorSlungLoadPlant::CanLiftOff);
 }
 
 QuadrotorSlungLoadPlant::CableMode QuadrotorSlungLoadPlant::mode(const Context& context) const {
@@ -173,14 +177,26 @@ bool QuadrotorSlungLoadPlant::IsBelowSlackLevel(const Context& context) const {
   return tension_output().Eval(context)[0] < -kSlackTolerance * p[kPayloadMass] * p[kGravity];
 }
 
+bool QuadrotorSlungLoadPlant::CanSlacken(const Context& context) const { return !IsSlack(context); }
+
+bool QuadrotorSlungLoadPlant::CanTighten(const Context& context) const { return IsSlack(context); }
+
+bool QuadrotorSlungLoadPlant::CanLand(const Context& context) const {
+  return !IsGrounded(context) && std::isfinite(context.get_numeric_parameters()[kGroundHeight]);
+}
+
+bool QuadrotorSlungLoadPlant::CanLiftOff(const Context& context) const {
+  return IsGrounded(context) && !IsSlack(context);
+}
+
 double QuadrotorSlungLoadPlant::SlackeningGuard(const Context& context) const {
-  if (IsSlack(context)) return 1.0;
+  if (!CanSlacken(context)) return 1.0;
   const VectorXd& p = context.get_numeric_parameters();
   return tension_output().Eval(context)[0] / (p[kPayloadMass] * p[kGravity]) + kSlackTolerance;
 }
 
 double QuadrotorSlungLoadPlant::TighteningGuard(const Context& context) const {
-  if (!IsSlack(context)) return 1.0;
+  if (!CanTighten(context)) return 1.0;
   const StateVector x = context.get_continuous_state();
   return 1.0 - HybridCable::RelativeDistanceSquared(x);
 }
@@ -249,7 +265,7 @@ void QuadrotorSlungLoadPlant::Tighten(Context* context) const {
 
 double QuadrotorSlungLoadPlant::LandingGuard(const Context& context) const {
   const VectorXd& p = context.get_numeric_parameters();
-  if (IsGrounded(context) || !std::isfinite(p[kGroundHeight])) return 1.0;
+  if (!CanLand(context)) return 1.0;
   const auto x = context.get_continuous_state();
   const double payload_z =
       x[SlungLoadState::kPosition + 2] + p[kCableLength] * x[SlungLoadState::kCableDirection + 2];
@@ -257,7 +273,7 @@ double QuadrotorSlungLoadPlant::LandingGuard(const Context& context) const {
 }
 
 double QuadrotorSlungLoadPlant::LiftOffGuard(const Context& context) const {
-  if (!IsGrounded(context) || IsSlack(context)) return 1.0;
+  if (!CanLiftOff(context)) return 1.0;
   const SlungLoadParameters p = FromVector(context.get_numeric_parameters());
   const StateVector x = context.get_continuous_state();
   const double tension = tension_output().Eval(context)[0];

@@ -134,6 +134,11 @@ class QuadrotorSlungLoadPlant final : public LeafSystem {
   void CalcCableTaut(const Context& context, Eigen::VectorXd* value) const;
 
   // Witness guards (dimensionless) and handlers.
+  // The modes each witness can fire from (DeclareWitnessFunction's `armed`).
+  bool CanSlacken(const Context& context) const;
+  bool CanTighten(const Context& context) const;
+  bool CanLand(const Context& context) const;
+  bool CanLiftOff(const Context& context) const;
   double SlackeningGuard(const Context& context) const;
   double TighteningGuard(const Context& context) const;
   double LandingGuard(const Context& context) const;

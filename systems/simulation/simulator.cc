@@ -85,15 +85,36 @@ void Simulator::Initialize() {
   witness_events_.clear();
   InitializeWitnesses();
   FireEventsDueAt(t0);
+  RefreshWitnesses();  // the events may have changed the mode, and with it the armed set
   FireInitialWitnesses();
-  integrator_->Reset();
+  RestartIntegrator();
   CheckAndMonitor();
 }
 
 void Simulator::InitializeWitnesses() {
   witnesses_.clear();
   system_.CollectWitnessFunctions(context_.get(), &witnesses_);
-  last_fired_.assign(witnesses_.size(), -std::numeric_limits<double>::infinity());
+  last_fired_.clear();
+  SetIntegratorGuards();
+}
+
+void Simulator::RefreshWitnesses() {
+  armed_.clear();
+  system_.CollectWitnessFunctions(context_.get(), &armed_);
+  const auto same = [](const BoundWitness& a, const BoundWitness& b) {
+    return a.system == b.system && a.context == b.context && a.index == b.index;
+  };
+  if (std::equal(armed_.begin(), armed_.end(), witnesses_.begin(), witnesses_.end(), same)) return;
+  witnesses_.swap(armed_);
+  SetIntegratorGuards();
+}
+
+void Simulator::RestartIntegrator() {
+  RefreshWitnesses();
+  integrator_->Reset();
+}
+
+void Simulator::SetIntegratorGuards() {
   if (witnesses_.empty()) {
     if (integrator_->num_guards() > 0) integrator_->SetWitnessGuards({}, nullptr);
     return;
@@ -151,7 +172,9 @@ void Simulator::ApplyWitnessEvents(const std::vector<char>& crossed) {
   for (size_t i = 0; i < witnesses_.size(); ++i) {
     if (!crossed[i]) continue;
     const BoundWitness& w = witnesses_[i];
-    const double since = t - last_fired_[i];
+    const auto fired = last_fired_.find({w.system, w.index});
+    const double since =
+        t - (fired != last_fired_.end() ? fired->second : -std::numeric_limits<double>::infinity());
     // Events closer than the time resolution of localisation (the RK4 bisection's 1e-13 s,
     // CVODE's ~100 ulp) are chattering whatever the configured interval: without this floor a
     // ball with e < 1 bounces forever at the accumulation point.
@@ -167,7 +190,7 @@ void Simulator::ApplyWitnessEvents(const std::vector<char>& crossed) {
   for (size_t i = 0; i < witnesses_.size(); ++i) {
     if (!crossed[i]) continue;
     const BoundWitness& w = witnesses_[i];
-    last_fired_[i] = t;
+    last_fired_[{w.system, w.index}] = t;
     witness_events_.push_back({t, w.system->witness_description(w.index)});
     w.system->HandleWitness(w.context, w.index);
   }
@@ -248,7 +271,7 @@ void Simulator::AdvanceTo(double t_final) {
   if (!initialized_) {
     Initialize();
   } else if (context_->change_count() != last_change_count_) {
-    integrator_->Reset();  // the caller changed the context: CVODE's history no longer applies
+    RestartIntegrator();  // the caller changed the context: CVODE's history no longer applies
     CheckAndMonitor();
   }
   if (t_final < context_->get_time()) {
@@ -273,13 +296,13 @@ void Simulator::AdvanceTo(double t_final) {
       CheckStateAdvanced(t_before);
       if (integrator_->stopped_at_crossing()) {
         ApplyWitnessEvents(integrator_->crossed_guards());
-        integrator_->Reset();
+        RestartIntegrator();
       }
       CheckAndMonitor();
     }
     if (t_event <= t_target) {
       // At a breakpoint the integrator restarts (LeafSystem::DeclareBreakpoint).
-      if (FireEventsDueAt(t_target) || t_break <= t_target) integrator_->Reset();
+      if (FireEventsDueAt(t_target) || t_break <= t_target) RestartIntegrator();
       // A publish (a log sample) changes nothing: the context was checked after the step.
       if (context_->change_count() != checked_change_count_) CheckAndMonitor();
     }

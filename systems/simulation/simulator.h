@@ -1,8 +1,10 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "systems/simulation/cvode_integrator.h"
@@ -72,8 +74,16 @@ class Simulator {
   const std::vector<WitnessEventRecord>& witness_events() const { return witness_events_; }
 
  private:
-  // Collects the witness functions and hands their guards to the integrator.
+  // Collects the witness functions and hands their guards to the integrator; forgets when
+  // each last fired.
   void InitializeWitnesses();
+  // Collects the witness functions armed now (after an event or any other change of mode) and,
+  // if that set changed, hands its guards to the integrator.
+  void RefreshWitnesses();
+  // RefreshWitnesses, then restarts the integrator from the context.
+  void RestartIntegrator();
+  // Hands the guards of witnesses_ to the integrator.
+  void SetIntegratorGuards();
   // Fires the witnesses whose guard is exactly zero at the initial time and moving into their
   // trigger direction (CVODE never reports a root at its initial time).
   void FireInitialWitnesses();
@@ -92,8 +102,11 @@ class Simulator {
   std::unique_ptr<Integrator> integrator_;
   std::function<void(const Context&)> monitor_;
   double min_event_interval_;
-  std::vector<BoundWitness> witnesses_;
-  std::vector<double> last_fired_;  // time of each witness's previous event (-inf: none)
+  std::vector<BoundWitness> witnesses_;  // the armed ones, in collection order
+  std::vector<BoundWitness> armed_;      // RefreshWitnesses' scratch
+  // Time of each witness's previous event, by (leaf, witness index): kept while the armed set
+  // changes, so the chattering check sees a witness disarmed and re-armed in between.
+  std::map<std::pair<const LeafSystem*, int>, double> last_fired_;
   std::vector<WitnessEventRecord> witness_events_;
   std::vector<PeriodicEvent> events_;
   std::vector<long> next_k_;  // next firing of event i is at offset + next_k_[i] * period

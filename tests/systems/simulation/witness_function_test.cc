@@ -194,6 +194,78 @@ TEST_P(WitnessTest, EventsBetweenLogSamplesAndLoggingDoesNotMoveThem) {
   }
 }
 
+/// A point shuttling at unit speed between a floor (x = 0) and a ceiling (x = 1): state [x, v],
+/// discrete mode 0 (moving down, "floor" armed) or 1 (moving up, "ceiling" armed). Each guard
+/// counts its evaluations in the mode it is disarmed in, where it would still be defined.
+class Shuttle final : public LeafSystem {
+ public:
+  explicit Shuttle(double x0) : LeafSystem("shuttle") {
+    DeclareContinuousState(Eigen::Vector2d(x0, -1.0));
+    DeclareDiscreteState(Eigen::VectorXd::Zero(1));
+    DeclareWitnessFunction("floor", WitnessDirection::kPositiveThenNonPositive, &Shuttle::Floor,
+                           &Shuttle::TurnUp, &Shuttle::MovingDown);
+    DeclareWitnessFunction("ceiling", WitnessDirection::kPositiveThenNonPositive, &Shuttle::Ceiling,
+                           &Shuttle::TurnDown, &Shuttle::MovingUp);
+  }
+  mutable int disarmed_evaluations = 0;
+
+ private:
+  void DoCalcTimeDerivatives(const Context& c, Eigen::Ref<Eigen::VectorXd> d) const override {
+    d[0] = c.get_continuous_state()[1];
+    d[1] = 0.0;
+  }
+  bool MovingDown(const Context& c) const { return c.get_discrete_state()[0] == 0.0; }
+  bool MovingUp(const Context& c) const { return !MovingDown(c); }
+  double Floor(const Context& c) const {
+    if (!MovingDown(c)) ++disarmed_evaluations;
+    return c.get_continuous_state()[0];
+  }
+  double Ceiling(const Context& c) const {
+    if (!MovingUp(c)) ++disarmed_evaluations;
+    return 1.0 - c.get_continuous_state()[0];
+  }
+  void TurnUp(Context* c) const { Turn(c, 1.0); }
+  void TurnDown(Context* c) const { Turn(c, 0.0); }
+  void Turn(Context* c, double mode) const {
+    c->get_mutable_continuous_state()[1] = mode == 1.0 ? 1.0 : -1.0;
+    c->get_mutable_discrete_state()[0] = mode;
+  }
+};
+
+// Only the witness of the current mode is watched: events alternate at the analytic times
+// (x0, x0 + 1, x0 + 2, ...), and neither guard is evaluated in the mode it is disarmed in.
+TEST_P(WitnessTest, OnlyArmedWitnessesAreWatched) {
+  Shuttle shuttle(0.25);
+  Simulator sim(shuttle, nullptr, Config(GetParam()));
+  EXPECT_EQ(sim.integrator().num_guards(), 0);
+  sim.AdvanceTo(3.5);
+  EXPECT_EQ(sim.integrator().num_guards(), 1);
+  ASSERT_EQ(sim.witness_events().size(), 4u);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(sim.witness_events()[k].time, 0.25 + k, 1e-9) << "event " << k;
+    EXPECT_EQ(sim.witness_events()[k].description,
+              k % 2 == 0 ? "shuttle: floor" : "shuttle: ceiling");
+  }
+  EXPECT_NEAR(sim.get_context().get_continuous_state()[0], 0.75, 1e-8);  // at 3.5 s
+  EXPECT_EQ(shuttle.disarmed_evaluations, 0);
+}
+
+// A mode the caller sets between runs arms its witness: turned upwards at 0.5 (x = 0.5), the
+// point reaches the ceiling 0.5 s later instead of the floor.
+TEST_P(WitnessTest, ACallersChangeOfModeReArmsItsWitness) {
+  Shuttle shuttle(1.0);
+  Simulator sim(shuttle, nullptr, Config(GetParam()));
+  sim.AdvanceTo(0.5);
+  Context& c = sim.get_mutable_context();
+  c.get_mutable_continuous_state()[1] = 1.0;
+  c.get_mutable_discrete_state()[0] = 1.0;
+  sim.AdvanceTo(1.2);
+  ASSERT_EQ(sim.witness_events().size(), 1u);
+  EXPECT_NEAR(sim.witness_events()[0].time, 1.0, 1e-9);
+  EXPECT_EQ(sim.witness_events()[0].description, "shuttle: ceiling");
+  EXPECT_EQ(shuttle.disarmed_evaluations, 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Integrators, WitnessTest,
                          ::testing::Values(SimulatorConfig::Integrator::kCvodeAdams,
                                            SimulatorConfig::Integrator::kCvodeBdf,
