@@ -44,17 +44,15 @@ std::string NearestMatch(const std::string& word, const std::vector<std::string>
   return best_distance <= limit ? best : "";
 }
 
-std::vector<std::string> ChildNames(const std::vector<std::string>& paths,
-                                    const std::string& section) {
-  std::vector<std::string> names;
-  const std::string prefix = section.empty() ? "" : section + ".";
-  for (const std::string& path : paths) {
-    if (path.rfind(prefix, 0) != 0) continue;
-    const std::string rest = path.substr(prefix.size());
-    const std::string name = rest.substr(0, rest.find('.'));
-    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+std::string_view ChildName(std::string_view path, std::string_view section) {
+  if (!section.empty()) {
+    if (path.size() <= section.size() || path.compare(0, section.size(), section) != 0 ||
+        path[section.size()] != '.') {
+      return {};
+    }
+    path.remove_prefix(section.size() + 1);
   }
-  return names;
+  return path.substr(0, path.find('.'));
 }
 
 namespace {

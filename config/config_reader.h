@@ -5,6 +5,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "config/config_error.h"
@@ -87,10 +88,10 @@ class ConfigReader {
   std::string prefix_;
 };
 
-/// The direct child names of `section` ("" for the top level) among dotted `paths`, in order
-/// of first appearance: the keys a key table allows in that section.
-std::vector<std::string> ChildNames(const std::vector<std::string>& paths,
-                                    const std::string& section);
+/// The name directly under `section` ("" for the top level) on the dotted `path`
+/// ("wind.turbulence.sigma" under "wind": "turbulence"), or "" if `path` is not below
+/// `section`: how a key table's paths give the keys a section allows.
+std::string_view ChildName(std::string_view path, std::string_view section);
 
 /// Levenshtein distance, for "did you mean" suggestions.
 int EditDistance(const std::string& a, const std::string& b);

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "common/path_lookup.h"
 #include "config/config_reader.h"
 #include "config/gain_schedule_yaml.h"
 
@@ -100,15 +101,11 @@ void ReadStart(const ConfigReader& root, const std::string& base, DesignConfig* 
   c->start = "file";
   if (start.empty()) root.Fail("start", "expected smooth, initial or a schedule file; got ''");
   c->start_file = Resolve(start, base);
-  // The error_code form: a name the system refuses (a part longer than 255 bytes) is bad input,
-  // not an exception from the file system.
-  std::error_code error;
-  const std::filesystem::file_status status = std::filesystem::status(c->start_file, error);
-  if (!std::filesystem::is_regular_file(status)) {
-    const std::string why = std::filesystem::exists(status) ? " is not a regular file"
-                            : status.type() == std::filesystem::file_type::not_found
-                                ? " does not exist"
-                                : ": " + error.message();
+  const PathLookup found = LookUpPath(c->start_file);
+  if (!std::filesystem::is_regular_file(found.status)) {
+    const std::string why = !found.problem.empty()                  ? ": " + found.problem
+                            : std::filesystem::exists(found.status) ? " is not a regular file"
+                                                                    : " does not exist";
     root.Fail("start", "expected smooth, initial or a schedule file; " + c->start_file + why);
   }
   // Read now, so that a bad schedule is bad input before the design runs, not after.

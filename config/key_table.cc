@@ -226,19 +226,12 @@ std::string key::RangeText(const ConfigKey<Config>& k) {
 
 template <class Config>
 std::vector<std::string> SectionKeys(const KeyTable<Config>& table, const std::string& section) {
-  // ChildNames over the table's paths, without copying them.
+  // In order of first appearance, without copying the table's paths.
   std::vector<std::string> names;
   for (const ConfigKey<Config>& k : table) {
-    std::string_view rest(k.path);
-    if (!section.empty()) {
-      if (rest.size() <= section.size() || rest.compare(0, section.size(), section) != 0 ||
-          rest[section.size()] != '.') {
-        continue;
-      }
-      rest.remove_prefix(section.size() + 1);
-    }
-    rest = rest.substr(0, rest.find('.'));
-    if (std::find(names.begin(), names.end(), rest) == names.end()) names.emplace_back(rest);
+    const std::string_view name = ChildName(k.path, section);
+    if (name.empty()) continue;
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.emplace_back(name);
   }
   return names;
 }

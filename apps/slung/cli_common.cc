@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/path_lookup.h"
+
 namespace slung::cli {
 
 void PrepareOutputDirectory(const std::string& directory) {
@@ -28,13 +30,9 @@ void PrepareOutputDirectory(const std::string& directory) {
 }
 
 bool IsExistingDirectory(const std::string& option, const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (ec && status.type() != fs::file_type::not_found) {
-    throw BadInput{option + " '" + path + "': " + ec.message()};
-  }
-  return fs::is_directory(status);
+  const PathLookup found = LookUpPath(path);
+  if (!found.problem.empty()) throw BadInput{option + " '" + path + "': " + found.problem};
+  return std::filesystem::is_directory(found.status);
 }
 
 void AddSetOption(CLI::App* cmd, std::vector<std::string>* sets) {

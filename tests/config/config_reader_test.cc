@@ -134,5 +134,17 @@ TEST_F(ConfigReaderFileTest, RefusesADirectory) {
   }
 }
 
+// The key tables' rule for the keys a section allows: the name directly under the section.
+TEST(ConfigReaderTest, ChildNameIsTheNameDirectlyUnderTheSection) {
+  EXPECT_EQ(ChildName("wind.turbulence.sigma", "wind"), "turbulence");
+  EXPECT_EQ(ChildName("wind.turbulence.sigma", "wind.turbulence"), "sigma");
+  EXPECT_EQ(ChildName("wind.turbulence.sigma", ""), "wind");
+  EXPECT_EQ(ChildName("duration", ""), "duration");
+  EXPECT_EQ(ChildName("wind", "wind"), "");          // the section itself
+  EXPECT_EQ(ChildName("windy.speed", "wind"), "");   // a longer name, not a child
+  EXPECT_EQ(ChildName("payload.mass", "wind"), "");  // another section
+  EXPECT_EQ(ChildName("wind.turbulence", "wind.turbulence.sigma"), "");
+}
+
 }  // namespace
 }  // namespace slung
