@@ -23,15 +23,19 @@ constexpr char kDigitPairs[] =
     "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
     "8081828384858687888990919293949596979899";
 
-// The `digits` decimal digits of n (n < 10^digits, leading zeros kept) at `out`.
-void WriteDigits(uint64_t n, int digits, char* out) {
-  char* p = out + digits;
-  while (p - out >= 2) {
-    p -= 2;
-    std::memcpy(p, kDigitPairs + 2 * (n % 100), 2);
-    n /= 100;
-  }
-  if (p > out) *--p = static_cast<char>('0' + n);
+// The six decimal digits of x < 10^6 at `out`, leading zeros kept.
+void WriteSixDigits(uint32_t x, char* out) {
+  const uint32_t rest = x % 10000;
+  std::memcpy(out, kDigitPairs + 2 * (x / 10000), 2);
+  std::memcpy(out + 2, kDigitPairs + 2 * (rest / 100), 2);
+  std::memcpy(out + 4, kDigitPairs + 2 * (rest % 100), 2);
+}
+
+// The kMaxFastDigits decimal digits of n < 10^kMaxFastDigits at `out`, leading zeros kept: two
+// independent halves, so the divisions form two short chains instead of one long one.
+void WriteTwelveDigits(uint64_t n, char* out) {
+  WriteSixDigits(static_cast<uint32_t>(n / 1000000), out);
+  WriteSixDigits(static_cast<uint32_t>(n % 1000000), out + 6);
 }
 
 // |x| * 10^k for |k| <= kMaxExactPow10, rounded once (the power itself is exact).
@@ -76,9 +80,10 @@ char* WriteSignificantFast(double x, int digits, char* out) {
     n = static_cast<uint64_t>(low);
     ++exponent;
   }
-  char mantissa[kMaxFastDigits];
-  WriteDigits(n, digits, mantissa);
-  int length = digits;  // %g drops trailing zeros
+  char twelve[kMaxFastDigits];
+  WriteTwelveDigits(n, twelve);
+  const char* mantissa = twelve + kMaxFastDigits - digits;  // n < 10^digits: the rest are zeros
+  int length = digits;                                      // %g drops trailing zeros
   while (length > 1 && mantissa[length - 1] == '0') --length;
   if (std::signbit(x)) *out++ = '-';
   if (exponent >= -4 && exponent < digits) {  // fixed notation
