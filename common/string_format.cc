@@ -38,6 +38,9 @@ void WriteTwelveDigits(uint64_t n, char* out) {
   WriteSixDigits(static_cast<uint32_t>(n % 1000000), out + 6);
 }
 
+// 16 bytes from `from` to `to`: a fixed size, so the compiler moves them inline.
+void CopySixteen(const char* from, char* to) { std::memcpy(to, from, 16); }
+
 // |x| * 10^k for |k| <= kMaxExactPow10, rounded once (the power itself is exact).
 double ScaleByPow10(double x, int k) { return k >= 0 ? x * kExactPow10[k] : x / kExactPow10[-k]; }
 
@@ -80,25 +83,27 @@ char* WriteSignificantFast(double x, int digits, char* out) {
     n = static_cast<uint64_t>(low);
     ++exponent;
   }
-  char twelve[kMaxFastDigits];
-  WriteTwelveDigits(n, twelve);
-  const char* mantissa = twelve + kMaxFastDigits - digits;  // n < 10^digits: the rest are zeros
+  // The digits, then NUL bytes: the copies below move a fixed 16 bytes (two register moves, no
+  // call to memcpy) and advance by the real length; `out` has room for kMaxSignificantChars.
+  char buffer[32] = {};
+  WriteTwelveDigits(n, buffer);
+  const char* mantissa = buffer + kMaxFastDigits - digits;  // n < 10^digits: the rest are zeros
   int length = digits;                                      // %g drops trailing zeros
   while (length > 1 && mantissa[length - 1] == '0') --length;
   if (std::signbit(x)) *out++ = '-';
   if (exponent >= -4 && exponent < digits) {  // fixed notation
     if (exponent >= 0) {
-      std::memcpy(out, mantissa, exponent + 1);
+      CopySixteen(mantissa, out);
       out += exponent + 1;
       if (length > exponent + 1) {
         *out++ = '.';
-        std::memcpy(out, mantissa + exponent + 1, length - exponent - 1);
+        CopySixteen(mantissa + exponent + 1, out);
         out += length - exponent - 1;
       }
     } else {
-      std::memcpy(out, "0.0000", 1 - exponent);
+      CopySixteen("0.00000000000000", out);
       out += 1 - exponent;
-      std::memcpy(out, mantissa, length);
+      CopySixteen(mantissa, out);
       out += length;
     }
     return out;
@@ -106,7 +111,7 @@ char* WriteSignificantFast(double x, int digits, char* out) {
   *out++ = mantissa[0];
   if (length > 1) {
     *out++ = '.';
-    std::memcpy(out, mantissa + 1, length - 1);
+    CopySixteen(mantissa + 1, out);
     out += length - 1;
   }
   *out++ = 'e';

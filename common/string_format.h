@@ -20,7 +20,8 @@ inline constexpr int kMaxSignificantChars = 32;
 
 /// Writes x as printf "%.<digits>g" does in the C locale (std::to_chars with a precision is
 /// specified to give exactly those bytes, without printf's locale and format parsing), or
-/// "nan", "inf", "-inf", at `out`, which has room for kMaxSignificantChars. Returns the end.
+/// "nan", "inf", "-inf", at `out`, which has room for kMaxSignificantChars. Returns the end;
+/// the bytes between it and out + kMaxSignificantChars may be overwritten (scratch).
 /// `digits` is in [1, 17].
 char* WriteSignificant(double x, int digits, char* out);
 

@@ -123,6 +123,28 @@ TEST(StringFormatTest, AppendSignificantWritesPrintfsBytesForEveryPrecision) {
   EXPECT_EQ(mismatches, 0);
 }
 
+// WriteSignificant may use its room as scratch, but never the bytes past it: a row of the CSV
+// writes the next number right behind.
+TEST(StringFormatTest, WriteSignificantStaysWithinItsRoom) {
+  const std::vector<double> values = HardValues();
+  int overruns = 0, mismatches = 0;
+  for (int digits = 1; digits <= 17; ++digits) {
+    for (size_t i = 0; i < values.size(); i += 7) {
+      char buffer[kMaxSignificantChars + 16];
+      std::memset(buffer, '#', sizeof(buffer));
+      char* end = WriteSignificant(values[i], digits, buffer);
+      const bool overran = std::string(buffer + kMaxSignificantChars, 16) != std::string(16, '#');
+      if (overran && ++overruns <= 5) {
+        ADD_FAILURE() << "%." << digits << "g of " << Printf(values[i], 17) << " wrote past "
+                      << kMaxSignificantChars << " bytes";
+      }
+      if (std::string(buffer, end) != Printf(values[i], digits)) ++mismatches;
+    }
+  }
+  EXPECT_EQ(overruns, 0);
+  EXPECT_EQ(mismatches, 0);
+}
+
 TEST(StringFormatTest, AppendSignificantSpellsNonFiniteValuesAsFormatNumber) {
   for (double x : {std::nan(""), -std::nan(""), kInf, -kInf}) {
     std::string ours;
