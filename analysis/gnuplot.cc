@@ -121,6 +121,11 @@ void Validate(const std::vector<Figure>& panels, const PngOptions& options) {
       throw std::invalid_argument("RenderPng: panel '" + f.title + "' has no series");
     }
     for (const PlotSeries& s : f.series) {
+      if (s.line_type < 0) {
+        throw std::invalid_argument("RenderPng: series '" + s.label + "' of panel '" + f.title +
+                                    "' has line type " + std::to_string(s.line_type) +
+                                    ", expected 0 (by position) or more");
+      }
       if (s.x.size() != s.y.size() || s.x.empty()) {
         throw std::invalid_argument("RenderPng: series '" + s.label + "' of panel '" + f.title +
                                     "' has " + std::to_string(s.x.size()) + " x and " +
@@ -216,7 +221,10 @@ std::string MakeGnuplotScript(const std::vector<Figure>& panels, const std::stri
     for (size_t i = 0; i < f.series.size(); ++i) {
       if (i > 0) s += ", \\\n     ";
       s += GnuplotQuote(data_path) + " index " + std::to_string(block++) +
-           " using 1:2 with lines linewidth 2 " +
+           " using 1:2 with lines " +
+           (f.series[i].line_type > 0 ? "linetype " + std::to_string(f.series[i].line_type) + " "
+                                      : std::string()) +
+           "linewidth 2 " +
            (f.series.size() == 1 ? std::string("notitle")
                                  : "title " + GnuplotQuote(f.series[i].label));
     }

@@ -13,6 +13,9 @@ struct PlotSeries {
   std::string label;  ///< legend entry
   std::vector<double> x;
   std::vector<double> y;  ///< same length as x; NaN leaves a gap
+  /// gnuplot's line type (its colour): give one flight the same in every panel it is in.
+  /// 0: the curve's position in its panel (1 for the first).
+  int line_type = 0;
 };
 
 /// One panel: axes with labels (put the units in them, e.g. "position error [m]") and curves.

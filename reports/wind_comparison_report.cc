@@ -66,13 +66,16 @@ std::vector<Figure> WindComparisonPanels(const std::vector<WindComparisonFlight>
     Figure swing{first.scenario.name + ": swing from the vertical", "t [s]", "swing [deg]", {}};
     error.y_min = 0.0;  // both are magnitudes: no headroom below zero
     swing.y_min = 0.0;
+    // Each flight keeps its colour in the zoomed row: the line type of its place in this one.
+    std::vector<int> line_type(flights.size(), 0);
     for (size_t j = i; j < flights.size() && flights[j].file == first.file; ++j) {
       const WindComparisonFlight& f = flights[j];
       if (!f.failure.empty()) continue;
       std::vector<double> e, s;
       ErrorAndSwing(f.result.log, &e, &s);
-      error.series.push_back({WindComparisonLabel(f), f.result.log.times(), e});
-      swing.series.push_back({WindComparisonLabel(f), f.result.log.times(), s});
+      line_type[j] = static_cast<int>(error.series.size()) + 1;
+      error.series.push_back({WindComparisonLabel(f), f.result.log.times(), e, line_type[j]});
+      swing.series.push_back({WindComparisonLabel(f), f.result.log.times(), s, line_type[j]});
     }
     panels.push_back(error);
     panels.push_back(swing);
@@ -96,7 +99,8 @@ std::vector<Figure> WindComparisonPanels(const std::vector<WindComparisonFlight>
       if (!f.failure.empty() || f.controller != "disturbance_adaptive") continue;
       std::vector<double> e, s;
       ErrorAndSwing(f.result.log, &e, &s);
-      PlotSeries ze{WindComparisonLabel(f), {}, {}}, ls{WindComparisonLabel(f), {}, {}};
+      PlotSeries ze{WindComparisonLabel(f), {}, {}, line_type[j]};
+      PlotSeries ls{WindComparisonLabel(f), {}, {}, line_type[j]};
       const std::vector<double>& t = f.result.log.times();
       for (size_t k = 0; k < t.size(); ++k) {
         if (t[k] < kTrackingZoomStart) continue;

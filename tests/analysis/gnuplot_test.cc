@@ -125,6 +125,21 @@ TEST_F(GnuplotTest, YAxisStartIsFixedForItsPanelOnly) {
             std::string::npos);
 }
 
+// A curve given a line type keeps that colour whatever its place; the others go by position.
+TEST_F(GnuplotTest, ALineTypeFixesACurvesColour) {
+  Figure by_position = DampedSine("by position", 1.0);
+  Figure fixed = by_position;
+  fixed.title = "fixed";
+  fixed.series[1].line_type = 3;
+  const std::string script = MakeGnuplotScript({by_position, fixed}, "d", "o", PngOptions{}, "png");
+  const size_t second = script.find("set title 'fixed'");
+  ASSERT_NE(second, std::string::npos);
+  EXPECT_EQ(script.find("linetype"), script.find("linetype 3", second));
+  EXPECT_EQ(script.find("linetype", script.find("linetype 3") + 1), std::string::npos);
+  fixed.series[1].line_type = -1;
+  EXPECT_THROW(RenderPng(fixed, (dir_ / "bad.png").string()), std::invalid_argument);
+}
+
 TEST_F(GnuplotTest, LegendsStayOutOfTheAxesAndSingleCurvesHaveNone) {
   Figure one{"one curve", "t [s]", "y [m]", {{"only", {0.0, 1.0}, {0.0, 1.0}}}};
   const Figure two = DampedSine("two curves", 1.0);

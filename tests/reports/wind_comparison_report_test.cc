@@ -8,6 +8,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <string>
 
 #include "config/config_error.h"
 #include "config/scenario_overlay.h"
@@ -69,6 +71,19 @@ TEST(WindComparisonReportTest, EveryControllerFliesEveryScenarioWithARow) {
   const std::vector<Figure> panels = WindComparisonPanels(flights);
   ASSERT_EQ(panels.size(), 2 * WindFiles().size() + 2);  // the helix's zoomed pair
   EXPECT_EQ(panels[6].series.size(), 1 + variants);      // its disturbance-adaptive flights
+  // A flight has one colour in both of the helix's rows: its line type in the full panel.
+  std::map<std::string, int> line_types;
+  for (const PlotSeries& series : panels[4].series) {
+    EXPECT_GT(series.line_type, 0) << series.label;
+    line_types[series.label] = series.line_type;
+  }
+  EXPECT_EQ(line_types.size(), panels[4].series.size());
+  for (int zoomed : {6, 7}) {
+    for (const PlotSeries& series : panels[zoomed].series) {
+      ASSERT_EQ(line_types.count(series.label), 1u) << series.label;
+      EXPECT_EQ(series.line_type, line_types[series.label]) << series.label;
+    }
+  }
   for (const Figure& panel : panels) {
     EXPECT_EQ(panel.y_min, 0.0) << panel.title;
     EXPECT_GE(panel.series.size(), n) << panel.title;
