@@ -42,8 +42,9 @@ using LogPieceSink = std::function<void(TimeSeries piece)>;
 /// flight and the full log is never held: the result's log is empty (a FlightLogSelection of
 /// the pieces gives MakeSummary and FlightWarnings what they read). The flight itself (steps,
 /// events, values) is RunScenario's with FlightLog::kFull. Small pieces keep the writer's work
-/// after the flight (the last piece) short and its memory cache-hot: 32 samples made the 20-s
-/// `slung simulate` 18 % faster than 256, and longer flights no slower.
+/// after the flight (the last piece) short and its memory cache-hot: with 32 samples rather
+/// than 256 the 20-s `slung simulate` is faster and longer flights are no slower
+/// (`cli_process_bench`, README.md's Performance section).
 FlightResult RunScenarioStreamed(const Scenario& scenario, const LogPieceSink& sink,
                                  int piece_samples = 32);
 

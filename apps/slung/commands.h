@@ -11,8 +11,8 @@ using CommandRunner = std::function<int()>;
 
 /// What an Add*Command builds: the subcommand's name and description only, which is all
 /// `slung --help` shows (the runner returned is empty), or also its options and runner, for
-/// the command on the command line: building every command's options took 0.2 ms of the
-/// 3.2 ms `slung --help` took (docs/architecture.md, "Start-up").
+/// the command on the command line, so start-up does not build every command's options and
+/// validators (docs/architecture.md).
 enum class CommandParts { kSummary, kFull };
 
 CommandRunner AddSimulateCommand(CLI::App& app, CommandParts parts);

@@ -134,6 +134,7 @@ TEST_F(GnuplotTest, ALineTypeFixesACurvesColour) {
   const std::string script = MakeGnuplotScript({by_position, fixed}, "d", "o", PngOptions{}, "png");
   const size_t second = script.find("set title 'fixed'");
   ASSERT_NE(second, std::string::npos);
+  ASSERT_NE(script.find("linetype 3", second), std::string::npos);
   EXPECT_EQ(script.find("linetype"), script.find("linetype 3", second));
   EXPECT_EQ(script.find("linetype", script.find("linetype 3") + 1), std::string::npos);
   fixed.series[1].line_type = -1;
