@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 #include "analysis/metrics.h"
@@ -97,6 +98,7 @@ FlightCaseResult FlyOne(const GainSchedule& schedule, const Scenario& base, doub
     Simulator simulator(*loop.diagram, nullptr, s.integrator);
     simulator.AdvanceTo(s.duration);
     const TimeSeries& log = loop.logger->FindLog(simulator.get_context());
+    r.work = static_cast<double>(simulator.statistics().rhs_evaluations + log.size());
     const RunMetrics m = ComputeRunMetrics(log);
     r.iae << m.x.iae, m.y.iae, m.z.iae, m.alpha.iae, m.beta.iae;
     r.max_thrust = log.Column("thrust").maxCoeff();
@@ -114,6 +116,17 @@ FlightCaseResult FlyOne(const GainSchedule& schedule, const Scenario& base, doub
     r.failure = e.what();
   }
   return r;
+}
+
+// Case indices most expected work first (ties, and no expectation: in case order). Started in
+// this order, the last flights to start are the shortest, so no thread waits long for another.
+std::vector<int> LongestFirst(std::span<const double> expected_work, int n) {
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  if (static_cast<int>(expected_work.size()) != n) return order;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return expected_work[a] > expected_work[b]; });
+  return order;
 }
 
 }  // namespace
@@ -279,7 +292,8 @@ std::vector<Scenario> WithDisturbanceGains(std::vector<Scenario> scenarios,
 std::vector<FlightCaseResult> FlyCases(const GainSchedule& schedule,
                                        const std::vector<Scenario>& scenarios,
                                        const std::vector<double>& masses, double log_period,
-                                       int jobs, bool rotor_thrust) {
+                                       int jobs, bool rotor_thrust,
+                                       std::span<const double> expected_work) {
   struct Case {
     const Scenario* scenario;
     double mass;
@@ -292,8 +306,11 @@ std::vector<FlightCaseResult> FlyCases(const GainSchedule& schedule,
       for (double m : masses) cases.push_back({&s, m});
     }
   }
-  std::vector<FlightCaseResult> results(cases.size());
-  ParallelFor(static_cast<int>(cases.size()), jobs, [&](int i) {
+  const int n = static_cast<int>(cases.size());
+  const std::vector<int> order = LongestFirst(expected_work, n);
+  std::vector<FlightCaseResult> results(n);
+  ParallelFor(n, jobs, [&](int k) {
+    const int i = order[k];
     results[i] = FlyOne(schedule, *cases[i].scenario, cases[i].mass, log_period, rotor_thrust);
   });
   return results;
@@ -317,17 +334,19 @@ double DesignAbscissaOnThreads(const GainSchedule& schedule, const DesignConfig&
 }
 
 ScheduleEvaluation EvaluateFlights(const GainSchedule& schedule, const DesignConfig& config,
-                                   int jobs, const DisturbanceEstimatorParameters& disturbance) {
+                                   int jobs, const DisturbanceEstimatorParameters& disturbance,
+                                   std::span<const double> expected_work) {
   ScheduleEvaluation e;
   e.max_abscissa =
       DesignAbscissaOnThreads(schedule, config, disturbance, config.StabilityMasses(), jobs);
   e.stability_ok = e.max_abscissa <= -config.margin;
   if (!(e.max_abscissa < 0.0)) return e;  // unstable linear loop: not flown, infeasible
-  e.cases = config.controller == ControllerType::kDisturbanceAdaptive
-                ? FlyCases(schedule, WithDisturbanceGains(config.scenarios, disturbance),
-                           config.masses, config.log_period, jobs, config.rotor_limits)
-                : FlyCases(schedule, config.scenarios, config.masses, config.log_period, jobs,
-                           config.rotor_limits);
+  e.cases =
+      config.controller == ControllerType::kDisturbanceAdaptive
+          ? FlyCases(schedule, WithDisturbanceGains(config.scenarios, disturbance), config.masses,
+                     config.log_period, jobs, config.rotor_limits, expected_work)
+          : FlyCases(schedule, config.scenarios, config.masses, config.log_period, jobs,
+                     config.rotor_limits, expected_work);
   // Summed in the fixed (scenario, mass) order, so the value is independent of `jobs`.
   double objective = 0.0;
   double max_thrust = 0.0;
@@ -350,10 +369,11 @@ ScheduleEvaluation EvaluateFlights(const GainSchedule& schedule, const DesignCon
 
 ScheduleEvaluation EvaluateSchedule(const GainSchedule& schedule, const DesignConfig& config,
                                     int jobs, const DesignConstraints* constraints,
-                                    const DisturbanceEstimatorParameters* disturbance) {
-  ScheduleEvaluation e =
-      EvaluateFlights(schedule, config, jobs,
-                      disturbance != nullptr ? *disturbance : InitialDisturbanceGains(config));
+                                    const DisturbanceEstimatorParameters* disturbance,
+                                    std::span<const double> expected_work) {
+  ScheduleEvaluation e = EvaluateFlights(
+      schedule, config, jobs,
+      disturbance != nullptr ? *disturbance : InitialDisturbanceGains(config), expected_work);
   if (constraints != nullptr) {
     e.constraints = constraints->Evaluate(schedule, e);
   } else if (DesignConstraints::AnyEnabled(config)) {

@@ -4,6 +4,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -84,6 +85,9 @@ struct FlightCaseResult {
   double max_rotor_thrust = std::numeric_limits<double>::quiet_NaN();
   bool failed = false;  ///< SimulationError (the message is in `failure`)
   std::string failure;
+  /// The flight's work in evaluations of the closed loop (right-hand sides plus log samples):
+  /// only to order the next evaluation's flights (FlyCases), never part of a result.
+  double work = 0.0;
 };
 
 /// One constraint of DESIGN.yaml beyond the stability grid and the total thrust
@@ -123,11 +127,15 @@ struct ScheduleEvaluation {
 /// (scenario, mass) order and do not depend on `jobs`. The mass estimate starts from each
 /// scenario's initial_mass_estimate (the paper's m̂(0) = 0). With `rotor_thrust` the flights
 /// also record the torques and give the rotor range (slower: the full log); without it
-/// min_rotor_thrust and max_rotor_thrust are NaN.
+/// min_rotor_thrust and max_rotor_thrust are NaN. `expected_work` (one per case, in result
+/// order, e.g. the `work` of an earlier evaluation; ignored unless its size is the number of
+/// cases) starts the cases longest first, so that the threads finish together; it changes only
+/// the order in which they run, never a result.
 std::vector<FlightCaseResult> FlyCases(const GainSchedule& schedule,
                                        const std::vector<Scenario>& scenarios,
                                        const std::vector<double>& masses, double log_period,
-                                       int jobs, bool rotor_thrust = false);
+                                       int jobs, bool rotor_thrust = false,
+                                       std::span<const double> expected_work = {});
 
 /// Evaluates a schedule against a design's objective and constraints. The stability
 /// constraint is checked first; a schedule that violates it is not flown (its objective stays
@@ -135,10 +143,12 @@ std::vector<FlightCaseResult> FlyCases(const GainSchedule& schedule,
 /// `constraints` evaluates the config's further constraints (built here when null, which flies
 /// the reference schedule again: pass one to evaluate many schedules). A disturbance_adaptive
 /// design flies and certifies `disturbance`'s rates and leakages (the config's initial ones
-/// when null).
+/// when null). `expected_work` orders the flights as in FlyCases (pass the `work` of the
+/// previous evaluation's cases).
 ScheduleEvaluation EvaluateSchedule(const GainSchedule& schedule, const DesignConfig& config,
                                     int jobs, const DesignConstraints* constraints = nullptr,
-                                    const DisturbanceEstimatorParameters* disturbance = nullptr);
+                                    const DisturbanceEstimatorParameters* disturbance = nullptr,
+                                    std::span<const double> expected_work = {});
 
 /// Progress of a design run, reported after every evaluation.
 struct DesignProgress {

@@ -39,7 +39,12 @@ class Evaluator {
   const ScheduleEvaluation& Evaluate(const Eigen::VectorXd& x) {
     if (have_last_ && x == last_x_) return last_;
     const DisturbanceEstimatorParameters disturbance = param_.ToDisturbance(x);
-    last_ = EvaluateSchedule(param_.ToSchedule(x), config_, jobs_, &constraints_, &disturbance);
+    last_ = EvaluateSchedule(param_.ToSchedule(x), config_, jobs_, &constraints_, &disturbance,
+                             case_work_);
+    if (!last_.cases.empty()) {
+      case_work_.clear();
+      for (const FlightCaseResult& c : last_.cases) case_work_.push_back(c.work);
+    }
     last_x_ = x;
     have_last_ = true;
     ++evaluations_;
@@ -118,6 +123,9 @@ class Evaluator {
   bool have_last_ = false;
   Eigen::VectorXd last_x_;
   ScheduleEvaluation last_;
+  // Each flight's work in the last evaluation that flew: neighbouring points fly alike, so the
+  // next evaluation starts its flights longest first by these.
+  std::vector<double> case_work_;
   bool have_best_ = false;
   Eigen::VectorXd best_x_;
   ScheduleEvaluation best_;

@@ -130,6 +130,36 @@ TEST(EvaluateScheduleTest, SumsWeightedIaeInCaseOrderAndChecksConstraints) {
   EXPECT_FALSE(EvaluateSchedule(s, c, 1).feasible());
 }
 
+// The expected work changes only the order in which the flights start: each result stays at
+// its (scenario, mass) place with the same bits, and the work it reports is the flight's.
+TEST(FlyCasesTest, ExpectedWorkReordersTheFlightsNotTheResults) {
+  const DesignConfig c = TinyConfig(1);
+  const ScheduleParametrization p(c);
+  const KnotGainSchedule s = p.ToSchedule(p.Initial());
+  const std::vector<double> masses = {0.2, 0.6, 1.0, 1.4};
+  const auto plain = FlyCases(s, c.scenarios, masses, c.log_period, 2);
+  ASSERT_EQ(plain.size(), 4u);
+  const int samples = static_cast<int>(std::floor(4.0 / c.log_period + 0.5)) + 1;
+  for (const FlightCaseResult& r : plain) {
+    ASSERT_FALSE(r.failed) << r.failure;
+    EXPECT_GT(r.work, samples);  // every log sample plus at least one RHS per step
+  }
+  const std::vector<double> lightest_first = {1.0, 2.0, 3.0, 4.0};
+  const std::vector<double> wrong_size = {1.0};
+  for (const auto& hint : {lightest_first, wrong_size}) {
+    for (int jobs : {1, 2}) {
+      const auto ordered = FlyCases(s, c.scenarios, masses, c.log_period, jobs, false, hint);
+      ASSERT_EQ(ordered.size(), plain.size());
+      for (size_t i = 0; i < plain.size(); ++i) {
+        EXPECT_EQ(ordered[i].payload_mass, masses[i]);
+        EXPECT_EQ(ordered[i].iae, plain[i].iae) << i;
+        EXPECT_EQ(ordered[i].max_thrust, plain[i].max_thrust) << i;
+        EXPECT_EQ(ordered[i].work, plain[i].work) << i;
+      }
+    }
+  }
+}
+
 TEST(EvaluateScheduleTest, UnstableScheduleIsNotFlownAndFailedFlightIsInfeasible) {
   DesignConfig c = TinyConfig(1);
   const ScheduleEvaluation paper = EvaluateSchedule(PaperGainSchedule(), c, 1);
