@@ -86,7 +86,7 @@ struct FlightCaseResult {
   bool failed = false;  ///< SimulationError (the message is in `failure`)
   std::string failure;
   /// The flight's work in evaluations of the closed loop (right-hand sides plus log samples):
-  /// only to order the next evaluation's flights (FlyCases), never part of a result.
+  /// only to order the next evaluation's flights (FlyCases); no output reports it.
   double work = 0.0;
 };
 
