@@ -1,6 +1,7 @@
 // The slung program as a user runs it, one whole process per iteration: `slung --help`
 // (start-up alone, beside /bin/true's), `slung simulate` of the 1-kg helix for 20, 200 and 2,000
-// simulated seconds (reading, flying, writing trajectory.csv and summary.json), and the sweep's
+// simulated seconds (reading, flying, writing trajectory.csv and summary.json; the 20-s flight
+// also into a new directory each time, without replacing a previous run's files), and the sweep's
 // cost per flight on examples/sweeps/p2p-monte-carlo.yaml with one thread. Each simulate row also
 // reports `vs_integration`: its wall time over that of the same flight integrated in this process
 // without a log (the BM_HelixFlightDiagram work of helix_flight_bench), measured in the same
@@ -140,11 +141,15 @@ void BM_SlungHelp(benchmark::State& state) {
   state.counters["bare_process_ms"] = 1e3 * bare_wall / runs.size();
 }
 
-void BM_SlungSimulateHelix(benchmark::State& state, double duration) {
+// With `fresh_out` each run writes into a new directory, as a user's first run does; otherwise
+// every run after the first replaces the previous run's files, as a rerun does (the kernel then
+// frees the old files' pages inside the process's time).
+void BM_SlungSimulateHelix(benchmark::State& state, double duration, bool fresh_out) {
   const Integration integration = IntegrationTime(duration);
   const std::string out = ScratchDirectory("simulate");
   std::vector<ProcessRun> runs;
   for (auto _ : state) {
+    if (fresh_out) std::filesystem::remove_all(out);  // outside the process's time
     runs.push_back(
         Run({SLUNG_CLI, "simulate", kHelix, "--quiet", "--set",
              "simulation.duration=" + std::to_string(static_cast<int>(duration)), "--out", out}));
@@ -203,15 +208,19 @@ void BM_SweepPerFlight(benchmark::State& state) {
 }
 
 BENCHMARK(BM_SlungHelp)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(100);
-BENCHMARK_CAPTURE(BM_SlungSimulateHelix, 20s, 20.0)
+BENCHMARK_CAPTURE(BM_SlungSimulateHelix, 20s, 20.0, false)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(10);
-BENCHMARK_CAPTURE(BM_SlungSimulateHelix, 200s, 200.0)
+BENCHMARK_CAPTURE(BM_SlungSimulateHelix, 20s_fresh_out, 20.0, true)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10);
+BENCHMARK_CAPTURE(BM_SlungSimulateHelix, 200s, 200.0, false)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
-BENCHMARK_CAPTURE(BM_SlungSimulateHelix, 2000s, 2000.0)
+BENCHMARK_CAPTURE(BM_SlungSimulateHelix, 2000s, 2000.0, false)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
